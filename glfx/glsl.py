@@ -1,0 +1,141 @@
+"""Run one GLSL function over numpy arrays, so every chunk can be held to its float64 twin.
+
+``evaluate("fresnel_exact", cos_i=c, n1=1.0, n2=1.5)`` finds the chunk that defines
+``fresnel_exact`` (or a GLSL built-in such as ``refract``), writes a tiny vertex shader that
+calls it once per element, runs it with transform feedback on the glfx context and returns
+float32 results shaped like the broadcast inputs.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import context, shaderlib
+
+_SIZES = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4, "int": 1, "uint": 1, "bool": 1,
+          "ivec2": 2, "ivec3": 3, "ivec4": 4}
+_FLOAT_OUT = {1: "float", 2: "vec2", 3: "vec3", 4: "vec4"}
+
+#: GLSL built-ins that have float64 twins in :mod:`glfx.optics`.
+BUILTINS = {
+    "refract": shaderlib.FunctionSig("refract", "<builtin>", "vec3", (("vec3", "I"), ("vec3", "N"), ("float", "eta"))),
+    "reflect": shaderlib.FunctionSig("reflect", "<builtin>", "vec3", (("vec3", "I"), ("vec3", "N"))),
+    "faceforward": shaderlib.FunctionSig("faceforward", "<builtin>", "vec3",
+                                         (("vec3", "N"), ("vec3", "I"), ("vec3", "Nref"))),
+    "normalize": shaderlib.FunctionSig("normalize", "<builtin>", "vec3", (("vec3", "x"),)),
+}
+
+BATCH = 1 << 20
+
+
+def signature(name: str) -> shaderlib.FunctionSig:
+    """The signature of GLSL function ``name`` (a chunk function or a listed built-in)."""
+    funcs = shaderlib.functions()
+    if name in funcs:
+        return funcs[name]
+    if name in BUILTINS:
+        return BUILTINS[name]
+    raise KeyError(f"no GLSL function named {name!r} in shaders/ (known: {', '.join(sorted(funcs)[:40])}"
+                   f"{', ...' if len(funcs) > 40 else ''}; built-ins: {', '.join(BUILTINS)})")
+
+
+def _prepare(sig, arrays):
+    missing = [p for _, p in sig.params if p not in arrays]
+    extra = [k for k in arrays if k not in {p for _, p in sig.params}]
+    if missing or extra:
+        raise TypeError(f"{sig.name}({', '.join(t + ' ' + p for t, p in sig.params)}): "
+                        f"missing {missing}, unexpected {extra}")
+    vals, leads = {}, []
+    for typ, p in sig.params:
+        if typ not in _SIZES:
+            raise TypeError(f"{sig.name}: parameter {p} of type {typ} cannot be fed from numpy")
+        k = _SIZES[typ]
+        a = np.asarray(arrays[p], dtype=np.int32 if typ in ("int", "bool") or typ.startswith("ivec")
+                       else np.uint32 if typ == "uint" else np.float32)
+        if k > 1:
+            if a.shape[-1:] != (k,):
+                raise ValueError(f"{sig.name}: {p} is a {typ}, so its last axis must be {k}; got shape {a.shape}")
+            leads.append(a.shape[:-1])
+        else:
+            leads.append(a.shape)
+        vals[p] = a
+    lead = np.broadcast_shapes(*leads) if leads else ()
+    flat = {}
+    for typ, p in sig.params:
+        k = _SIZES[typ]
+        a = np.broadcast_to(vals[p], lead + ((k,) if k > 1 else ()))
+        flat[p] = np.ascontiguousarray(a.reshape(-1, k))
+    return lead, flat
+
+
+def _vertex_source(sig, defines):
+    k_out = _SIZES[sig.ret]
+    out_t = _FLOAT_OUT[k_out]
+    head = ["#version 430 core"] + shaderlib.format_defines(defines)
+    if sig.chunk != "<builtin>":
+        head.append(f'#include "{sig.chunk}"')
+    decl, args = [], []
+    for i, (typ, p) in enumerate(sig.params):
+        if typ == "bool":
+            decl.append(f"in int in_{p};")
+            args.append(f"bool(in_{p})")
+        else:
+            decl.append(f"in {typ} in_{p};")
+            args.append(f"in_{p}")
+    body = [f"out {out_t} result;", "void main() {",
+            f"    result = {out_t}({sig.name}({', '.join(args)}));",
+            "    gl_Position = vec4(0.0);", "}"]
+    return "\n".join(head + decl + body) + "\n"
+
+
+def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
+    """Evaluate GLSL function ``name`` element-wise over numpy arrays.
+
+    Parameters
+    ----------
+    name : str
+        A function defined in a chunk under ``shaders/`` (chunk overrides apply) or a
+        built-in listed in :data:`BUILTINS`.
+    ctx : moderngl.Context, optional
+        Defaults to glfx's context.
+    defines : dict, optional
+        Compile-time defines for the chunk.
+    **arrays : array_like
+        One per GLSL parameter, by name. Scalars have any shape; vectors end in an axis of
+        their size. Inputs broadcast against each other.
+
+    Returns
+    -------
+    numpy.ndarray
+        float32 (int32 for integer or bool results), shaped like the broadcast inputs, with a
+        trailing axis for vector results.
+    """
+    import moderngl
+
+    sig = signature(name)
+    lead, flat = _prepare(sig, arrays)
+    n = int(np.prod(lead)) if lead else 1
+    k_out = _SIZES[sig.ret]
+    text = _vertex_source(sig, defines)
+    stage = shaderlib.expand(f"<evaluate {name}>", text=text)
+    ctx = context.get(ctx)
+    prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
+    out = np.empty((n, k_out), np.float32)
+    with context.use(ctx):
+        for s in range(0, n, BATCH):
+            e = min(n, s + BATCH)
+            bufs, content = [], []
+            for typ, p in sig.params:
+                a = flat[p][s:e] if flat[p].shape[0] == n else np.broadcast_to(flat[p], (n, flat[p].shape[1]))[s:e]
+                b = ctx.buffer(np.ascontiguousarray(a).tobytes())
+                bufs.append(b)
+                fmt = "i" if a.dtype == np.int32 else "u" if a.dtype == np.uint32 else "f"
+                content.append((b, f"{a.shape[1]}{fmt}", f"in_{p}"))
+            res = ctx.buffer(reserve=(e - s) * k_out * 4)
+            vao = ctx.vertex_array(prog, content, skip_errors=True) if content else ctx.vertex_array(prog, [])
+            vao.transform(res, mode=moderngl.POINTS, vertices=e - s)
+            out[s:e] = np.frombuffer(res.read(), np.float32).reshape(-1, k_out)
+            for obj in [vao, res, *bufs]:
+                obj.release()
+    if sig.ret in ("int", "bool", "uint") or sig.ret.startswith(("ivec", "bvec")):
+        out = out.astype(np.int32)
+    return out.reshape(lead + ((k_out,) if k_out > 1 else ()))

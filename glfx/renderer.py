@@ -1,0 +1,275 @@
+"""Runs a plan: each pass is executed by the executor registered for its ``kind``.
+
+GPU resources (mesh buffers, environment textures, render targets) are cached per context and
+keyed on what they are made from, so rendering the same scene again re-uploads nothing and a
+changed object or environment invalidates only its own entries.
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections import OrderedDict
+
+import numpy as np
+
+from . import context, shaderlib
+from .errors import GlfxError
+from .planner import plan as make_plan
+
+EXECUTORS: dict = {}
+
+
+def executor(kind: str):
+    """Decorator: register ``fn(frame, pass_)`` as the executor of passes of ``kind``."""
+    def deco(fn):
+        EXECUTORS[kind] = fn
+        return fn
+    return deco
+
+
+class RenderError(GlfxError):
+    """A render produced unusable output (NaN or inf pixels)."""
+
+
+# ----------------------------------------------------------------------------- GPU cache
+
+class GpuCache:
+    """Per-context LRU store of GL objects keyed by what they were built from."""
+
+    def __init__(self, ctx, limit: int = 48):
+        self.ctx = ctx
+        self.limit = limit
+        self.items: OrderedDict = OrderedDict()
+        self.stats = {"hits": 0, "misses": 0}
+
+    def get(self, key, build):
+        if key in self.items:
+            self.items.move_to_end(key)
+            self.stats["hits"] += 1
+            return self.items[key]
+        self.stats["misses"] += 1
+        value = build()
+        self.items[key] = value
+        while len(self.items) > self.limit:
+            _, old = self.items.popitem(last=False)
+            _release(old)
+        return value
+
+    def drop(self, pred):
+        for k in [k for k in self.items if pred(k)]:
+            _release(self.items.pop(k))
+
+    def clear(self):
+        self.drop(lambda k: True)
+
+
+def _release(obj):
+    objs = obj if isinstance(obj, (tuple, list)) else obj.values() if isinstance(obj, dict) else [obj]
+    for o in objs:
+        if hasattr(o, "release"):
+            try:
+                o.release()
+            except Exception:  # noqa: BLE001 - releasing twice is harmless
+                pass
+
+
+class GpuMesh:
+    """Vertex buffer (position, normal) and index buffer of one object's mesh, in object space."""
+
+    def __init__(self, ctx, mesh):
+        import trimesh
+        m = trimesh.graph.smooth_shade(mesh, angle=np.radians(30)) if len(mesh.faces) else mesh
+        v = np.asarray(m.vertices, np.float32)
+        n = np.asarray(m.vertex_normals, np.float32)
+        self.vbo = ctx.buffer(np.hstack([v, n]).astype("f4").tobytes())
+        self.ibo = ctx.buffer(np.asarray(m.faces, np.int32).tobytes())
+        self.count = int(m.faces.size)
+        self.vaos: dict = {}
+
+    def vao(self, ctx, prog):
+        key = id(prog)
+        if key not in self.vaos:
+            self.vaos[key] = ctx.vertex_array(prog, [(self.vbo, "3f 3f", "in_position", "in_normal")],
+                                              index_buffer=self.ibo, skip_errors=True)
+        return self.vaos[key]
+
+    def release(self):
+        for v in self.vaos.values():
+            v.release()
+        self.vbo.release()
+        self.ibo.release()
+
+
+# ----------------------------------------------------------------------------- frame
+
+class Frame:
+    """Everything a pass executor needs: context, camera, targets, resources, caches."""
+
+    def __init__(self, renderer, scene, plan, width, height):
+        self.renderer = renderer
+        self.ctx = renderer.ctx
+        self.cache = renderer.cache
+        self.scene, self.plan, self.opts = scene, plan, plan.options
+        self.width, self.height = width, height
+        self.res: dict = {}
+        cam = scene.camera
+        self.near, self.far = scene.clip_planes()
+        self.aspect = width / height
+        self.view = cam.view_matrix()
+        self.proj = cam.projection(self.aspect, self.near, self.far)
+        self.right, self.up, self.forward = cam.basis()
+        self.eye = np.asarray(cam.eye, np.float64)
+        self.tan_half = math.tan(math.radians(cam.fov_y) / 2)
+        self.timings: dict = {}
+
+    # ---- targets
+    def target(self, name, components=4, dtype="f4", depth=True, size=None):
+        """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
+        w, h = size or (self.width, self.height)
+        key = ("target", name, w, h, components, dtype, depth)
+
+        def build():
+            tex = self.ctx.texture((w, h), components, dtype=dtype)
+            tex.filter = (self.ctx.NEAREST if dtype == "f4" else self.ctx.LINEAR,) * 2
+            dep = self.ctx.depth_texture((w, h)) if depth else None
+            if dep is not None:
+                dep.compare_func = ""
+            fbo = self.ctx.framebuffer([tex], dep)
+            return {"tex": tex, "depth": dep, "fbo": fbo}
+        return self.cache.get(key, build)
+
+    def mesh(self, index):
+        obj = self.scene.objects[index]
+        m = obj.mesh
+        key = ("mesh", id(m), len(m.vertices), len(m.faces))
+        return self.cache.get(key, lambda: GpuMesh(self.ctx, m))
+
+    def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
+        return shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+
+    # ---- uniforms
+    def set_uniforms(self, prog, **values):
+        """Set the camera uniforms (when the program uses them) and ``values``."""
+        base = {
+            "u_view": self.view, "u_proj": self.proj, "u_eye": self.eye,
+            "u_cam_right": self.right, "u_cam_up": self.up, "u_cam_forward": self.forward,
+            "u_tan_half_fov": self.tan_half, "u_aspect": self.aspect,
+            "u_resolution": (float(self.width), float(self.height)),
+            "u_near": self.near, "u_far": self.far,
+        }
+        base.update(values)
+        for k, v in base.items():
+            if k in prog:
+                set_uniform(prog, k, v)
+
+
+def set_uniform(prog, name, value):
+    """Set a uniform from numpy or python values (matrices are given row-major, as numpy)."""
+    u = prog[name]
+    if getattr(u, "array_length", 1) > 1:
+        u.write(np.ascontiguousarray(value, dtype="f4").tobytes())
+        return
+    if isinstance(value, np.ndarray) and value.ndim == 2 and value.shape[0] == value.shape[1]:
+        u.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())
+        return
+    if isinstance(value, np.ndarray):
+        value = tuple(float(x) for x in value.ravel()) if value.size > 1 else float(value.ravel()[0])
+    u.value = value
+
+
+# ----------------------------------------------------------------------------- renderer
+
+class Renderer:
+    """Renders scenes on one context, keeping GPU resources between renders."""
+
+    def __init__(self, ctx=None):
+        self.ctx = context.get(ctx)
+        self.cache = GpuCache(self.ctx)
+        self.last_frame = None
+
+    def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
+        """Render ``scene``; see :func:`render`."""
+        width, height = self._check_size(width, height)
+        p = plan if plan is not None else make_plan(scene, **options)
+        frame = Frame(self, scene, p, width, height)
+        with context.use(self.ctx):
+            for ps in p.passes:
+                fn = EXECUTORS.get(ps.kind)
+                if fn is None:
+                    raise GlfxError(f"no executor registered for pass kind {ps.kind!r} (pass {ps.name})")
+                if timings:
+                    q = self.ctx.query(time=True)
+                    t0 = time.perf_counter()
+                    with q:
+                        fn(frame, ps)
+                    self.ctx.finish()
+                    frame.timings[ps.name] = {"gpu_ms": q.elapsed / 1e6, "wall_ms": (time.perf_counter() - t0) * 1e3}
+                else:
+                    fn(frame, ps)
+            img = self._read(frame)
+        self.last_frame = frame
+        return img
+
+    def _check_size(self, width, height):
+        for n, v in (("width", width), ("height", height)):
+            if not isinstance(v, (int, np.integer)) or isinstance(v, bool):
+                raise ValueError(f"{n} must be an integer number of pixels; got {v!r}")
+            if v <= 0:
+                raise ValueError(f"{n} must be > 0; got {v}")
+        limit = _max_size(self.ctx)
+        if width > limit or height > limit:
+            raise ValueError(f"image {width}x{height} exceeds this GL's maximum of {limit} pixels per side")
+        return int(width), int(height)
+
+    def _read(self, frame):
+        t = frame.res.get("color")
+        if t is None:
+            raise GlfxError("the plan produced no 'color' output")
+        tex = t["tex"] if isinstance(t, dict) else t
+        data = np.frombuffer(tex.read(), np.float32).reshape(frame.height, frame.width, -1)
+        img = np.ascontiguousarray(data[::-1, :, :3])
+        bad = ~np.isfinite(img)
+        if bad.any():
+            raise RenderError(f"render produced {int(bad.any(-1).sum())} pixels with NaN or inf "
+                              f"(first at row/col {tuple(int(x) for x in np.argwhere(bad)[0][:2])}); "
+                              "a shader divided by zero or normalised a zero vector")
+        return img
+
+
+def _max_size(ctx):
+    i = ctx.info
+    vals = [i.get("GL_MAX_TEXTURE_SIZE")]
+    vp = i.get("GL_MAX_VIEWPORT_DIMS")
+    if vp:
+        vals += list(vp)
+    vals = [int(v) for v in vals if v]
+    return min(vals) if vals else 8192
+
+
+_renderers: dict = {}
+
+
+def default_renderer(ctx=None) -> Renderer:
+    ctx = context.get(ctx)
+    r = _renderers.get(id(ctx))
+    if r is None:
+        r = _renderers[id(ctx)] = Renderer(ctx)
+    return r
+
+
+def render(scene, width=256, height=256, *, ctx=None, **options) -> np.ndarray:
+    """Render ``scene`` to an (H, W, 3) float32 linear RGB image, row 0 at the top.
+
+    Parameters
+    ----------
+    scene : Scene
+    width, height : int, default 256
+        Pixels, > 0 and within the GL maximum.
+    ctx : moderngl.Context, optional
+        Defaults to glfx's lazily created EGL context.
+    **options
+        Rungs of the accuracy ladders (``envmap``, ``shading``, ``fresnel``, ``refraction``,
+        ``dispersion``, ``wavelengths``, ``thickness``, ``peel_layers``, ...); see
+        :data:`glfx.planner.OPTIONS`.
+    """
+    return default_renderer(ctx).render(scene, width, height, **options)

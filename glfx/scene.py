@@ -1,0 +1,285 @@
+"""What is drawn: ``Scene``, ``Camera``, ``Object`` and ``Environment``.
+
+A scene declares geometry and physics only. How it is approximated is chosen by the render
+options; :func:`glfx.plan` turns both into passes. Conventions (CONVENTIONS.md) are fixed:
+right-handed world, +Y up, the camera looks down -Z of view space, row 0 of an image is the top.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+_ids = itertools.count(1)
+
+
+def _vec3(name, v):
+    a = np.asarray(v, dtype=np.float64)
+    if a.shape != (3,):
+        raise ValueError(f"{name} must be 3 numbers (x, y, z); got {v!r}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite; got {v!r}")
+    return a
+
+
+# ----------------------------------------------------------------------------- camera
+
+@dataclass(frozen=True, eq=False)
+class Camera:
+    """A pinhole camera.
+
+    Parameters
+    ----------
+    eye : (3,) float, default (0, 0, 4)
+        Position, world units.
+    target : (3,) float, default (0, 0, 0)
+        Point looked at; must differ from ``eye``.
+    up : (3,) float, default (0, 1, 0)
+        Up hint; must not be parallel to ``target - eye``.
+    fov_y : float, default 40.0
+        Vertical field of view in degrees, in (0, 180).
+    """
+    eye: tuple = (0.0, 0.0, 4.0)
+    target: tuple = (0.0, 0.0, 0.0)
+    up: tuple = (0.0, 1.0, 0.0)
+    fov_y: float = 40.0
+
+    def __post_init__(self):
+        eye, target, up = _vec3("Camera eye", self.eye), _vec3("Camera target", self.target), _vec3("Camera up", self.up)
+        f = target - eye
+        if np.linalg.norm(f) < 1e-12:
+            raise ValueError(f"Camera eye and target are the same point {tuple(eye)}: the view direction is undefined")
+        f = f / np.linalg.norm(f)
+        if np.linalg.norm(up) < 1e-12:
+            raise ValueError("Camera up is the zero vector")
+        if np.linalg.norm(np.cross(f, up / np.linalg.norm(up))) < 1e-9:
+            raise ValueError(f"Camera up {tuple(up)} is parallel to the view direction {tuple(f)}: "
+                             "the image's horizontal axis is undefined; pick another up vector")
+        fov = float(self.fov_y)
+        if not (0.0 < fov < 180.0) or not math.isfinite(fov):
+            raise ValueError(f"Camera fov_y must be in (0, 180) degrees; got {self.fov_y!r}")
+        object.__setattr__(self, "eye", tuple(eye))
+        object.__setattr__(self, "target", tuple(target))
+        object.__setattr__(self, "up", tuple(up))
+        object.__setattr__(self, "fov_y", fov)
+
+    def basis(self):
+        """``(right, up_cam, forward)`` unit vectors, exactly as CONVENTIONS.md defines them."""
+        eye, target, up = (np.asarray(x, float) for x in (self.eye, self.target, self.up))
+        f = (target - eye) / np.linalg.norm(target - eye)
+        r = np.cross(f, up)
+        r /= np.linalg.norm(r)
+        u = np.cross(r, f)
+        return r, u, f
+
+    def view_matrix(self) -> np.ndarray:
+        """World to view (camera looks down -Z), float64 4x4, column vectors."""
+        r, u, f = self.basis()
+        e = np.asarray(self.eye, float)
+        m = np.eye(4)
+        m[0, :3], m[1, :3], m[2, :3] = r, u, -f
+        m[:3, 3] = -m[:3, :3] @ e
+        return m
+
+    def projection(self, aspect: float, near: float, far: float) -> np.ndarray:
+        """OpenGL perspective matrix for this camera's ``fov_y``."""
+        t = 1.0 / math.tan(math.radians(self.fov_y) / 2)
+        m = np.zeros((4, 4))
+        m[0, 0], m[1, 1] = t / aspect, t
+        m[2, 2] = (far + near) / (near - far)
+        m[2, 3] = 2 * far * near / (near - far)
+        m[3, 2] = -1.0
+        return m
+
+    def rays(self, width: int, height: int) -> np.ndarray:
+        """(H, W, 3) float64 unit directions of the pixel centres (the reference camera model)."""
+        r, u, f = self.basis()
+        th = math.tan(math.radians(self.fov_y) / 2)
+        j, i = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+        x = (2 * j / width - 1) * (width / height) * th
+        y = (1 - 2 * i / height) * th
+        d = x[..., None] * r + y[..., None] * u + f
+        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+# ----------------------------------------------------------------------------- environment
+
+PROCEDURAL = ("studio", "white", "sky")
+ENV_KINDS = ("latlong", "cube", "sphere", "procedural")
+
+
+def _check_image(name, a, *, square=False, cube=False):
+    a = np.asarray(a)
+    if a.dtype.kind not in "fui":
+        raise ValueError(f"{name}: expected a numeric image array, got dtype {a.dtype}")
+    if a.dtype.kind in "ui":
+        raise ValueError(f"{name}: got integer dtype {a.dtype}; environment maps hold linear float radiance. "
+                         "Load 8-bit pictures with glfx.envmaps.load (it decodes sRGB) or divide by 255 and "
+                         "linearise yourself")
+    want = "(6, N, N, 3)" if cube else "(N, N, 3)" if square else "(H, W, 3)"
+    nd = 4 if cube else 3
+    if a.ndim != nd or a.shape[-1] not in (3, 4):
+        raise ValueError(f"{name}: expected shape {want} (RGB, or RGBA whose alpha is dropped); got {a.shape}")
+    a = np.ascontiguousarray(a[..., :3], dtype=np.float32)
+    if cube and (a.shape[0] != 6 or a.shape[1] != a.shape[2]):
+        raise ValueError(f"{name}: a cube map is 6 square faces in GL order +X, -X, +Y, -Y, +Z, -Z; got {a.shape}")
+    if square and a.shape[0] != a.shape[1]:
+        raise ValueError(f"{name}: a sphere map must be square; got {a.shape[:2]}")
+    if min(a.shape[-3:-1]) < 2:
+        raise ValueError(f"{name}: image too small {a.shape[:-1]}; need at least 2x2 texels")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: contains {int(np.sum(~np.isfinite(a)))} NaN or infinite values; "
+                         "radiance must be finite")
+    if np.any(a < 0):
+        raise ValueError(f"{name}: contains negative values (min {a.min():.3g}); radiance cannot be negative")
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Environment:
+    """Distant incoming radiance, as a map or an analytic function of direction.
+
+    Build one with :meth:`latlong`, :meth:`cube`, :meth:`sphere`, :meth:`procedural` or
+    :meth:`load`. Arrays are linear float RGB; they are validated (shape, dtype, finite,
+    non-negative) and copied to float32.
+    """
+    kind: str
+    data: np.ndarray | None = None
+    name: str = ""
+    uid: int = field(default_factory=lambda: next(_ids))
+
+    @classmethod
+    def latlong(cls, array, name="latlong"):
+        """Blinn & Newell lat-long map, (H, W, 3): row 0 straight up, the centre column looks down -Z."""
+        return cls("latlong", _check_image("Environment.latlong", array), name)
+
+    @classmethod
+    def cube(cls, faces, name="cube"):
+        """Greene cube map, (6, N, N, 3) in OpenGL face order +X, -X, +Y, -Y, +Z, -Z, each face
+        stored row 0 first as OpenGL's table orients it (t = 0 in row 0)."""
+        return cls("cube", _check_image("Environment.cube", faces, cube=True), name)
+
+    @classmethod
+    def sphere(cls, array, name="sphere"):
+        """Miller & Hoffman sphere map (GL_SPHERE_MAP), (N, N, 3), in view space, viewer on +Z."""
+        return cls("sphere", _check_image("Environment.sphere", array, square=True), name)
+
+    @classmethod
+    def procedural(cls, name="studio"):
+        """An analytic HDR environment evaluated exactly per direction, on the GPU and in numpy.
+
+        ``"studio"`` (sky, sun, ground, coloured panels), ``"sky"`` (sky and sun only) or
+        ``"white"`` (uniform radiance 1, the white furnace).
+        """
+        if name not in PROCEDURAL:
+            raise ValueError(f"unknown procedural environment {name!r}; known: {', '.join(PROCEDURAL)}")
+        return cls("procedural", None, name)
+
+    @classmethod
+    def load(cls, path, kind="latlong"):
+        """Read ``.hdr``, ``.exr``, ``.npy`` or ``.png``/``.jpg`` (sRGB decoded) into a map."""
+        from .imageio import read_image
+        img = read_image(path)
+        return getattr(cls, kind)(img, name=Path(path).stem)
+
+    def evaluate(self, dirs) -> np.ndarray:
+        """Float64 radiance along unit world directions ``(..., 3)``: exact for procedural maps,
+        the bilinear lat-long twin for lat-long maps."""
+        from . import envmaps
+        return envmaps.evaluate(self, np.asarray(dirs, np.float64))
+
+
+# ----------------------------------------------------------------------------- objects
+
+@dataclass(eq=False)
+class Object:
+    """A mesh with a material and a placement.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        Triangles; validated (non-empty, finite); zero-area faces are dropped with a warning.
+    material : Glass, Mirror or Diffuse
+    transform : (4, 4) float, default identity
+        Object to world.
+    name : str, optional
+    """
+    mesh: object
+    material: object
+    transform: np.ndarray = None
+    name: str = ""
+
+    def __post_init__(self):
+        from .materials import Material
+        from .meshes import validate_mesh
+        if not isinstance(self.material, Material):
+            raise TypeError(f"Object material must be a glfx material (Glass, Mirror, Diffuse); got {type(self.material).__name__}")
+        self.mesh = validate_mesh(self.mesh)
+        t = np.eye(4) if self.transform is None else np.asarray(self.transform, np.float64)
+        if t.shape != (4, 4) or not np.all(np.isfinite(t)):
+            raise ValueError(f"Object transform must be a finite 4x4 matrix; got shape {t.shape}")
+        if abs(np.linalg.det(t[:3, :3])) < 1e-12:
+            raise ValueError("Object transform is singular (zero scale): the object would have no volume")
+        self.transform = t
+        self.uid = next(_ids)
+
+    def world_vertices(self) -> np.ndarray:
+        v = np.asarray(self.mesh.vertices, np.float64)
+        return v @ self.transform[:3, :3].T + self.transform[:3, 3]
+
+    def bounds(self):
+        v = self.world_vertices()
+        return v.min(0), v.max(0)
+
+    def centre(self) -> np.ndarray:
+        lo, hi = self.bounds()
+        return (lo + hi) / 2
+
+
+@dataclass(eq=False)
+class Scene:
+    """A camera, an environment and objects.
+
+    Parameters
+    ----------
+    camera : Camera
+    environment : Environment, default ``Environment.procedural("studio")``
+    objects : list of Object
+    """
+    camera: Camera = field(default_factory=Camera)
+    environment: Environment = field(default_factory=lambda: Environment.procedural("studio"))
+    objects: list = field(default_factory=list)
+
+    def __post_init__(self):
+        if not isinstance(self.camera, Camera):
+            raise TypeError(f"Scene camera must be a glfx.Camera; got {type(self.camera).__name__}")
+        if not isinstance(self.environment, Environment):
+            raise TypeError(f"Scene environment must be a glfx.Environment; got {type(self.environment).__name__}")
+        self.objects = list(self.objects)
+        for o in self.objects:
+            if not isinstance(o, Object):
+                raise TypeError(f"Scene objects must be glfx.Object; got {type(o).__name__}")
+
+    def bounds(self):
+        """World-space bounding box of all objects, or ``None`` for an empty scene."""
+        if not self.objects:
+            return None
+        lo = np.min([o.bounds()[0] for o in self.objects], axis=0)
+        hi = np.max([o.bounds()[1] for o in self.objects], axis=0)
+        return lo, hi
+
+    def clip_planes(self):
+        """Near and far distances that enclose every object (with margin)."""
+        b = self.bounds()
+        eye = np.asarray(self.camera.eye)
+        if b is None:
+            return 0.05, 100.0
+        c = (b[0] + b[1]) / 2
+        r = np.linalg.norm(b[1] - b[0]) / 2 + 1e-6
+        d = np.linalg.norm(c - eye)
+        far = (d + r) * 1.05 + 1e-3
+        near = max((d - r) * 0.9, far * 1e-4)
+        return float(near), float(far)

@@ -1,0 +1,347 @@
+"""The GLSL chunk library: recursive ``#include``, defines, line mapping, overrides, program cache.
+
+Chunks live in ``shaders/`` and are named by their path there (``"optics/fresnel.glsl"``).
+A program stage is a file that starts with ``#version`` and is mostly a list of
+``#include "..."`` lines. Expansion
+
+- resolves includes recursively, each chunk at most once per stage (so diamond includes are
+  fine), and raises :class:`~glfx.errors.IncludeError` naming the chain on a cycle;
+- inserts ``#define`` lines right after ``#version`` (never by substring replacement);
+- records, for every line of the expanded text, the chunk and line it came from, so a driver
+  error such as ``0:57(12): error: ...`` is reported as ``optics/fresnel.glsl:9`` with the line
+  quoted.
+
+A chunk can be replaced at run time by a file or a string (:func:`override`); assignments use
+this to swap in a student's chunk. Programs are cached per context by their expanded sources.
+"""
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import context
+from .errors import IncludeError, ShaderError
+
+SHADER_ROOT = Path(__file__).resolve().parent / "shaders"
+if not SHADER_ROOT.is_dir():  # running from a checkout where the link was not made
+    SHADER_ROOT = Path(__file__).resolve().parent.parent / "shaders"
+
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
+_VERSION = re.compile(r"^\s*#\s*version\b")
+_overrides: dict[str, tuple[str, str]] = {}  # chunk name -> (display name, source text)
+
+
+# ----------------------------------------------------------------------------- sources
+
+def chunk_names() -> list[str]:
+    """All chunk and stage files under ``shaders/``, as include names."""
+    exts = {".glsl", ".vert", ".frag", ".geom", ".comp"}
+    return sorted(p.relative_to(SHADER_ROOT).as_posix() for p in SHADER_ROOT.rglob("*")
+                  if p.suffix in exts and p.is_file())
+
+
+def source(name: str) -> tuple[str, str]:
+    """``(display name, text)`` of chunk ``name``, honouring overrides."""
+    if name in _overrides:
+        return _overrides[name]
+    path = SHADER_ROOT / name
+    if not path.is_file():
+        near = [n for n in chunk_names() if Path(n).name == Path(name).name]
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise IncludeError(f"no shader chunk {name!r} under {SHADER_ROOT}{hint}", chunk=name)
+    return name, path.read_text()
+
+
+def override(name: str, replacement) -> None:
+    """Replace chunk ``name`` by a file (``pathlib.Path`` or a path string ending in a GLSL
+    extension) or by GLSL source text, for every program compiled afterwards."""
+    source(name)  # the chunk must exist: a typo must not silently do nothing
+    if isinstance(replacement, Path) or (isinstance(replacement, str) and "\n" not in replacement
+                                         and Path(replacement).suffix in {".glsl", ".vert", ".frag"}):
+        p = Path(replacement)
+        if not p.is_file():
+            raise FileNotFoundError(f"override for {name!r}: no file {p}")
+        _overrides[name] = (str(p), p.read_text())
+    else:
+        _overrides[name] = (f"<override of {name}>", str(replacement))
+
+
+def clear_overrides(name: str | None = None) -> None:
+    """Remove the override of ``name``, or all overrides."""
+    if name is None:
+        _overrides.clear()
+    else:
+        _overrides.pop(name, None)
+
+
+@contextlib.contextmanager
+def overridden(mapping: dict):
+    """Context manager: apply ``{chunk: file or source}`` overrides for the block only."""
+    saved = dict(_overrides)
+    try:
+        for k, v in mapping.items():
+            override(k, v)
+        yield
+    finally:
+        _overrides.clear()
+        _overrides.update(saved)
+
+
+# ----------------------------------------------------------------------------- expansion
+
+@dataclass
+class Expanded:
+    """An expanded stage: its text and, per line (0-based), the ``(chunk, 1-based line)``."""
+    text: str
+    origin: list = field(default_factory=list)
+    chunks: list = field(default_factory=list)
+
+    def locate(self, line: int):
+        """Map a 1-based line of the expanded text back to ``(chunk, line, text)``."""
+        if 1 <= line <= len(self.origin):
+            chunk, ln = self.origin[line - 1]
+            return chunk, ln, self.text.splitlines()[line - 1]
+        return None, None, None
+
+
+def format_defines(defines) -> list[str]:
+    """``#define`` lines for a mapping; ``True`` gives ``1``, ``False``/``None`` omit the name."""
+    out = []
+    for k in sorted(defines or {}):
+        v = defines[k]
+        if v is None or v is False:
+            continue
+        if not re.fullmatch(r"[A-Za-z_]\w*", k):
+            raise ValueError(f"define name {k!r} is not a valid GLSL identifier")
+        v = 1 if v is True else v
+        if isinstance(v, float):
+            v = repr(float(v))
+        out.append(f"#define {k} {v}")
+    return out
+
+
+def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
+    """Expand stage ``name`` (or the given ``text``) with its includes and ``defines``."""
+    out = Expanded("")
+    lines: list[str] = []
+    seen: set[str] = set()
+
+    def emit(s, chunk, ln):
+        lines.append(s)
+        out.origin.append((chunk, ln))
+
+    def walk(chunk_name, chain, body=None):
+        display, src = (chunk_name, body) if body is not None else source(chunk_name)
+        out.chunks.append(display)
+        for i, line in enumerate(src.splitlines(), 1):
+            m = _INCLUDE.match(line)
+            if m:
+                inc = m.group(1)
+                if inc in chain:
+                    raise IncludeError("include cycle: " + " -> ".join(chain + [inc]),
+                                       chunk=display, line=i, source_line=line)
+                if inc in seen:
+                    emit(f"// (already included: {inc})", display, i)
+                    continue
+                seen.add(inc)
+                try:
+                    walk(inc, chain + [inc])
+                except IncludeError as e:
+                    if e.chunk == inc and "no shader chunk" in str(e):
+                        raise IncludeError(f"{display}:{i}: {e}", chunk=display, line=i, source_line=line) from None
+                    raise
+                continue
+            emit(line, display, i)
+            if _VERSION.match(line) and len(chain) == 1:
+                for d in format_defines(defines):
+                    emit(d, "<defines>", 0)
+
+    seen.add(name)
+    walk(name, [name], text)
+    if not lines or not _VERSION.match(lines[0]):
+        raise ShaderError(f"stage {name!r} must start with a #version line", chunk=name, line=1)
+    out.text = "\n".join(lines) + "\n"
+    return out
+
+
+# ----------------------------------------------------------------------------- compilation
+
+_LOG_LINE = [re.compile(r"^\s*(\d+):(\d+)\((\d+)\):\s*(.*)$"),   # Mesa:   0:12(5): error: ...
+             re.compile(r"^\s*(\d+)\((\d+)\)\s*:\s*(.*)$"),        # NVIDIA: 0(12) : error ...
+             re.compile(r"^\s*ERROR:\s*(\d+):(\d+):\s*(.*)$")]     # AMD/ANGLE
+
+
+def _map_log(log: str, stages: dict[str, Expanded]):
+    """Rewrite driver log lines to name chunk files; return (mapped log, first error info)."""
+    mapped, first = [], None
+    current = None
+    for raw in log.splitlines():
+        s = raw.strip()
+        for st in stages:
+            if s == st or s == f"{st}_shader":
+                current = st
+        loc = None
+        for rx in _LOG_LINE:
+            m = rx.match(raw)
+            if m:
+                g = m.groups()
+                line = int(g[1])
+                msg = g[-1]
+                loc = (line, msg)
+                break
+        if loc and current in stages:
+            chunk, ln, text = stages[current].locate(loc[0])
+            if chunk is not None:
+                entry = f"{chunk}:{ln}: {loc[1]}\n    {text.strip()}"
+                mapped.append(entry)
+                if first is None and "error" in loc[1].lower():
+                    first = (chunk, ln, text.strip(), loc[1])
+                continue
+        if s and not set(s) <= {"="}:
+            mapped.append(raw)
+    return "\n".join(mapped), first
+
+
+_STAGE_KW = {"vertex": "vertex_shader", "fragment": "fragment_shader", "geometry": "geometry_shader"}
+
+
+@dataclass(frozen=True)
+class ProgramKey:
+    digest: str
+
+
+_cache: dict[int, dict[str, object]] = {}
+stats = {"compiled": 0, "cache_hits": 0}
+
+
+def build_sources(vertex: str, fragment: str | None = None, geometry: str | None = None,
+                  defines=None) -> dict[str, Expanded]:
+    """Expand each given stage with the same defines."""
+    d = dict(defines or {})
+    stages = {"vertex": expand(vertex, {**d, "GLFX_STAGE_VERTEX": True})}
+    if fragment:
+        stages["fragment"] = expand(fragment, {**d, "GLFX_STAGE_FRAGMENT": True})
+    if geometry:
+        stages["geometry"] = expand(geometry, {**d, "GLFX_STAGE_GEOMETRY": True})
+    return stages
+
+
+def compile_stages(ctx, stages: dict[str, Expanded], varyings=()):
+    """Compile and link already expanded stages, cached per context by their text."""
+    h = hashlib.sha1()
+    for k in sorted(stages):
+        h.update(k.encode() + b"\0" + stages[k].text.encode() + b"\0")
+    h.update(repr(tuple(varyings)).encode())
+    key = h.hexdigest()
+    per_ctx = _cache.setdefault(id(ctx), {})
+    if key in per_ctx:
+        stats["cache_hits"] += 1
+        return per_ctx[key]
+    kwargs = {_STAGE_KW[k]: v.text for k, v in stages.items()}
+    if varyings:
+        kwargs["varyings"] = list(varyings)
+    try:
+        with context.use(ctx):
+            prog = ctx.program(**kwargs)
+    except Exception as e:  # moderngl.Error carries the driver log in its text
+        raise _shader_error(str(e), stages) from None
+    stats["compiled"] += 1
+    per_ctx[key] = prog
+    return prog
+
+
+def program(ctx, vertex: str, fragment: str | None = None, geometry: str | None = None,
+            defines=None, varyings=()):
+    """Compile (or fetch from the cache) a program made of the named stage files.
+
+    Parameters
+    ----------
+    ctx : moderngl.Context
+    vertex, fragment, geometry : str
+        Stage files under ``shaders/`` (``"programs/surface.vert"``); ``fragment`` may be
+        ``None`` for transform feedback.
+    defines : dict, optional
+        Compile-time features and modes, inserted after ``#version``.
+    varyings : sequence of str
+        Transform-feedback outputs.
+    """
+    return compile_stages(ctx, build_sources(vertex, fragment, geometry, defines), varyings)
+
+
+def compute(ctx, name: str, defines=None):
+    """Compile (or fetch from the cache) the compute shader in stage file ``name``."""
+    stage = expand(name, defines)
+    key = hashlib.sha1(b"compute\0" + stage.text.encode()).hexdigest()
+    per_ctx = _cache.setdefault(id(ctx), {})
+    if key in per_ctx:
+        stats["cache_hits"] += 1
+        return per_ctx[key]
+    try:
+        with context.use(ctx):
+            prog = ctx.compute_shader(stage.text)
+    except Exception as e:  # noqa: BLE001
+        raise _shader_error("compute_shader\n" + str(e), {"compute": stage}) from None
+    stats["compiled"] += 1
+    per_ctx[key] = prog
+    return prog
+
+
+def _shader_error(text: str, stages) -> ShaderError:
+    log, first = _map_log(text, stages)
+    kind = "link" if "link" in text.lower() and first is None else "compile"
+    if first:
+        chunk, ln, src, msg = first
+        head = f"GLSL {kind} error in {chunk}, line {ln}: {msg}\n    {ln} | {src}"
+        return ShaderError(head + "\n\nfull log:\n" + log, chunk=chunk, line=ln, source_line=src, log=log)
+    return ShaderError(f"GLSL {kind} error:\n{log}", log=log)
+
+
+def forget(ctx) -> None:
+    """Drop the cached programs of ``ctx`` (call before releasing a context)."""
+    for prog in _cache.pop(id(ctx), {}).values():
+        with contextlib.suppress(Exception):
+            prog.release()
+
+
+# ----------------------------------------------------------------------------- function index
+
+_FUNC = re.compile(
+    r"^[ \t]*(?P<ret>float|int|uint|bool|vec[234]|ivec[234]|uvec[234]|bvec[234]|mat[234])\s+"
+    r"(?P<name>[A-Za-z_]\w*)\s*\((?P<params>[^)]*)\)\s*\{", re.M)
+
+
+@dataclass(frozen=True)
+class FunctionSig:
+    """A GLSL function found in a chunk: where it lives, its return type and parameters."""
+    name: str
+    chunk: str
+    ret: str
+    params: tuple  # ((type, name), ...)
+
+
+def functions() -> dict[str, FunctionSig]:
+    """Every top-level function defined in ``shaders/**/*.glsl`` (overrides applied)."""
+    found: dict[str, FunctionSig] = {}
+    for name in chunk_names():
+        if not name.endswith(".glsl"):
+            continue
+        _, text = source(name)
+        text = re.sub(r"//[^\n]*", "", text)
+        text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+        for m in _FUNC.finditer(text):
+            params = []
+            for p in m.group("params").split(","):
+                toks = [t for t in p.replace("\n", " ").split() if t not in ("in", "const", "highp", "mediump", "lowp")]
+                if not toks or toks == ["void"]:
+                    continue
+                if len(toks) != 2 or toks[0] in ("out", "inout"):
+                    params = None
+                    break
+                params.append((toks[0], toks[1]))
+            if params is None:
+                continue
+            found.setdefault(m.group("name"), FunctionSig(m.group("name"), name, m.group("ret"), tuple(params)))
+    return found

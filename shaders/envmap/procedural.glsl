@@ -1,0 +1,49 @@
+// Analytic HDR environments, evaluated exactly per direction (twins in glfx/envmaps.py).
+// They need no download and serve as the exact reference of the environment-map ladder.
+//   studio: sky gradient, a sun (50x the sky), a checkered ground, four coloured panels.
+//   sky:    sky gradient, sun and plain ground.   white: radiance 1 everywhere (the furnace).
+#include "common/constants.glsl"
+
+const vec3 SUN_DIR = vec3(0.4558423, 0.5698029, -0.6837635);   // normalize(0.4, 0.5, -0.6)
+const float SUN_COS_IN = 0.9990482;                              // cos 2.5 deg
+const float SUN_COS_OUT = 0.9981348;                             // cos 3.5 deg
+
+vec3 env_white(vec3 d) {
+    return vec3(1.0);
+}
+
+vec3 env_sky(vec3 d) {
+    float y = clamp(d.y, -1.0, 1.0);
+    vec3 horizon = vec3(1.0, 0.92, 0.80);
+    vec3 zenith = vec3(0.22, 0.42, 0.95);
+    vec3 sky = mix(horizon, zenith, smoothstep(0.0, 0.6, y));
+    vec3 ground = vec3(0.30, 0.26, 0.22);
+    vec3 c = mix(ground, sky, smoothstep(-0.03, 0.03, y));
+    float cs = dot(d, SUN_DIR);
+    c += vec3(50.0, 46.0, 38.0) * smoothstep(SUN_COS_OUT, SUN_COS_IN, cs);
+    c += vec3(1.5, 1.3, 1.0) * pow(max(cs, 0.0), 64.0);
+    return c;
+}
+
+float env_panel(float az, float el, float az0, float el0, float hw, float hh) {
+    float da = abs(mod(az - az0 + PI, TWO_PI) - PI);
+    return smoothstep(hw, hw - 0.04, da) * smoothstep(hh, hh - 0.04, abs(el - el0));
+}
+
+vec3 env_studio(vec3 d) {
+    vec3 c = env_sky(d);
+    float y = clamp(d.y, -1.0, 1.0);
+    if (y < 0.0) {                                   // checkered ground, faded toward the horizon
+        vec2 p = d.xz / max(-y, 1e-3);
+        float k = smoothstep(-0.15, 0.15, sin(PI * p.x) * sin(PI * p.y));
+        float fade = exp(-0.12 * length(p)) * smoothstep(0.0, -0.03, y);
+        c *= mix(1.0, mix(0.35, 1.6, k), fade);
+    }
+    float az = atan(d.x, -d.z);
+    float el = asin(y);
+    c += vec3(0.3, 3.0, 0.4) * env_panel(az, el, 0.0, 0.25, 0.35, 0.22);
+    c += vec3(4.0, 0.35, 0.25) * env_panel(az, el, -1.05, 0.10, 0.30, 0.30);
+    c += vec3(0.3, 0.6, 4.0) * env_panel(az, el, 1.05, 0.10, 0.30, 0.30);
+    c += vec3(3.0, 2.6, 0.3) * env_panel(az, el, PI, 0.15, 0.45, 0.25);
+    return c;
+}

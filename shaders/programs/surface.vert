@@ -1,0 +1,23 @@
+#version 430 core
+// Object surfaces. SHADING_FRAGMENT passes world position and normal on; SHADING_VERTEX is the
+// slide's shader: the reflection and refraction vectors are computed here, per vertex, and
+// interpolated (see surface/vertex_shading.glsl).
+#include "common/camera.glsl"
+in vec3 in_position;
+in vec3 in_normal;
+uniform mat4 u_model;
+uniform mat3 u_normal_matrix;
+out vec3 v_world;
+out vec3 v_normal;
+#if defined(SHADING_VERTEX)
+#include "surface/vertex_shading.glsl"
+#endif
+void main() {
+    vec4 w = u_model * vec4(in_position, 1.0);
+    v_world = w.xyz;
+    v_normal = u_normal_matrix * in_normal;
+#if defined(SHADING_VERTEX)
+    vertex_shading(v_world, v_normal);
+#endif
+    gl_Position = u_proj * u_view * w;
+}

@@ -1,0 +1,43 @@
+// Smooth glass: reflection and refraction mixed by Fresnel (slides "Refraction Shader",
+// "Fresnel Reflectance"). Each dispersion sample k has its own index and an RGB weight; the
+// weights sum to (1, 1, 1), so a white environment stays white (the furnace test):
+//   colour = sum_k w_k * (R_k env(reflect(I, N)) + (1 - R_k) T_k env(t_k))
+// Total internal reflection (refract() returns 0) gives R = 1: the reflection, never black.
+// Radiance crossing into the glass carries (n2/n1)^2 and back out (n1/n2)^2; for a closed
+// object in air the factors cancel, so neither is applied (PHYSICS.md statement 6).
+#include "optics/fresnel.glsl"
+#include "optics/beer_lambert.glsl"
+#include "refraction/transmission.glsl"
+
+#ifndef NUM_SAMPLES
+#error "NUM_SAMPLES (dispersion samples) must be defined by the planner"
+#endif
+uniform float u_ior_inside[NUM_SAMPLES];   // absolute index of the glass per sample
+uniform vec3 u_sample_weight[NUM_SAMPLES];
+uniform float u_ior_outside;                // the medium around the object (air = 1.0)
+uniform vec3 u_sigma;                       // absorption coefficient per channel, 1/world unit
+
+// I toward the surface, N unit on I's side, entering: the ray enters the glass.
+vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
+    float ci = clamp(-dot(N, I), 0.0, 1.0);
+    vec3 refl = environment(reflect(I, N));
+    vec3 color = vec3(0.0);
+    for (int k = 0; k < NUM_SAMPLES; ++k) {
+        float n1 = entering ? u_ior_outside : u_ior_inside[k];
+        float n2 = entering ? u_ior_inside[k] : u_ior_outside;
+        float eta = n1 / n2;
+        vec3 t = refract(I, N, eta);
+        bool total_internal_reflection = dot(t, t) == 0.0;
+        float R = total_internal_reflection ? 1.0 : fresnel(ci, n1, n2);
+        vec3 trans = vec3(0.0);
+        if (!total_internal_reflection) {
+            float path_length;
+            trans = refracted_radiance(P, I, N, t, eta, path_length);
+#ifdef USE_ABSORPTION
+            trans *= beer_lambert(u_sigma, path_length);
+#endif
+        }
+        color += u_sample_weight[k] * (R * refl + (1.0 - R) * trans);
+    }
+    return color;
+}

@@ -1,0 +1,14 @@
+// Opaque materials for the slides' reflection examples and for things a dynamic cube map sees.
+//   mirror:  colour * env(reflect(I, N))
+//   diffuse: albedo * irradiance / pi, the irradiance approximated by the environment at a
+//            coarse mip level around N (a cheap stand-in, not a convolution).
+#include "envmap/environment.glsl"
+uniform vec3 u_color;
+
+vec3 shade_mirror(vec3 I, vec3 N) {
+    return u_color * environment(reflect(I, N));
+}
+
+vec3 shade_diffuse(vec3 N) {
+    return u_color * environment_lod(N, 6.0);
+}

@@ -1,0 +1,63 @@
+// The slide's per-vertex shader: reflect and refract the view vector at each vertex and let the
+// rasteriser interpolate the vectors and Fresnel weights. Only the first and last dispersion
+// samples are computed per vertex; samples in between are interpolated by their index of
+// refraction. Cheap, but TIR borders and high curvature are smeared (PHYSICS.md 2, rung 2).
+#if defined(GLFX_STAGE_VERTEX)
+#include "optics/fresnel.glsl"
+uniform float u_ior_inside[NUM_SAMPLES];
+uniform float u_ior_outside;
+out vec3 v_refl_dir;
+out vec3 v_t_first;
+out vec3 v_t_last;
+out float v_R_first;
+out float v_R_last;
+
+void vertex_shading(vec3 P, vec3 n) {
+    vec3 I = normalize(P - u_eye);
+    vec3 N = normalize(n);
+    bool entering = dot(N, I) < 0.0;
+    if (!entering) N = -N;
+    float ci = clamp(-dot(N, I), 0.0, 1.0);
+    v_refl_dir = reflect(I, N);
+    for (int e = 0; e < 2; ++e) {
+        int k = e == 0 ? 0 : NUM_SAMPLES - 1;
+        float n1 = entering ? u_ior_outside : u_ior_inside[k];
+        float n2 = entering ? u_ior_inside[k] : u_ior_outside;
+        vec3 t = refract(I, N, n1 / n2);
+        float R = dot(t, t) == 0.0 ? 1.0 : fresnel(ci, n1, n2);
+        if (e == 0) { v_t_first = t; v_R_first = R; } else { v_t_last = t; v_R_last = R; }
+    }
+}
+#else
+in vec3 v_refl_dir;
+in vec3 v_t_first;
+in vec3 v_t_last;
+in float v_R_first;
+in float v_R_last;
+
+vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
+    vec3 refl = environment(normalize(v_refl_dir));
+    vec3 color = vec3(0.0);
+    float span = u_ior_inside[NUM_SAMPLES - 1] - u_ior_inside[0];
+    for (int k = 0; k < NUM_SAMPLES; ++k) {
+        float f = abs(span) > 1e-9 ? (u_ior_inside[k] - u_ior_inside[0]) / span : 0.0;
+        vec3 t = mix(v_t_first, v_t_last, f);
+        float R = mix(v_R_first, v_R_last, f);
+        bool total_internal_reflection = dot(t, t) < 1e-12;
+        vec3 trans = vec3(0.0);
+        if (total_internal_reflection) {
+            R = 1.0;
+        } else {
+            float path_length;
+            float n1 = entering ? u_ior_outside : u_ior_inside[k];
+            float n2 = entering ? u_ior_inside[k] : u_ior_outside;
+            trans = refracted_radiance(v_world, I, N, normalize(t), n1 / n2, path_length);
+#ifdef USE_ABSORPTION
+            trans *= beer_lambert(u_sigma, path_length);
+#endif
+        }
+        color += u_sample_weight[k] * (R * refl + (1.0 - R) * trans);
+    }
+    return color;
+}
+#endif
