@@ -383,6 +383,8 @@ def fresnel_schlick(cos_i, n1, n2):
 
     ``c = cos_i`` when ``n1 <= n2``; when ``n1 > n2`` (leaving the denser medium)
     ``c = cos(theta_t)``, and beyond the critical angle (``k <= 0``) the result is 1.
+    ``|n1 - n2| < 1e-6`` returns 0, the same early-out as :func:`fresnel_exact` (PHYSICS.md's
+    GLSL lacks it; without it R0 = 0 still gives (1 - c)^5, a rim on an invisible object).
     ``(1 - c)`` is clamped to [0, 1] and the fifth power is multiplied out (GLSL
     ``pow`` is undefined for negative bases).  Maximum error against
     :func:`fresnel_exact` is about 0.036 for n = 1.5, inside and outside.
@@ -403,13 +405,14 @@ def fresnel_schlick(cos_i, n1, n2):
     r0 = fresnel_r0(n1, n2)
     n1 = _f64(n1)
     n2 = _f64(n2)
+    index_matched = np.abs(n1 - n2) < 1e-6
     leaving_denser = n1 > n2
     k = _snell_k(ci, n1 / n2)
     total_internal_reflection = leaving_denser & (k <= 0.0)
     c = np.where(leaving_denser, np.sqrt(np.maximum(k, 0.0)), ci)
     x = np.clip(1.0 - c, 0.0, 1.0)
     x2 = x * x
-    return np.where(total_internal_reflection, 1.0, r0 + (1.0 - r0) * x2 * x2 * x)
+    return _fresnel_select(r0 + (1.0 - r0) * x2 * x2 * x, index_matched, total_internal_reflection)
 
 
 def fresnel_sin_tan(theta, n):
@@ -649,8 +652,10 @@ def ior_from_abbe(lambda_nm, n_d, abbe):
 
     ``n(lambda) = max(n_d + (n_d - 1)/V_d (523655 / lambda^2 - 1.5168), 1)``, lambda in nm:
     a two-term Cauchy law through n_d with ``n_F - n_C = (n_d - 1)/V_d``.  The constants
-    come from the F, d, C lines 486.13, 587.56, 656.27 nm; they reproduce n_d to about
-    5e-7 (n_d - 1)/V_d and V_d to a relative 2e-7.  ``abbe = inf`` means no dispersion.
+    523655 = 1/(486.13^-2 - 656.27^-2) and 1.5168 ~ 523655/587.56^2 are rounded: at the
+    Fraunhofer lines 587.5618, 486.1327, 656.2725 nm the model gives
+    ``n(d) - n_d = 3.4e-5 (n_d - 1)/V_d`` (under 1e-6 for real glasses) and recovers V_d
+    to a relative 1.6e-5.  ``abbe = inf`` means no dispersion.
     glTF stores ``dispersion = 20 / V_d``; see :func:`abbe_from_gltf_dispersion`.
 
     Source: Khronos glTF KHR_materials_dispersion, README (2024).
@@ -1075,7 +1080,7 @@ def dipole_total_reflectance(alpha_prime, eta):
 
     Returns
     -------
-    ndarray (...) float64 in [0, 1).
+    ndarray (...) float64 in [0, 1]; exactly 1 for alpha' = 1 (nothing absorbed).
     """
     a = _in_range("alpha_prime", alpha_prime, 0.0, 1.0, "a reduced albedo")
     A = _dipole_a(eta)
@@ -1094,14 +1099,17 @@ def dipole_total_reflectance(alpha_prime, eta):
 #   atol, rtol     -> |glsl - twin| <= atol + rtol * |twin| is required (float32 GLSL);
 #   chunk          -> the GLSL chunk that defines it (None for GLSL builtins).
 # Every input lies on the float32 grid, so the GPU sees exactly the twin's inputs and the
-# comparison measures only float32 arithmetic.  Inputs are kept away from the places where
-# the answer is discontinuous or ill-conditioned in float32: within |k| < _K_MARGIN of the
-# critical angle (refract jumps from a unit tangent to the zero vector there, and
-# sqrt(k) has infinite slope; see _near_critical_band), within _MATCH_MARGIN of equal indices
-# (near eta = 1 the grazing reflectance climbs from 0 to 1 within |1 - eta| of cos_i = 0,
-# next to the early-out |n1 - n2| < 1e-6), and within 1e-3 of dot(Nref, I) = 0 for
-# faceforward.  refract_bec97_slide's result grows like n, hence its larger atol.  Exactly-critical inputs are
-# therefore not hard cases; the near-critical ones sit at a stated, safe distance.
+# comparison measures only float32 arithmetic.  Random samples stay out of the places where
+# the answer is discontinuous or ill-conditioned in float32:
+#   - the critical angle, |k| < _K_MARGIN max(eta^2, 1) (see _near_critical_band): refract
+#     jumps from a unit tangent to the zero vector there and sqrt(k) has infinite slope;
+#   - nearly equal indices, 0 < |n1 - n2| < _MATCH_MARGIN: the grazing reflectance climbs
+#     from 0 to 1 within about |1 - eta| of cos_i = 0, next to the early-out |n1 - n2| < 1e-6;
+#   - dot(Nref, I) within 1e-3 of 0 for faceforward.
+# Exactly-critical inputs are therefore not hard cases; the near-critical ones sit at a
+# stated distance (k = +-4e-3 for n = 1.5), checked against a float32 emulation of the twins
+# (worst error a third of atol or less).  refract_bec97_slide's result grows like n, hence
+# its larger atol.
 
 _K_MARGIN = 5e-3
 _MATCH_MARGIN = 2e-2

@@ -31,6 +31,8 @@ if not SHADER_ROOT.is_dir():  # running from a checkout where the link was not m
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
+_IF = re.compile(r"^\s*#\s*if(n?def)?\b")
+_ENDIF = re.compile(r"^\s*#\s*endif\b")
 _overrides: dict[str, tuple[str, str]] = {}  # chunk name -> (display name, source text)
 
 
@@ -128,6 +130,7 @@ def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
     out = Expanded("")
     lines: list[str] = []
     seen: set[str] = set()
+    depth = [0]  # preprocessor conditional nesting at the current line
 
     def emit(s, chunk, ln):
         lines.append(s)
@@ -146,14 +149,22 @@ def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
                 if inc in seen:
                     emit(f"// (already included: {inc})", display, i)
                     continue
-                seen.add(inc)
+                # an include inside #if may be compiled out, so it is guarded rather than
+                # skipped later; only an unconditional inclusion makes later ones redundant
+                if depth[0] == 0:
+                    seen.add(inc)
+                guard = "GLFX_INCLUDED_" + re.sub(r"\W", "_", inc)
+                emit(f"#ifndef {guard}", display, i)
+                emit(f"#define {guard}", display, i)
                 try:
                     walk(inc, chain + [inc])
                 except IncludeError as e:
                     if e.chunk == inc and "no shader chunk" in str(e):
                         raise IncludeError(f"{display}:{i}: {e}", chunk=display, line=i, source_line=line) from None
                     raise
+                emit("#endif", display, i)
                 continue
+            depth[0] += 1 if _IF.match(line) else -1 if _ENDIF.match(line) else 0
             emit(line, display, i)
             if _VERSION.match(line) and len(chain) == 1:
                 for d in format_defines(defines):

@@ -1,7 +1,7 @@
 """Exact (float64) thickness along rays: the oracle for every thickness pass (PHYSICS.md section 5).
 
-Each ray is cast against every triangle it crosses (trimesh's rtree-backed
-``mesh.ray``, all hits). Hits are sorted by distance; a hit enters the solid
+Each ray is cast against every triangle it crosses (trimesh's float64,
+rtree-backed ``RayMeshIntersector``, all hits). Hits are sorted by distance; a hit enters the solid
 where ``dot(dir, face_normal) < 0`` and leaves where it is > 0. Duplicate hits
 where a ray crosses a shared edge or vertex are merged, and a tangent graze
 (an entering and a leaving hit at the same point) is dropped, so the result
@@ -19,10 +19,10 @@ __all__ = ["ray_hits", "raycast_thickness", "raycast_layers", "thickness_image",
 
 def _as_rays(origins, dirs):
     """Broadcast origins and unit-normalised directions to flat (N, 3) float64 arrays."""
-    dirs = np.asarray(dirs, dtype=np.float64)
-    origins = np.broadcast_to(np.asarray(origins, dtype=np.float64), dirs.shape)
+    origins, dirs = np.broadcast_arrays(np.asarray(origins, dtype=np.float64),
+                                        np.asarray(dirs, dtype=np.float64))
     if dirs.shape[-1] != 3:
-        raise ValueError(f"ray directions must have shape (..., 3), got {dirs.shape}")
+        raise ValueError(f"ray origins and directions must have shape (..., 3), got {dirs.shape}")
     flat_d = dirs.reshape(-1, 3)
     length = np.linalg.norm(flat_d, axis=1, keepdims=True)
     if np.any(length == 0) or not np.all(np.isfinite(flat_d)) or not np.all(np.isfinite(origins)):
@@ -176,7 +176,7 @@ def raycast_thickness(mesh, origins, dirs, tol=1e-9):
     seg = np.zeros(len(ray))
     seg[:-1] = np.diff(t)
     inside = same_ray & (depth_after > 0)
-    total = np.bincount(ray[inside], weights=seg[inside], minlength=n)
+    total = np.bincount(ray[inside], weights=seg[inside], minlength=n).astype(np.float64)
     total += _leading_segment(ray, t, ray_start, start_inside, n)
     return total.reshape(shape)
 

@@ -80,7 +80,7 @@ def _scatter(d, N, n1, n2):
 
 
 def _interact(d, Ng, Ns, ior):
-    """Split every hit: entering mask, reflectance, reflected and refracted directions.
+    """Split every hit: incident-side geometric normal, reflectance, reflected and refracted directions.
 
     The shading normal is used where it gives directions on the correct sides
     of the geometric surface; elsewhere the geometric normal is used instead.
@@ -94,7 +94,7 @@ def _interact(d, Ng, Ns, ior):
     wrong = (np.einsum("ij,ij->i", r, Ng_inc) <= 0.0) | ((R < 1.0) & (np.einsum("ij,ij->i", t, Ng_inc) >= 0.0))
     if wrong.any():
         R[wrong], r[wrong], t[wrong] = _scatter(d[wrong], Ng_inc[wrong], n1[wrong], n2[wrong])
-    return entering, Ng_inc, R, r, t
+    return Ng_inc, R, r, t
 
 
 def _accumulate(out, pix, weight, radiance):
@@ -102,47 +102,66 @@ def _accumulate(out, pix, weight, radiance):
     np.add.at(out, pix, weight * radiance)
 
 
+class _Wavefront:
+    """One bounce level of rays: spawn origin, surface point, direction, weight, pixel."""
+
+    def __init__(self, origin, surface, direction, weight, pixel):
+        self.origin, self.surface, self.direction = origin, surface, direction
+        self.weight, self.pixel = weight, pixel
+
+    def take(self, mask):
+        """The rays selected by ``mask``."""
+        return _Wavefront(self.origin[mask], self.surface[mask], self.direction[mask],
+                          self.weight[mask], self.pixel[mask])
+
+    def finish(self, out, env):
+        """Send every ray's weight straight on to the environment."""
+        if len(self.pixel):
+            _accumulate(out, self.pixel, self.weight, env(self.direction))
+
+
+def _children(rays, P, Ng_inc, eps, R, r, tdir):
+    """Reflected and refracted child rays with non-zero weight, spawned just off the surface."""
+    refr = R < 1.0
+    origin = np.concatenate([P + eps * Ng_inc, P[refr] - eps * Ng_inc[refr]])
+    weight = np.concatenate([rays.weight * R[:, None], rays.weight[refr] * (1.0 - R[refr])[:, None]])
+    children = _Wavefront(origin, np.concatenate([P, P[refr]]), np.concatenate([r, tdir[refr]]),
+                          weight, np.concatenate([rays.pixel, rays.pixel[refr]]))
+    return children.take(weight.max(axis=1) > 0.0)
+
+
+def _bounce(mesh, rays, out, env, ior, sigma, normals, crease_cos, last):
+    """Advance one wavefront to its next hits; return the child wavefront (None when done)."""
+    hit, tri, t = first_hits(mesh, rays.origin, rays.direction)
+    rays.take(~hit).finish(out, env)
+    rays, tri, t = rays.take(hit), tri[hit], t[hit]
+    P = rays.origin + t[:, None] * rays.direction
+    Ng = mesh.face_normals[tri]
+    leaving = np.einsum("ij,ij->i", rays.direction, Ng) > 0.0
+    length = np.einsum("ij,ij->i", P - rays.surface, rays.direction)  # from the true surface point
+    rays.weight = rays.weight * np.where(leaving[:, None], np.exp(-np.outer(length, sigma)), 1.0)
+    if last:
+        rays.finish(out, env)
+        return None
+    Ns = _shading_normals(mesh, tri, P, normals, crease_cos)
+    Ng_inc, R, r, tdir = _interact(rays.direction, Ng, Ns, ior)
+    return _children(rays, P, Ng_inc, 1e-7 * _mesh_scale(mesh), R, r, tdir)
+
+
 def _trace_one_ior(mesh, ior, origins, dirs, env, sigma, max_depth, normals, min_weight, crease_cos):
     """Radiance (N, 3) along every ray for one scalar index ``ior``."""
-    eps = 1e-7 * _mesh_scale(mesh)
     out = np.zeros((len(dirs), 3))
-    o, d, w, pix = origins, dirs, np.ones((len(dirs), 3)), np.arange(len(dirs))
-    for depth in range(int(max_depth) + 1):
-        hit, tri, t = first_hits(mesh, o, d)
-        miss = ~hit
-        if miss.any():
-            _accumulate(out, pix[miss], w[miss], env(d[miss]))
-        o, d, w, pix, tri, t = o[hit], d[hit], w[hit], pix[hit], tri[hit], t[hit]
-        if len(pix) == 0:
+    rays = _Wavefront(origins, origins, dirs, np.ones((len(dirs), 3)), np.arange(len(dirs)))
+    for depth in range(max_depth + 1):
+        rays = _bounce(mesh, rays, out, env, ior, sigma, normals, crease_cos, depth == max_depth)
+        if rays is None:
             break
-        P = o + t[:, None] * d
-        Ng = mesh.face_normals[tri]
-        leaving = np.einsum("ij,ij->i", d, Ng) > 0.0
-        w = w * np.where(leaving[:, None], np.exp(-np.outer(t, sigma)), 1.0)
-        if depth == max_depth:
-            _accumulate(out, pix, w, env(d))
-            break
-        entering, Ng_inc, R, r, tdir = _interact(d, Ng, _shading_normals(mesh, tri, P, normals, crease_cos), ior)
-        o, d, w, pix = _children(P, Ng_inc, eps, R, r, tdir, w, pix)
-        small = w.max(axis=1) < min_weight
-        if small.any():
-            _accumulate(out, pix[small], w[small], env(d[small]))
-            o, d, w, pix = o[~small], d[~small], w[~small], pix[~small]
-        if len(pix) == 0:
+        small = rays.weight.max(axis=1) < min_weight
+        rays.take(small).finish(out, env)
+        rays = rays.take(~small)
+        if len(rays.pixel) == 0:
             break
     return out
-
-
-def _children(P, Ng_inc, eps, R, r, tdir, w, pix):
-    """Reflected and refracted child rays with non-zero weight, offset off the surface."""
-    refl_o = P + eps * Ng_inc
-    refr = R < 1.0
-    o = np.concatenate([refl_o, P[refr] - eps * Ng_inc[refr]])
-    d = np.concatenate([r, tdir[refr]])
-    w_new = np.concatenate([w * R[:, None], w[refr] * (1.0 - R[refr])[:, None]])
-    pix_new = np.concatenate([pix, pix[refr]])
-    keep = w_new.max(axis=1) > 0.0
-    return o[keep], d[keep], w_new[keep], pix_new[keep]
 
 
 def trace_glass(mesh, ior, origins, dirs, env, sigma=(0.0, 0.0, 0.0), max_depth=8,

@@ -1,0 +1,203 @@
+"""Accuracy against time: every effect's ladder of approximations, measured in one run.
+
+A ladder lives in a module under ``glfx/ladders/`` and registers itself::
+
+    @ladder("envmap", title="Environment-map lookup", order=10)
+    def build(width, height, quick):
+        return reference_image, [Rung("latlong 128", scene, {"envmap": "latlong"}), ...]
+
+``run()`` renders each rung repeatedly (after a warm-up), takes the median frame time (GL
+timer query and wall clock after ``ctx.finish()``), and measures its error against the
+ladder's reference in the same process, so ratios between rungs are meaningful.
+"""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import statistics
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+LADDERS: dict = {}
+
+
+@dataclass
+class Rung:
+    """One approximation: a scene rendered with options, or any ``render()`` callable."""
+    name: str
+    scene: object = None
+    options: dict = field(default_factory=dict)
+    render: object = None
+    note: str = ""
+
+
+@dataclass
+class Ladder:
+    key: str
+    title: str
+    build: object
+    order: int = 100
+
+
+def ladder(key: str, title: str = "", order: int = 100):
+    """Decorator registering ``build(width, height, quick) -> (reference, rungs)``."""
+    def deco(fn):
+        LADDERS[key] = Ladder(key, title or key, fn, order)
+        return fn
+    return deco
+
+
+def load_ladders() -> dict:
+    """Import every module in ``glfx.ladders`` and return the registry, sorted by order."""
+    try:
+        from . import ladders
+    except ImportError:
+        return {}
+    for m in sorted(pkgutil.iter_modules(ladders.__path__), key=lambda m: m.name):
+        importlib.import_module(f"{ladders.__name__}.{m.name}")
+    return dict(sorted(LADDERS.items(), key=lambda kv: (kv[1].order, kv[0])))
+
+
+def _time_rung(rung, width, height, frames, renderer):
+    """Render once to warm caches, then ``frames`` times; returns (image, wall ms list, gpu ms list)."""
+    ctx = renderer.ctx
+
+    def once():
+        if rung.render is not None:
+            return rung.render()
+        return renderer.render(rung.scene, width, height, **rung.options)
+
+    img = once()
+    walls, gpus = [], []
+    from . import context
+    with context.use(ctx):
+        for _ in range(frames):
+            q = ctx.query(time=True)
+            t0 = time.perf_counter()
+            with q:
+                out = once()
+            ctx.finish()
+            walls.append((time.perf_counter() - t0) * 1e3)
+            gpus.append(q.elapsed / 1e6)
+    return (out if out is not None else img), walls, gpus
+
+
+def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, progress=True):
+    """Measure the ladders ``names`` (all when ``None``).
+
+    Returns
+    -------
+    list of dict
+        One row per rung: ladder, rung, ms (median wall), gpu_ms (median timer query),
+        ratio (to the ladder's fastest rung), rmse, rel_rmse, max_abs, ssim.
+    """
+    from . import metrics
+    from .renderer import Renderer
+    regs = load_ladders()
+    names = list(regs) if not names else list(names)
+    unknown = [n for n in names if n not in regs]
+    if unknown:
+        raise ValueError(f"unknown ladder(s) {unknown}; known: {', '.join(regs)}")
+    renderer = Renderer()
+    rows = []
+    for n in names:
+        lad = regs[n]
+        ref, rungs = lad.build(width, height, quick)
+        ref = np.asarray(ref, np.float32)
+        lrows = []
+        for k, rung in enumerate(rungs):
+            if progress:
+                print(f"[bench] {n}: {rung.name} ({k + 1}/{len(rungs)})", file=sys.stderr, flush=True)
+            img, walls, gpus = _time_rung(rung, width, height, frames, renderer)
+            img = np.asarray(img, np.float32)
+            lrows.append({"ladder": n, "rung": rung.name, "ms": statistics.median(walls),
+                          "gpu_ms": statistics.median(gpus), "rmse": metrics.rmse(img, ref),
+                          "rel_rmse": metrics.relative_rmse(img, ref), "max_abs": metrics.max_abs(img, ref),
+                          "ssim": metrics.ssim(img, ref), "note": rung.note, "_img": img})
+        fastest = min(r["ms"] for r in lrows) if lrows else 1.0
+        for r in lrows:
+            r["ratio"] = r["ms"] / fastest
+        rows += lrows
+        if out_dir is not None:
+            _save_images(Path(out_dir), n, ref, lrows)
+    if out_dir is not None:
+        write_reports(rows, Path(out_dir), width, height, frames, regs)
+    for r in rows:
+        r.pop("_img", None)
+    return rows
+
+
+def _save_images(out, name, ref, lrows):
+    from . import metrics
+    d = out / "images" / name
+    metrics.save_png(d / "reference.png", ref)
+    for i, r in enumerate(lrows):
+        metrics.save_png(d / f"{i:02d}.png", r["_img"])
+
+
+COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "note")
+
+
+def write_reports(rows, out: Path, width, height, frames, regs=None):
+    """CSV, markdown table and a PNG plot of error against frame time."""
+    import csv
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "bench.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items() if k in COLUMNS})
+    (out / "bench.md").write_text(markdown(rows, width, height, frames, regs))
+    plot(rows, out / "bench.png", regs)
+
+
+def markdown(rows, width, height, frames, regs=None) -> str:
+    from . import context
+    info = context.info()
+    lines = [f"# glfx bench: accuracy against time", "",
+             f"{width}x{height} pixels, median of {frames} frames after a warm-up, on {info['renderer']} "
+             f"({info['version']}). Ratios are to the fastest rung of the same ladder, measured in this run. "
+             "Errors are against each ladder's reference: RMSE of linear radiance, and SSIM after tone mapping.", ""]
+    for lad in dict.fromkeys(r["ladder"] for r in rows):
+        title = regs[lad].title if regs and lad in regs else lad
+        lines += [f"## {title}", "", "| rung | ms (wall) | ms (GPU query) | ratio | RMSE | rel. RMSE | max abs | SSIM |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        for r in rows:
+            if r["ladder"] == lad:
+                lines.append(f"| {r['rung']} | {r['ms']:.2f} | {r['gpu_ms']:.2f} | {r['ratio']:.2f} | "
+                             f"{r['rmse']:.3g} | {r['rel_rmse']:.3g} | {r['max_abs']:.3g} | {r['ssim']:.4f} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def plot(rows, path, regs=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ladders = list(dict.fromkeys(r["ladder"] for r in rows))
+    n = max(1, len(ladders))
+    cols = min(3, n)
+    fig, axes = plt.subplots((n + cols - 1) // cols, cols, figsize=(5 * cols, 3.8 * ((n + cols - 1) // cols)),
+                             squeeze=False)
+    for ax, lad in zip(axes.ravel(), ladders):
+        rs = [r for r in rows if r["ladder"] == lad]
+        x = [r["ms"] for r in rs]
+        y = [max(r["rel_rmse"], 1e-7) for r in rs]
+        ax.plot(x, y, "o-", color="tab:blue")
+        for r, xi, yi in zip(rs, x, y):
+            ax.annotate(r["rung"], (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("frame time, ms (median)")
+        ax.set_ylabel("relative RMSE vs reference")
+        ax.set_title(regs[lad].title if regs and lad in regs else lad, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes.ravel()[len(ladders):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,164 @@
+"""Image metrics and assertions (CONVENTIONS.md, "Images").
+
+SSIM is computed on tone-mapped, sRGB-encoded float images in [0, 1] with skimage's
+``structural_similarity(a, b, channel_axis=-1, data_range=1.0, gaussian_weights=True,
+sigma=1.5, use_sample_covariance=False)``. Physics checks compare linear values instead
+(:func:`max_abs`, :func:`rmse`).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+OPERATORS = ("clip", "reinhard")
+
+
+def srgb_encode(x):
+    """Linear [0, 1] to sRGB-encoded [0, 1] (IEC 61966-2-1)."""
+    x = np.clip(np.asarray(x, np.float64), 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def tonemap(img, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:
+    """Display-referred sRGB image in [0, 1] (float32) from a linear radiance image.
+
+    Parameters
+    ----------
+    img : (H, W, 3) array
+        Linear, scene-referred RGB.
+    exposure : float, default 0.0
+        Stops: the image is scaled by ``2**exposure`` first.
+    operator : {"clip", "reinhard"}, default "clip"
+        ``clip`` clamps to [0, 1]; ``reinhard`` applies L/(1+L) per channel.
+    """
+    if operator not in OPERATORS:
+        raise ValueError(f"unknown tone-map operator {operator!r}; known: {', '.join(OPERATORS)}")
+    x = np.asarray(img, np.float64) * (2.0 ** exposure)
+    if operator == "reinhard":
+        x = np.maximum(x, 0) / (1 + np.maximum(x, 0))
+    return srgb_encode(x).astype(np.float32)
+
+
+def _pair(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape:
+        raise ValueError(f"images differ in shape: {a.shape} vs {b.shape}")
+    return a, b
+
+
+def ssim(a, b, exposure: float = 0.0, operator: str = "clip") -> float:
+    """Mean SSIM of two linear images after the same tone mapping (CONVENTIONS.md settings)."""
+    return float(ssim_map(a, b, exposure, operator).mean())
+
+
+def ssim_map(a, b, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:
+    """Per-pixel SSIM (H, W), averaged over channels."""
+    from skimage.metrics import structural_similarity
+    a, b = _pair(a, b)
+    ta, tb = tonemap(a, exposure, operator), tonemap(b, exposure, operator)
+    win = min(7, *(s - (1 - s % 2) for s in a.shape[:2]))
+    _, full = structural_similarity(ta, tb, channel_axis=-1, data_range=1.0, gaussian_weights=True,
+                                    sigma=1.5, use_sample_covariance=False, full=True,
+                                    win_size=max(3, win if win % 2 else win - 1))
+    return full.mean(-1)
+
+
+def psnr(a, b, exposure: float = 0.0, operator: str = "clip") -> float:
+    """PSNR in dB of the tone-mapped images (inf when identical)."""
+    a, b = _pair(a, b)
+    mse = float(np.mean((tonemap(a, exposure, operator).astype(np.float64) - tonemap(b, exposure, operator)) ** 2))
+    return float("inf") if mse == 0 else 10 * np.log10(1.0 / mse)
+
+
+def max_abs(a, b) -> float:
+    """Largest absolute difference of linear values."""
+    a, b = _pair(a, b)
+    return float(np.max(np.abs(np.asarray(a, np.float64) - b)))
+
+
+def rmse(a, b) -> float:
+    """Root-mean-square difference of linear values."""
+    a, b = _pair(a, b)
+    return float(np.sqrt(np.mean((np.asarray(a, np.float64) - b) ** 2)))
+
+
+def relative_rmse(a, b) -> float:
+    """RMSE divided by the RMS of ``b`` (the reference)."""
+    ref = float(np.sqrt(np.mean(np.asarray(b, np.float64) ** 2)))
+    return rmse(a, b) / max(ref, 1e-12)
+
+
+def to_uint8(img, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:
+    """8-bit sRGB pixels of a linear image."""
+    return np.round(tonemap(img, exposure, operator) * 255.0).astype(np.uint8)
+
+
+def save_png(path, img, exposure: float = 0.0, operator: str = "clip") -> Path:
+    """Write a linear image as an 8-bit sRGB PNG (exposure, tone map, encode)."""
+    import imageio.v3 as iio
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    a = np.asarray(img)
+    if a.ndim == 2:
+        a = np.repeat(a[..., None], 3, -1)
+    iio.imwrite(path, to_uint8(a, exposure, operator), extension=".png")
+    return path
+
+
+def diff_image(a, b) -> np.ndarray:
+    """A false-colour picture of |a - b| (linear), scaled so the largest difference is white."""
+    d = np.abs(np.asarray(a, np.float64) - b).max(-1)
+    m = d.max()
+    d = d / m if m > 0 else d
+    return np.stack([d, np.sqrt(d) * 0.6, 1 - d], -1).astype(np.float32) * (d[..., None] > 0)
+
+
+class ImageMismatch(AssertionError):
+    """An image assertion failed; ``paths`` lists the written actual/expected/diff images."""
+
+    def __init__(self, message, paths=()):
+        super().__init__(message)
+        self.paths = list(paths)
+
+
+def assert_image_close(actual, expected, *, ssim_min=None, max_abs=None, rmse_max=None,
+                       name="image", out_dir=None, exposure=0.0, operator="clip"):
+    """Assert two linear images agree; on failure write actual, expected and diff images.
+
+    Parameters
+    ----------
+    ssim_min : float, optional
+        Lowest acceptable SSIM (tone-mapped, CONVENTIONS settings).
+    max_abs, rmse_max : float, optional
+        Largest acceptable linear difference / RMS difference.
+    name : str
+        Stem of the written files.
+    out_dir : path, optional
+        Where to write them (default: ``$GLFX_TEST_ARTIFACTS`` or ``./glfx-failures``).
+
+    Returns
+    -------
+    dict
+        The measured ``ssim``, ``max_abs`` and ``rmse``.
+    """
+    import os
+    a, b = _pair(actual, expected)
+    got = {"ssim": ssim(a, b, exposure, operator), "max_abs": globals()["max_abs"](a, b), "rmse": rmse(a, b)}
+    fails = []
+    if ssim_min is not None and not got["ssim"] >= ssim_min:
+        fails.append(f"SSIM {got['ssim']:.4f} < {ssim_min}")
+    if max_abs is not None and not got["max_abs"] <= max_abs:
+        fails.append(f"max |diff| {got['max_abs']:.3g} > {max_abs}")
+    if rmse_max is not None and not got["rmse"] <= rmse_max:
+        fails.append(f"RMSE {got['rmse']:.3g} > {rmse_max}")
+    if not np.all(np.isfinite(a)):
+        fails.append(f"{int(np.sum(~np.isfinite(a)))} non-finite values in the actual image")
+    if fails:
+        d = Path(out_dir or os.environ.get("GLFX_TEST_ARTIFACTS") or "glfx-failures")
+        paths = [save_png(d / f"{name}_actual.png", a, exposure, operator),
+                 save_png(d / f"{name}_expected.png", b, exposure, operator),
+                 save_png(d / f"{name}_diff.png", diff_image(a, b))]
+        np.save(d / f"{name}_actual.npy", a)
+        raise ImageMismatch(f"{name}: " + "; ".join(fails) + f" (images in {d})", paths)
+    return got
