@@ -87,6 +87,15 @@ def _vertex_source(sig, defines):
     return "\n".join(head + decl + body) + "\n"
 
 
+_fbos: dict = {}
+
+
+def _dummy_fbo(ctx):
+    if id(ctx) not in _fbos:
+        _fbos[id(ctx)] = ctx.simple_framebuffer((1, 1))
+    return _fbos[id(ctx)]
+
+
 def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     """Evaluate GLSL function ``name`` element-wise over numpy arrays.
 
@@ -121,6 +130,10 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
     out = np.empty((n, k_out), np.float32)
     with context.use(ctx):
+        # Surfaceless EGL has no default framebuffer: without one bound, draw calls (transform
+        # feedback included) fail with GL_INVALID_FRAMEBUFFER_OPERATION and write nothing.
+        fbo = _dummy_fbo(ctx)
+        fbo.use()
         for s in range(0, n, BATCH):
             e = min(n, s + BATCH)
             bufs, content = [], []

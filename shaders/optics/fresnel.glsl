@@ -18,6 +18,7 @@ float fresnel_exact(float cos_i, float n1, float n2) {
 }
 
 float fresnel_schlick(float cos_i, float n1, float n2) {
+    if (abs(n1 - n2) < 1e-6) return 0.0;                 // eta == 1: no interface, no rim
     float r0 = (n1 - n2) / (n1 + n2);
     r0 *= r0;
     float c = clamp(cos_i, 0.0, 1.0);
