@@ -15,6 +15,7 @@ _LAZY = {
     "Camera": ("glfx.scene", "Camera"),
     "Environment": ("glfx.scene", "Environment"),
     "Object": ("glfx.scene", "Object"),
+    "Light": ("glfx.scene", "Light"),
     "Glass": ("glfx.materials", "Glass"),
     "Mirror": ("glfx.materials", "Mirror"),
     "Diffuse": ("glfx.materials", "Diffuse"),
@@ -23,7 +24,8 @@ _LAZY = {
     "ContextError": ("glfx.errors", "ContextError"),
 }
 _SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmaps", "planner",
-               "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio"}
+               "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
+               "scenes", "scenefile", "tour"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 

@@ -27,12 +27,17 @@ LADDERS: dict = {}
 
 @dataclass
 class Rung:
-    """One approximation: a scene rendered with options, or any ``render()`` callable."""
+    """One approximation: a scene rendered with options, or any ``render()`` callable.
+
+    ``reference=True`` marks a rung that computes the ladder's reference itself (e.g. the
+    traced mode): its measured error must be about zero, which ``tests/test_bench.py`` checks.
+    """
     name: str
     scene: object = None
     options: dict = field(default_factory=dict)
     render: object = None
     note: str = ""
+    reference: bool = False
 
 
 @dataclass
@@ -114,10 +119,14 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
                 print(f"[bench] {n}: {rung.name} ({k + 1}/{len(rungs)})", file=sys.stderr, flush=True)
             img, walls, gpus = _time_rung(rung, width, height, frames, renderer)
             img = np.asarray(img, np.float32)
+            if img.shape != ref.shape or not np.all(np.isfinite(img)):
+                raise ValueError(f"ladder {n!r}, rung {rung.name!r}: image of shape {img.shape} with "
+                                 f"{int(np.sum(~np.isfinite(img)))} non-finite values; the reference is {ref.shape}")
             lrows.append({"ladder": n, "rung": rung.name, "ms": statistics.median(walls),
                           "gpu_ms": statistics.median(gpus), "rmse": metrics.rmse(img, ref),
                           "rel_rmse": metrics.relative_rmse(img, ref), "max_abs": metrics.max_abs(img, ref),
-                          "ssim": metrics.ssim(img, ref), "note": rung.note, "_img": img})
+                          "ssim": metrics.ssim(img, ref), "note": rung.note,
+                          "reference": rung.reference, "_img": img})
         fastest = min(r["ms"] for r in lrows) if lrows else 1.0
         for r in lrows:
             r["ratio"] = r["ms"] / fastest
@@ -139,7 +148,7 @@ def _save_images(out, name, ref, lrows):
         metrics.save_png(d / f"{i:02d}.png", r["_img"])
 
 
-COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "note")
+COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "reference", "note")
 
 
 def write_reports(rows, out: Path, width, height, frames, regs=None):
@@ -168,7 +177,7 @@ def markdown(rows, width, height, frames, regs=None) -> str:
                   "|---|---:|---:|---:|---:|---:|---:|---:|"]
         for r in rows:
             if r["ladder"] == lad:
-                lines.append(f"| {r['rung']} | {r['ms']:.2f} | {r['gpu_ms']:.2f} | {r['ratio']:.2f} | "
+                lines.append(f"| {r['rung']}{' (reference)' if r.get('reference') else ''} | {r['ms']:.2f} | {r['gpu_ms']:.2f} | {r['ratio']:.2f} | "
                              f"{r['rmse']:.3g} | {r['rel_rmse']:.3g} | {r['max_abs']:.3g} | {r['ssim']:.4f} |")
         lines.append("")
     return "\n".join(lines)

@@ -14,7 +14,7 @@ from .errors import ContextError
 REQUIRED_GL = 430  # storage buffers and atomics (k-buffer), compute shaders
 INSTALL_HINT = (
     "glfx renders headlessly through EGL with Mesa. On Debian/Ubuntu install it with:\n"
-    "    sudo apt-get install -y libegl1 libgl1-mesa-dri libgles2\n"
+    "    sudo apt-get install -y libegl1 libgl1 libegl-mesa0 libgl1-mesa-dri\n"
     "then check with `glfx doctor`."
 )
 
@@ -98,30 +98,47 @@ def info(ctx=None) -> dict:
     ctx = get(ctx)
     i = ctx.info
     out = {"renderer": i.get("GL_RENDERER"), "version": i.get("GL_VERSION"),
-           "vendor": i.get("GL_VENDOR"), "glsl": i.get("GL_SHADING_LANGUAGE_VERSION"),
+           "vendor": i.get("GL_VENDOR"), "glsl": _glsl_version(ctx.version_code),
            "version_code": ctx.version_code, "max_texture_size": i.get("GL_MAX_TEXTURE_SIZE"),
            "max_viewport": i.get("GL_MAX_VIEWPORT_DIMS")}
     out["egl_vendor"] = _egl_vendor()
     return out
 
 
+def _glsl_version(code: int) -> str:
+    """The GLSL version a core context of GL ``code`` supports (GL 3.3 and later: same number)."""
+    return f"{code // 100}.{code % 100 // 10}0" if code >= 330 else {320: "1.50", 310: "1.40", 300: "1.30"}.get(code, "?")
+
+
 def _egl_vendor():
-    """EGL vendor string through ctypes (best effort; ``None`` when libEGL cannot be queried)."""
+    """EGL vendor and version strings through ctypes, e.g. ``"Mesa Project (EGL 1.5)"``.
+
+    Tries the default display, then Mesa's surfaceless platform (what a headless machine has);
+    ``None`` when libEGL cannot be queried.
+    """
     import ctypes
     try:
         egl = ctypes.CDLL("libEGL.so.1")
-        egl.eglGetDisplay.restype = ctypes.c_void_p
-        egl.eglGetDisplay.argtypes = [ctypes.c_void_p]
-        egl.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-        egl.eglQueryString.restype = ctypes.c_char_p
-        egl.eglQueryString.argtypes = [ctypes.c_void_p, ctypes.c_int]
-        dpy = egl.eglGetDisplay(None)
-        if not dpy or not egl.eglInitialize(dpy, None, None):
-            return None
-        v = egl.eglQueryString(dpy, 0x3053)  # EGL_VENDOR
-        return v.decode() if v else None
     except OSError:
         return None
+    egl.eglGetDisplay.restype = ctypes.c_void_p
+    egl.eglGetDisplay.argtypes = [ctypes.c_void_p]
+    egl.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    egl.eglQueryString.restype = ctypes.c_char_p
+    egl.eglQueryString.argtypes = [ctypes.c_void_p, ctypes.c_int]
+    egl.eglGetProcAddress.restype = ctypes.c_void_p
+    egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+    displays = [egl.eglGetDisplay(None)]
+    addr = egl.eglGetProcAddress(b"eglGetPlatformDisplayEXT")
+    if addr:
+        get_platform = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)(addr)
+        displays.append(get_platform(0x31DD, None, None))  # EGL_PLATFORM_SURFACELESS_MESA
+    for dpy in displays:
+        if dpy and egl.eglInitialize(dpy, None, None):
+            vendor, version = egl.eglQueryString(dpy, 0x3053), egl.eglQueryString(dpy, 0x3054)  # VENDOR, VERSION
+            if vendor:
+                return vendor.decode() + (f" (EGL {version.decode()})" if version else "")
+    return None
 
 
 def capabilities(ctx=None) -> list[tuple[str, bool, str]]:

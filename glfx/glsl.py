@@ -24,6 +24,17 @@ BUILTINS = {
     "normalize": shaderlib.FunctionSig("normalize", "<builtin>", "vec3", (("vec3", "x"),)),
 }
 
+#: Modules whose ``TWIN_SPECS`` registries tests/test_twins.py walks: each maps a GLSL function
+#: name to how it is compared with the module's float64 twin of the same name.
+TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.refraction", "glfx.sss")
+
+#: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
+#: define (``{dispatcher: {define: target}}``). They have no twin of their own; the
+#: cross-language test checks that each define routes to its target.
+DISPATCHERS = {
+    "fresnel": {"FRESNEL_EXACT": "fresnel_exact", "FRESNEL_SCHLICK": "fresnel_schlick"},
+}
+
 BATCH = 1 << 20
 
 

@@ -23,6 +23,8 @@ class Material:
 
 
 def _positive(name, v):
+    if isinstance(v, bool):
+        raise ValueError(f"{name} must be a number; got {v!r}")
     try:
         f = float(v)
     except (TypeError, ValueError):
@@ -73,6 +75,9 @@ class Glass(Material):
         if self.abbe is not None and (self.glass is not None or self.ior_rgb is not None):
             raise ValueError("Glass abbe applies to a single numeric ior (taken as n_d); "
                              "catalogue glasses and (r, g, b) indices already define dispersion")
+        if self.abbe is not None and self._nd < 1.0:
+            raise ValueError(f"Glass ior={ior!r} with abbe needs ior >= 1: the KHR_materials_dispersion model "
+                             "n(lambda) = n_d + (n_d - 1)/V_d (...) reverses the dispersion below 1")
         self.absorption_depth = _positive("Glass absorption_depth", absorption_depth)
         self.absorption_color = None
         if absorption_color is not None:

@@ -47,20 +47,43 @@ def _pair(a, b):
     return a, b
 
 
+SSIM_SETTINGS = dict(channel_axis=-1, data_range=1.0, gaussian_weights=True, sigma=1.5,
+                     use_sample_covariance=False)
+"""The arguments of ``skimage.metrics.structural_similarity`` fixed by CONVENTIONS.md."""
+
+
+def _ssim(a, b, exposure, operator, full):
+    from skimage.metrics import structural_similarity
+    a, b = _pair(a, b)
+    # float64: skimage computes in the input's precision, and float32 lets SSIM exceed 1
+    ta, tb = (tonemap(x, exposure, operator).astype(np.float64) for x in (a, b))
+    extra = {}
+    if min(a.shape[:2]) < 11:  # skimage's Gaussian window is 11 px: smaller images get the largest odd one
+        extra["win_size"] = max(3, min(a.shape[:2]) - (1 - min(a.shape[:2]) % 2))
+    return structural_similarity(ta, tb, full=full, **SSIM_SETTINGS, **extra)
+
+
 def ssim(a, b, exposure: float = 0.0, operator: str = "clip") -> float:
-    """Mean SSIM of two linear images after the same tone mapping (CONVENTIONS.md settings)."""
-    return float(ssim_map(a, b, exposure, operator).mean())
+    """Mean SSIM of two linear images after the same tone mapping.
+
+    Exactly ``skimage.metrics.structural_similarity`` with the CONVENTIONS.md settings
+    (:data:`SSIM_SETTINGS`) on the tone-mapped, sRGB-encoded images; images under 11 pixels
+    on a side use the largest odd window that fits.
+
+    Parameters
+    ----------
+    a, b : (H, W, 3) array
+        Linear images of the same shape, H, W >= 3.
+    exposure : float, default 0.0
+        Stops, applied to both before tone mapping.
+    operator : {"clip", "reinhard"}, default "clip"
+    """
+    return float(_ssim(a, b, exposure, operator, full=False))
 
 
 def ssim_map(a, b, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:
-    """Per-pixel SSIM (H, W), averaged over channels."""
-    from skimage.metrics import structural_similarity
-    a, b = _pair(a, b)
-    ta, tb = tonemap(a, exposure, operator), tonemap(b, exposure, operator)
-    win = min(7, *(s - (1 - s % 2) for s in a.shape[:2]))
-    _, full = structural_similarity(ta, tb, channel_axis=-1, data_range=1.0, gaussian_weights=True,
-                                    sigma=1.5, use_sample_covariance=False, full=True,
-                                    win_size=max(3, win if win % 2 else win - 1))
+    """Per-pixel SSIM (H, W), averaged over channels (same settings as :func:`ssim`)."""
+    _, full = _ssim(a, b, exposure, operator, full=True)
     return full.mean(-1)
 
 
@@ -89,9 +112,17 @@ def relative_rmse(a, b) -> float:
     return rmse(a, b) / max(ref, 1e-12)
 
 
+NAN_COLOUR = (1.0, 0.0, 1.0)
+"""Magenta: how a PNG shows NaN or infinite pixels, so they are never silently black."""
+
+
 def to_uint8(img, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:
-    """8-bit sRGB pixels of a linear image."""
-    return np.round(tonemap(img, exposure, operator) * 255.0).astype(np.uint8)
+    """8-bit sRGB pixels of a linear image; non-finite pixels become :data:`NAN_COLOUR`."""
+    a = np.asarray(img)
+    t = tonemap(np.nan_to_num(a, nan=0.0, posinf=0.0, neginf=0.0), exposure, operator)
+    if a.ndim == 3:
+        t[~np.isfinite(a).all(-1)] = NAN_COLOUR
+    return np.round(t * 255.0).astype(np.uint8)
 
 
 def save_png(path, img, exposure: float = 0.0, operator: str = "clip") -> Path:

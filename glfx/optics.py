@@ -1327,6 +1327,21 @@ def _beer_sample(rng, n):
     return _f32_grid({"sigma": sigma, "d": d})
 
 
+_SIGMA_ROWS = [
+    ("clear (colour 1: sigma = 0)", (1.0, 1.0, 1.0), 1.0),
+    ("half at unit depth", (0.5, 0.5, 0.5), 1.0),
+    ("black clamped at 1e-4", (0.0, 0.25, 1.0), 2.0),
+    ("thin depth", (0.9, 0.5, 0.1), 0.01),
+    ("deep", (0.9, 0.5, 0.1), 100.0),
+]
+_SIGMA_LABELS, _sigma_hard = _table(_SIGMA_ROWS, ("color", "depth"))
+
+
+def _sigma_sample(rng, n):
+    color = rng.uniform(1e-3, 1.0, (n, 3))
+    depth = rng.uniform(0.05, 10.0, n)
+    return _f32_grid({"color": color, "depth": depth})
+
 _WRAP_ROWS = [
     ("Lambert (w = 0), lit", 0.5, 0.0),
     ("Lambert (w = 0), facing away", -0.5, 0.0),
@@ -1365,6 +1380,67 @@ def _dipole_sample(rng, n):
     })
 
 
+
+# The slide's sin/tan forms (teaching chunks, optics/fresnel_slide.glsl). Both are NaN by design
+# at theta = 0 (0/0) and where the arcsin argument exceeds 1 (tests/test_fresnel.py shows it), so
+# the hard cases stop short of those points: tiny theta, and just below the critical angle.
+# Random samples keep the arcsin argument below 0.98 (asin has infinite slope at 1) and
+# theta >= 0.05 rad.
+_SIN_TAN_ROWS = [
+    ("tiny theta 1e-3, air to glass (close to R0 = 0.04)", 1e-3, 1.5),
+    ("45 deg, air to glass", math.radians(45.0), 1.5),
+    ("Brewster angle, air to glass (tan ratio -> 0)", math.atan(1.5), 1.5),
+    ("near grazing 89 deg, air to glass", math.radians(89.0), 1.5),
+    ("glass to air 30 deg (below critical 41.8)", math.radians(30.0), 1 / 1.5),
+    ("glass to air 40 deg (just below critical 41.8)", math.radians(40.0), 1 / 1.5),
+    ("air to diamond 2.42, 70 deg", math.radians(70.0), 2.42),
+    ("air to index 4.0, 80 deg", math.radians(80.0), 4.0),
+    ("n = 1, 30 deg (R = 0)", math.radians(30.0), 1.0),
+]
+_SIN_TAN_LABELS, _sin_tan_hard = _table(_SIN_TAN_ROWS, ("theta", "n"))
+
+
+def _sin_tan_sample(rng, n):
+    theta = rng.uniform(0.05, 1.55, n)
+    from_air = rng.random(n) < 0.6
+    rel = np.where(from_air, rng.uniform(1.05, 4.0, n), rng.uniform(0.3, 0.95, n))
+    # glass to air: keep sin(theta)/n below 0.98 (away from the critical angle)
+    theta = np.where(from_air, theta, np.arcsin(np.minimum(rng.uniform(0.05, 0.98, n) * rel, 1.0)))
+    return _f32_grid({"theta": theta, "n": rel})
+
+
+_SIN_TAN_SLIDE_ROWS = [
+    ("tiny theta 1e-3, n = 1.5", 1e-3, 1.5),
+    ("45 deg, n = 1.5", math.radians(45.0), 1.5),
+    ("theta / n = 0.95 (near the undefined asin)", 1.425, 1.5),
+    ("n = 1, 30 deg", math.radians(30.0), 1.0),
+    ("air to index 4.0, 80 deg", math.radians(80.0), 4.0),
+]
+_SIN_TAN_SLIDE_LABELS, _sin_tan_slide_hard = _table(_SIN_TAN_SLIDE_ROWS, ("theta", "n"))
+
+
+def _sin_tan_slide_sample(rng, n):
+    rel = rng.uniform(1.0, 4.0, n)
+    theta = np.minimum(rng.uniform(0.05, 1.55, n), rng.uniform(0.05, 0.98, n) * rel)
+    return _f32_grid({"theta": theta, "n": rel})
+
+
+_SCHLICK_SLIDE_ROWS = [
+    ("normal incidence, R0 = 0.04 (0.86 instead of 0.04)", 1.0, 0.04),
+    ("grazing, R0 = 0.04 (R0 instead of 1)", 0.0, 0.04),
+    ("R0 = 0", 0.5, 0.0),
+    ("R0 = 1", 0.5, 1.0),
+    ("cos_i one float32 ulp above 1 (clamped)", 1.0000001192092896, 0.04),
+    ("negative cos_i (clamped)", -0.25, 0.04),
+    ("denormal cos_i", _TINY, 0.04),
+]
+_SCHLICK_SLIDE_LABELS, _schlick_slide_hard = _table(_SCHLICK_SLIDE_ROWS, ("cos_i", "r0"))
+
+
+def _schlick_slide_sample(rng, n):
+    return _f32_grid({"cos_i": rng.random(n), "r0": rng.random(n)})
+
+
 def _spec(sample, hard, labels, atol, chunk, rtol=0.0):
     return {"sample": sample, "hard": hard, "hard_labels": labels,
             "atol": atol, "rtol": rtol, "chunk": chunk}
@@ -1380,9 +1456,18 @@ TWIN_SPECS = {
                                  "optics/refract_bec97.glsl"),
     "fresnel_exact": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel.glsl"),
     "fresnel_schlick": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel.glsl"),
-    "fresnel_s": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel.glsl"),
-    "fresnel_p": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel.glsl"),
+    "fresnel_s": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel_polarised.glsl"),
+    "fresnel_p": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5, "optics/fresnel_polarised.glsl"),
+    "fresnel_sin_tan": _spec(_sin_tan_sample, _sin_tan_hard, _SIN_TAN_LABELS, 2e-5, "optics/fresnel_slide.glsl"),
+    "fresnel_sin_tan_slide": _spec(_sin_tan_slide_sample, _sin_tan_slide_hard, _SIN_TAN_SLIDE_LABELS, 2e-5,
+                                   "optics/fresnel_slide.glsl", rtol=1e-5),
+    "fresnel_schlick_slide": _spec(_schlick_slide_sample, _schlick_slide_hard, _SCHLICK_SLIDE_LABELS, 1e-6,
+                                   "optics/fresnel_slide.glsl"),
+    "transmitted_radiance_scale": _spec(_fresnel_sample, _fresnel_hard, _FRESNEL_LABELS, 2e-5,
+                                        "optics/transmitted_radiance.glsl", rtol=1e-5),
     "beer_lambert": _spec(_beer_sample, _beer_hard, _BEER_LABELS, 1e-6, "optics/beer_lambert.glsl"),
+    "absorption_sigma": _spec(_sigma_sample, _sigma_hard, _SIGMA_LABELS, 1e-6, "optics/beer_lambert.glsl",
+                              rtol=1e-5),
     "wrap_diffuse": _spec(_wrap_sample, _wrap_hard, _WRAP_LABELS, 1e-6, "optics/wrap_diffuse.glsl"),
     "dipole_rd": _spec(_dipole_sample, _dipole_hard, _DIPOLE_LABELS, 1e-5, "optics/dipole.glsl",
                        rtol=1e-4),

@@ -66,7 +66,7 @@ for _o in (
     Option("wavelengths", 16, low=1, high=256, kind=int, doc="samples for dispersion='spectral'"),
     Option("thickness", "auto", ("auto", "two-pass", "peel", "additive", "kbuffer"),
            doc="how the distance travelled inside an absorbing object is found"),
-    Option("peel_layers", 4, low=1, high=32, kind=int, doc="depth-peeling layers"),
+    Option("peel_layers", 4, low=1, high=32, kind=int, doc="layers kept by thickness='peel' (one pass each) and 'kbuffer' (its k)"),
     Option("march_steps", 32, low=1, high=1024, kind=int, doc="linear steps of the image-space ray march"),
     Option("tir_bounces", 2, low=0, high=16, kind=int, doc="total internal reflections followed (Davis & Wyman)"),
     Option("trace_depth", 8, low=1, high=32, kind=int, doc="bounce depth of the traced reference"),
@@ -227,9 +227,14 @@ def plan(scene, **options) -> Plan:
         for eff in EFFECTS:
             if eff.applies(scene, i, obj, opts):
                 defines.update(eff.defines(scene, i, obj, opts))
-                params.update(eff.params(scene, i, obj, opts))
+                new = eff.params(scene, i, obj, opts)
+                textures = {**params.get("textures", {}), **new.get("textures", {})}
+                params.update(new)
+                if textures:  # several effects may each bind a texture
+                    params["textures"] = textures
                 pre += eff.object_passes(scene, i, obj, opts)
         passes += pre
+        defines = {k: v for k, v in defines.items() if v is not None and v is not False}  # False/None: withdrawn
         passes.append(Pass(f"surface[{i}]", "surface",
                            f"shade object {i} ({obj.name or type(obj.material).__name__}) "
                            f"as {obj.material.kind}",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections import OrderedDict
+from collections import Counter, OrderedDict
 
 import numpy as np
 
@@ -34,13 +34,19 @@ class RenderError(GlfxError):
 # ----------------------------------------------------------------------------- GPU cache
 
 class GpuCache:
-    """Per-context LRU store of GL objects keyed by what they were built from."""
+    """Per-context LRU store of GL objects keyed by what they were built from.
+
+    ``stats`` counts hits and misses, and ``stats["missed"]`` the misses per kind of key
+    (``key[0]``: ``"mesh"``, ``"env-src"``, ``"target"``, ...). Nothing is released while a
+    frame may still use it: :meth:`trim` evicts the least recently used entries beyond
+    ``limit`` and is called after each frame.
+    """
 
     def __init__(self, ctx, limit: int = 48):
         self.ctx = ctx
         self.limit = limit
         self.items: OrderedDict = OrderedDict()
-        self.stats = {"hits": 0, "misses": 0}
+        self.stats = {"hits": 0, "misses": 0, "missed": Counter()}
 
     def get(self, key, build):
         if key in self.items:
@@ -48,12 +54,16 @@ class GpuCache:
             self.stats["hits"] += 1
             return self.items[key]
         self.stats["misses"] += 1
+        self.stats["missed"][key[0] if isinstance(key, tuple) and key else key] += 1
         value = build()
         self.items[key] = value
+        return value
+
+    def trim(self):
+        """Release the least recently used entries beyond ``limit``."""
         while len(self.items) > self.limit:
             _, old = self.items.popitem(last=False)
             _release(old)
-        return value
 
     def drop(self, pred):
         for k in [k for k in self.items if pred(k)]:
@@ -74,28 +84,53 @@ def _release(obj):
 
 
 class GpuMesh:
-    """Vertex buffer (position, normal) and index buffer of one object's mesh, in object space."""
+    """Vertex buffer (position, normal) and index buffer of one object's mesh, in object space.
+
+    ``shaded`` is the mesh as drawn (split at creases sharper than 30 degrees), so per-vertex
+    data for :meth:`attribute` lines up with its vertices.
+    """
 
     def __init__(self, ctx, mesh):
         import trimesh
         m = trimesh.graph.smooth_shade(mesh, angle=np.radians(30)) if len(mesh.faces) else mesh
         v = np.asarray(m.vertices, np.float32)
         n = np.asarray(m.vertex_normals, np.float32)
+        self.shaded = m
         self.vbo = ctx.buffer(np.hstack([v, n]).astype("f4").tobytes())
         self.ibo = ctx.buffer(np.asarray(m.faces, np.int32).tobytes())
         self.count = int(m.faces.size)
+        self.extra: dict = {}   # attribute name -> (buffer, format)
         self.vaos: dict = {}
+
+    def attribute(self, ctx, name, build):
+        """Add the extra per-vertex float attribute ``name`` once: ``build(shaded)`` returns a
+        (V,) or (V, k) array (k <= 4) for the vertices of :attr:`shaded`. Programs that do
+        not declare ``name`` ignore it."""
+        if name not in self.extra:
+            a = np.asarray(build(self.shaded), np.float32)
+            a = a.reshape(len(a), -1)
+            if len(a) != len(self.shaded.vertices) or not 1 <= a.shape[1] <= 4 or not np.all(np.isfinite(a)):
+                raise ValueError(f"vertex attribute {name}: need {len(self.shaded.vertices)} finite rows of "
+                                 f"1 to 4 floats, got shape {a.shape}")
+            self.extra[name] = (ctx.buffer(np.ascontiguousarray(a).tobytes()), f"{a.shape[1]}f")
+            for v in self.vaos.values():
+                v.release()
+            self.vaos.clear()
+        return self.extra[name][0]
 
     def vao(self, ctx, prog):
         key = id(prog)
         if key not in self.vaos:
-            self.vaos[key] = ctx.vertex_array(prog, [(self.vbo, "3f 3f", "in_position", "in_normal")],
-                                              index_buffer=self.ibo, skip_errors=True)
+            content = [(self.vbo, "3f 3f", "in_position", "in_normal")]
+            content += [(buf, fmt, name) for name, (buf, fmt) in sorted(self.extra.items())]
+            self.vaos[key] = ctx.vertex_array(prog, content, index_buffer=self.ibo, skip_errors=True)
         return self.vaos[key]
 
     def release(self):
         for v in self.vaos.values():
             v.release()
+        for buf, _ in self.extra.values():
+            buf.release()
         self.vbo.release()
         self.ibo.release()
 
@@ -141,7 +176,9 @@ class Frame:
     def mesh(self, index):
         obj = self.scene.objects[index]
         m = obj.mesh
-        key = ("mesh", id(m), len(m.vertices), len(m.faces))
+        # the geometry's hash (trimesh recomputes it when vertices or faces change) as well as the
+        # object's identity: a freed mesh's id can be reused by a different mesh
+        key = ("mesh", id(m), hash(m))
         return self.cache.get(key, lambda: GpuMesh(self.ctx, m))
 
     def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
@@ -207,6 +244,7 @@ class Renderer:
                 else:
                     fn(frame, ps)
             img = self._read(frame)
+            self.cache.trim()
         self.last_frame = frame
         return img
 

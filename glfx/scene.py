@@ -239,6 +239,32 @@ class Object:
         return (lo + hi) / 2
 
 
+@dataclass(frozen=True, eq=False)
+class Light:
+    """A directional light (the sun), for effects lit by a light rather than the environment
+    (caustics, subsurface scattering).
+
+    Parameters
+    ----------
+    direction : (3,) float, default (0, -1, 0)
+        Direction the light travels (toward the scene), normalised; must be non-zero.
+    color : (3,) float, default (1, 1, 1)
+        Linear RGB irradiance on a surface facing the light, >= 0.
+    """
+    direction: tuple = (0.0, -1.0, 0.0)
+    color: tuple = (1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        d = _vec3("Light direction", self.direction)
+        if np.linalg.norm(d) < 1e-12:
+            raise ValueError("Light direction is the zero vector")
+        c = _vec3("Light color", self.color)
+        if np.any(c < 0):
+            raise ValueError(f"Light color must be >= 0; got {self.color!r}")
+        object.__setattr__(self, "direction", tuple(float(x) for x in d / np.linalg.norm(d)))
+        object.__setattr__(self, "color", tuple(float(x) for x in c))
+
+
 @dataclass(eq=False)
 class Scene:
     """A camera, an environment and objects.
@@ -248,10 +274,13 @@ class Scene:
     camera : Camera
     environment : Environment, default ``Environment.procedural("studio")``
     objects : list of Object
+    lights : list of Light, optional
+        Only effects lit by a light (caustics, subsurface scattering) read them.
     """
     camera: Camera = field(default_factory=Camera)
     environment: Environment = field(default_factory=lambda: Environment.procedural("studio"))
     objects: list = field(default_factory=list)
+    lights: list = field(default_factory=list)
 
     def __post_init__(self):
         if not isinstance(self.camera, Camera):
@@ -262,6 +291,10 @@ class Scene:
         for o in self.objects:
             if not isinstance(o, Object):
                 raise TypeError(f"Scene objects must be glfx.Object; got {type(o).__name__}")
+        self.lights = list(self.lights)
+        for li in self.lights:
+            if not isinstance(li, Light):
+                raise TypeError(f"Scene lights must be glfx.Light; got {type(li).__name__}")
 
     def bounds(self):
         """World-space bounding box of all objects, or ``None`` for an empty scene."""

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -57,18 +58,22 @@ def source(name: str) -> tuple[str, str]:
     return name, path.read_text()
 
 
-def override(name: str, replacement) -> None:
+def override(name: str, replacement, display: str | None = None) -> None:
     """Replace chunk ``name`` by a file (``pathlib.Path`` or a path string ending in a GLSL
-    extension) or by GLSL source text, for every program compiled afterwards."""
+    extension) or by GLSL source text, for every program compiled afterwards.
+
+    ``display`` names the replacement in compile errors (default: the file's path, or
+    ``<override of NAME>`` for source text); the grader passes the student's file path when
+    it hands in source text composed from that file."""
     source(name)  # the chunk must exist: a typo must not silently do nothing
     if isinstance(replacement, Path) or (isinstance(replacement, str) and "\n" not in replacement
                                          and Path(replacement).suffix in {".glsl", ".vert", ".frag"}):
         p = Path(replacement)
         if not p.is_file():
             raise FileNotFoundError(f"override for {name!r}: no file {p}")
-        _overrides[name] = (str(p), p.read_text())
+        _overrides[name] = (display or str(p), p.read_text())
     else:
-        _overrides[name] = (f"<override of {name}>", str(replacement))
+        _overrides[name] = (display or f"<override of {name}>", str(replacement))
 
 
 def clear_overrides(name: str | None = None) -> None:
@@ -159,7 +164,7 @@ def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
                 try:
                     walk(inc, chain + [inc])
                 except IncludeError as e:
-                    if e.chunk == inc and "no shader chunk" in str(e):
+                    if e.chunk == inc and e.line is None:  # not yet located: name the includer
                         raise IncludeError(f"{display}:{i}: {e}", chunk=display, line=i, source_line=line) from None
                     raise
                 emit("#endif", display, i)
@@ -278,8 +283,37 @@ def program(ctx, vertex: str, fragment: str | None = None, geometry: str | None 
         Compile-time features and modes, inserted after ``#version``.
     varyings : sequence of str
         Transform-feedback outputs.
+
+    A repeated request skips the expansion too: it is remembered by (stage names, defines,
+    overrides) and reused while none of the chunk files it read has changed on disk.
     """
-    return compile_stages(ctx, build_sources(vertex, fragment, geometry, defines), varyings)
+    try:
+        dkey = tuple(sorted((defines or {}).items()))
+        key = (id(ctx), str(SHADER_ROOT), vertex, fragment, geometry, dkey, tuple(varyings),
+               tuple(sorted((k, hash(v)) for k, v in _overrides.items())))
+        hash(key)
+    except TypeError:  # an unhashable define value: no shortcut
+        key = None
+    hit = _requests.get(key) if key is not None else None
+    if hit is not None and all(_mtime(f) == t for f, t in hit[0]):  # ~2 us per chunk file
+        stats["cache_hits"] += 1
+        return hit[1]
+    stages = build_sources(vertex, fragment, geometry, defines)
+    prog = compile_stages(ctx, stages, varyings)
+    if key is not None:
+        files = {str(SHADER_ROOT / c) for st in stages.values() for c in st.chunks if c not in _overrides}
+        _requests[key] = (tuple((f, _mtime(f)) for f in sorted(files) if os.path.isfile(f)), prog)
+    return prog
+
+
+_requests: dict = {}  # program() arguments -> (((chunk file path, mtime), ...), program)
+
+
+def _mtime(path: str) -> int:
+    try:
+        return os.stat(path).st_mtime_ns
+    except OSError:
+        return -1
 
 
 def compute(ctx, name: str, defines=None):
@@ -312,6 +346,8 @@ def _shader_error(text: str, stages) -> ShaderError:
 
 def forget(ctx) -> None:
     """Drop the cached programs of ``ctx`` (call before releasing a context)."""
+    for k in [k for k in _requests if k[0] == id(ctx)]:
+        del _requests[k]
     for prog in _cache.pop(id(ctx), {}).values():
         with contextlib.suppress(Exception):
             prog.release()
@@ -356,3 +392,12 @@ def functions() -> dict[str, FunctionSig]:
                 continue
             found.setdefault(m.group("name"), FunctionSig(m.group("name"), name, m.group("ret"), tuple(params)))
     return found
+
+
+# ----------------------------------------------------------------------------- student edition
+
+# GLFX_STUDENT_DIR names a folder of assignment files (glfx.grading.edition): they replace
+# glfx's chunks in every program this process compiles, so the lessons render with them.
+if os.environ.get("GLFX_STUDENT_DIR"):
+    from .grading import edition as _edition  # noqa: E402  (needs this module complete)
+    _edition.apply_from_env()

@@ -42,7 +42,8 @@ class MaterialEffect(Effect):
 
     def defines(self, scene, index, obj, opts):
         m = obj.material
-        d = {f"MATERIAL_{type(m).__name__.upper()}": True}
+        base = next((c for c in (Glass, Mirror, Diffuse) if isinstance(m, c)), type(m))  # subclasses shade as their base
+        d = {f"MATERIAL_{base.__name__.upper()}": True}
         if isinstance(m, Glass):
             d[f"SHADING_{opts['shading'].upper()}"] = True
             d[f"FRESNEL_{opts['fresnel'].upper()}"] = True
@@ -108,7 +109,7 @@ def run_surface(frame, p):
     ctx.enable(ctx.DEPTH_TEST)
     ctx.disable(ctx.CULL_FACE | ctx.BLEND)
     prog = frame.program("programs/surface.vert", "programs/surface.frag", defines=p.defines)
-    bind_env(frame, prog)
+    bind_env(frame, prog, resource=p.params.get("env_resource", "env"))   # a dynamic cube map, if planned
     bind_textures(frame, prog, p.params.get("textures", {}))
     uniforms = {k: v for k, v in p.params.items() if k.startswith("u_")}
     frame.set_uniforms(prog, **object_uniforms(frame, p.object), **uniforms)

@@ -1,14 +1,20 @@
 // Environment dispatcher: exactly one ENVMAP_TYPE_* is defined by the planner.
 //   vec3 environment(vec3 d)          radiance along world direction d (fragment shaders)
 //   vec3 environment_lod(vec3 d, l)   the same at an explicit mip level (any stage)
+// The mapping chunks are included unconditionally: chunks are included once per stage, so one
+// first met inside a disabled #if branch would be missing from the branch that is enabled.
+#include "common/constants.glsl"
 #include "common/camera.glsl"
+#include "envmap/latlong.glsl"
+#include "envmap/sphere.glsl"
+#include "envmap/cube.glsl"
 #if defined(ENVMAP_TYPE_LATLONG)
 #include "envmap/latlong_sample.glsl"
 uniform sampler2D u_env;
 vec3 environment(vec3 d) { return latlong_sample(u_env, d); }
 vec3 environment_lod(vec3 d, float lod) { return latlong_sample_lod(u_env, d, lod); }
 #elif defined(ENVMAP_TYPE_CUBE)
-uniform samplerCube u_env;
+uniform samplerCube u_env;   // seamless filtering: moderngl enables GL_TEXTURE_CUBE_MAP_SEAMLESS
 vec3 environment(vec3 d) { return texture(u_env, d).rgb; }
 vec3 environment_lod(vec3 d, float lod) { return textureLod(u_env, d, lod).rgb; }
 #elif defined(ENVMAP_TYPE_SPHERE)

@@ -1,6 +1,7 @@
 // Analytic HDR environments, evaluated exactly per direction (twins in glfx/envmaps.py).
 // They need no download and serve as the exact reference of the environment-map ladder.
-//   studio: sky gradient, a sun (50x the sky), a checkered ground, four coloured panels.
+//   studio: sky gradient, a sun (50x the sky), a checkered ground, four coloured HDR panels
+//           (painted over the sky, so they stay saturated after tone mapping, legible through glass).
 //   sky:    sky gradient, sun and plain ground.   white: radiance 1 everywhere (the furnace).
 #include "common/constants.glsl"
 
@@ -14,8 +15,8 @@ vec3 env_white(vec3 d) {
 
 vec3 env_sky(vec3 d) {
     float y = clamp(d.y, -1.0, 1.0);
-    vec3 horizon = vec3(1.0, 0.92, 0.80);
-    vec3 zenith = vec3(0.22, 0.42, 0.95);
+    vec3 horizon = vec3(0.85, 0.80, 0.72);
+    vec3 zenith = vec3(0.18, 0.36, 0.85);
     vec3 sky = mix(horizon, zenith, smoothstep(0.0, 0.6, y));
     vec3 ground = vec3(0.30, 0.26, 0.22);
     vec3 c = mix(ground, sky, smoothstep(-0.03, 0.03, y));
@@ -40,10 +41,10 @@ vec3 env_studio(vec3 d) {
         c *= mix(1.0, mix(0.35, 1.6, k), fade);
     }
     float az = atan(d.x, -d.z);
-    float el = asin(y);
-    c += vec3(0.3, 3.0, 0.4) * env_panel(az, el, 0.0, 0.25, 0.35, 0.22);
-    c += vec3(4.0, 0.35, 0.25) * env_panel(az, el, -1.05, 0.10, 0.30, 0.30);
-    c += vec3(0.3, 0.6, 4.0) * env_panel(az, el, 1.05, 0.10, 0.30, 0.30);
-    c += vec3(3.0, 2.6, 0.3) * env_panel(az, el, PI, 0.15, 0.45, 0.25);
+    float el = atan(y, length(d.xz));                // not asin(y): Mesa's asin is good to ~2e-4 only
+    c = mix(c, vec3(0.10, 1.60, 0.15), env_panel(az, el, 0.0, 0.20, 0.14, 0.10));    // green, -Z
+    c = mix(c, vec3(2.00, 0.12, 0.08), env_panel(az, el, -0.55, 0.10, 0.20, 0.22));  // red, toward -X
+    c = mix(c, vec3(0.10, 0.25, 2.00), env_panel(az, el, 0.55, 0.10, 0.20, 0.22));   // blue, toward +X
+    c = mix(c, vec3(1.80, 1.40, 0.10), env_panel(az, el, PI, 0.15, 0.45, 0.25));     // yellow, +Z
     return c;
 }

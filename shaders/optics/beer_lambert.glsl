@@ -6,3 +6,11 @@
 vec3 beer_lambert(vec3 sigma, float d) {
     return exp(-min(sigma * max(d, 0.0), vec3(80.0)));
 }
+
+// The slide's "user specifies the transmittance colour T at a depth" (statement 7):
+// sigma = -ln(color) / depth per channel, so that beer_lambert(sigma, depth) == color. Colours
+// are LINEAR; black is clamped to 1e-4 so sigma stays finite (inf * 0 would be NaN at d = 0).
+// The renderer derives sigma on the CPU in float64 (glfx.optics.absorption_sigma).
+vec3 absorption_sigma(vec3 color, float depth) {
+    return -log(clamp(color, vec3(1e-4), vec3(1.0))) / depth;
+}

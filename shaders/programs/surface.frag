@@ -46,5 +46,9 @@ void main() {
 #else
     c = shade_diffuse(entering ? N : -N);
 #endif
+#if defined(MATERIAL_GLASS)
+    frag_color = vec4(c, refraction_coverage());     // alpha 0: an image-space exit fell back
+#else
     frag_color = vec4(c, 1.0);
+#endif
 }

@@ -2,15 +2,38 @@
 // One REFRACTION_* mode is defined by the planner:
 //   single: the slide's shader; the refracted ray reads the environment directly (one
 //           interface), and absorption uses the view ray's thickness.
+//   wyman, two-interface (Oliveira & Brauwers), davis-wyman: the image-space second interface
+//           from back-face (and front-face) layers; absorption along the estimated or marched path.
+//   traced: the scene's triangles are ray traced (the ground truth); it also traces reflections.
 // vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length)
+// vec3 reflected_radiance(vec3 P, vec3 I, vec3 N)
+// float refraction_coverage(): 0 where an image-space exit was lost and the single interface
+//           stood in (written to the colour target's alpha), 1 elsewhere.
 #include "envmap/environment.glsl"
 #include "thickness/thickness.glsl"
+float g_refraction_coverage = 1.0;
+float refraction_coverage() { return g_refraction_coverage; }
+// Chunks shared by several modes are included here, outside the #if chain: a chunk is included
+// once per stage, so one first met inside a disabled branch would be missing from the enabled one.
+#include "refraction/heightfield.glsl"
 
 #if defined(REFRACTION_SINGLE)
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     path_length = view_thickness();
     return environment(t);
 }
+#elif defined(REFRACTION_WYMAN)
+#include "refraction/wyman.glsl"
+#elif defined(REFRACTION_TWO_INTERFACE)
+#include "refraction/oliveira_brauwers.glsl"
+#elif defined(REFRACTION_DAVIS_WYMAN)
+#include "refraction/davis_wyman.glsl"
+#elif defined(REFRACTION_TRACED)
+#include "refraction/traced.glsl"
 #else
 #error "unknown or missing REFRACTION_* mode"
+#endif
+
+#if !defined(REFRACTION_TRACED)
+vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) { return environment(reflect(I, N)); }
 #endif

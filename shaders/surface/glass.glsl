@@ -3,9 +3,12 @@
 // weights sum to (1, 1, 1), so a white environment stays white (the furnace test):
 //   colour = sum_k w_k * (R_k env(reflect(I, N)) + (1 - R_k) T_k env(t_k))
 // Total internal reflection (refract() returns 0) gives R = 1: the reflection, never black.
-// Radiance crossing into the glass carries (n2/n1)^2 and back out (n1/n2)^2; for a closed
-// object in air the factors cancel, so neither is applied (PHYSICS.md statement 6).
+// Radiance crossing an interface carries (n2/n1)^2 (optics/transmitted_radiance.glsl). Images are
+// radiance measured in the outside medium, where the environment is too, so along every path the
+// factors of its crossings cancel in pairs and only Fresnel weights remain (PHYSICS.md statement 6).
+// A camera inside the glass records the same quantity: (n_out/n_in)^2 times the radiance in the glass.
 #include "optics/fresnel.glsl"
+#include "optics/refract_bec97.glsl"
 #include "optics/beer_lambert.glsl"
 #include "refraction/transmission.glsl"
 
@@ -20,13 +23,13 @@ uniform vec3 u_sigma;                       // absorption coefficient per channe
 // I toward the surface, N unit on I's side, entering: the ray enters the glass.
 vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
     float ci = clamp(-dot(N, I), 0.0, 1.0);
-    vec3 refl = environment(reflect(I, N));
+    vec3 refl = reflected_radiance(P, I, N);      // the environment, or traced
     vec3 color = vec3(0.0);
     for (int k = 0; k < NUM_SAMPLES; ++k) {
         float n1 = entering ? u_ior_outside : u_ior_inside[k];
         float n2 = entering ? u_ior_inside[k] : u_ior_outside;
         float eta = n1 / n2;
-        vec3 t = refract(I, N, eta);
+        vec3 t = refract_bec97(-I, N, eta);          // the slide's [Bec97] form, = refract(I, N, eta)
         bool total_internal_reflection = dot(t, t) == 0.0;
         float R = total_internal_reflection ? 1.0 : fresnel(ci, n1, n2);
         vec3 trans = vec3(0.0);

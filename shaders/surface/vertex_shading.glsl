@@ -1,9 +1,11 @@
 // The slide's per-vertex shader: reflect and refract the view vector at each vertex and let the
-// rasteriser interpolate the vectors and Fresnel weights. Only the first and last dispersion
-// samples are computed per vertex; samples in between are interpolated by their index of
-// refraction. Cheap, but TIR borders and high curvature are smeared (PHYSICS.md 2, rung 2).
+// rasteriser interpolate the vectors and Fresnel weights. Only the dispersion samples of lowest
+// and highest index are computed per vertex; the others are interpolated by their index of
+// refraction (any sample order works). Cheap, but TIR borders and high curvature are smeared
+// (PHYSICS.md 2, rung 2).
 #if defined(GLFX_STAGE_VERTEX)
 #include "optics/fresnel.glsl"
+#include "optics/refract_bec97.glsl"
 uniform float u_ior_inside[NUM_SAMPLES];
 uniform float u_ior_outside;
 out vec3 v_refl_dir;
@@ -19,11 +21,16 @@ void vertex_shading(vec3 P, vec3 n) {
     if (!entering) N = -N;
     float ci = clamp(-dot(N, I), 0.0, 1.0);
     v_refl_dir = reflect(I, N);
+    int k_lo = 0, k_hi = 0;
+    for (int k = 1; k < NUM_SAMPLES; ++k) {
+        if (u_ior_inside[k] < u_ior_inside[k_lo]) k_lo = k;
+        if (u_ior_inside[k] > u_ior_inside[k_hi]) k_hi = k;
+    }
     for (int e = 0; e < 2; ++e) {
-        int k = e == 0 ? 0 : NUM_SAMPLES - 1;
+        int k = e == 0 ? k_lo : k_hi;
         float n1 = entering ? u_ior_outside : u_ior_inside[k];
         float n2 = entering ? u_ior_inside[k] : u_ior_outside;
-        vec3 t = refract(I, N, n1 / n2);
+        vec3 t = refract_bec97(-I, N, n1 / n2);      // the slide's [Bec97] form, = refract(I, N, eta)
         float R = dot(t, t) == 0.0 ? 1.0 : fresnel(ci, n1, n2);
         if (e == 0) { v_t_first = t; v_R_first = R; } else { v_t_last = t; v_R_last = R; }
     }
@@ -38,9 +45,13 @@ in float v_R_last;
 vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
     vec3 refl = environment(normalize(v_refl_dir));
     vec3 color = vec3(0.0);
-    float span = u_ior_inside[NUM_SAMPLES - 1] - u_ior_inside[0];
+    float lo = u_ior_inside[0], hi = u_ior_inside[0];
+    for (int k = 1; k < NUM_SAMPLES; ++k) {
+        lo = min(lo, u_ior_inside[k]);
+        hi = max(hi, u_ior_inside[k]);
+    }
     for (int k = 0; k < NUM_SAMPLES; ++k) {
-        float f = abs(span) > 1e-9 ? (u_ior_inside[k] - u_ior_inside[0]) / span : 0.0;
+        float f = hi - lo > 1e-9 ? (u_ior_inside[k] - lo) / (hi - lo) : 0.0;
         vec3 t = mix(v_t_first, v_t_last, f);
         float R = mix(v_R_first, v_R_last, f);
         bool total_internal_reflection = dot(t, t) < 1e-12;

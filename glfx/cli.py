@@ -1,0 +1,351 @@
+"""The ``glfx`` command line: tour | render | plan | bench | view | doctor | check | grade | assignment.
+
+Every subcommand is headless (EGL, no window). Exit codes: 0 success, 1 failure (a render or a
+capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .errors import ContextError
+
+IMAGE_EXTS = (".npy", ".exr", ".hdr", ".png", ".jpg", ".jpeg")  # glfx.imageio.READERS
+
+
+class UsageError(Exception):
+    """Bad arguments: reported on stderr with exit code 2."""
+
+
+# ----------------------------------------------------------------------------- helpers
+
+def parse_value(text: str):
+    """A render-option value from the command line: int, then float, then true/false, else the string."""
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            pass
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    return text
+
+
+def parse_options(items) -> dict:
+    """``["k=v", ...]`` to ``{k: value}``."""
+    out = {}
+    for item in items or ():
+        key, sep, val = item.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--option expects key=value, got {item!r}")
+        out[key.strip()] = parse_value(val.strip())
+    return out
+
+
+def load_scene(spec: str):
+    """``(scene, options, label)`` from a TOML scene file or a built-in scene name."""
+    from . import scenes
+    p = Path(spec)
+    if p.suffix.lower() == ".toml" or p.is_file():
+        from .scenefile import load_scene as load
+        try:
+            scene, options = load(p)
+        except FileNotFoundError as e:
+            raise UsageError(str(e)) from None
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+        return scene, options, str(p)
+    if spec in scenes.BUILTINS:
+        return scenes.builtin(spec), {}, f"built-in scene {spec!r}"
+    raise UsageError(f"{spec!r} is neither a scene file (.toml) nor a built-in scene "
+                     f"({', '.join(scenes.names())})")
+
+
+def _plan(scene, options):
+    from .planner import plan
+    try:
+        return plan(scene, **options)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
+def stats_line(img) -> str:
+    """min / max / mean of the finite values and the NaN and inf counts of a linear image."""
+    import numpy as np
+    a = np.asarray(img, np.float64)
+    fin = a[np.isfinite(a)]
+    nan, inf = int(np.isnan(a).sum()), int(np.isinf(a).sum())
+    if fin.size == 0:
+        return f"shape {a.shape}: no finite values, {nan} NaN, {inf} inf"
+    return (f"shape {a.shape}, linear min {fin.min():.4g} max {fin.max():.4g} mean {fin.mean():.4g}, "
+            f"{nan} NaN, {inf} inf")
+
+
+def write_image(path: Path, img, exposure=0.0, operator="clip") -> Path:
+    """Write a linear image (:func:`glfx.imageio.write_image`): ``.npy``/``.exr``/``.hdr`` keep linear
+    values, ``.png``/``.jpg`` are exposed, tone-mapped and sRGB-encoded."""
+    from . import imageio as gio
+    try:
+        return gio.write_image(path, img, exposure=exposure, operator=operator)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
+def read_image(path: Path):
+    """Read an image for ``glfx view``; a ``.npy`` may hold NaN or inf (they are counted, not refused)."""
+    import numpy as np
+    from . import imageio as gio
+    try:
+        if path.suffix.lower() != ".npy" or not path.is_file():
+            return gio.read_image(path)
+        img = np.load(path, allow_pickle=False)
+    except (ValueError, FileNotFoundError) as e:
+        raise UsageError(str(e)) from None
+    if img.dtype.kind != "f" or img.ndim not in (2, 3) or (img.ndim == 3 and img.shape[-1] not in (3, 4)):
+        raise UsageError(f"{path}: expected a float (H, W) or (H, W, 3|4) image; got {img.dtype} {img.shape}")
+    img = img if img.ndim == 3 else np.repeat(img[..., None], 3, -1)
+    return np.ascontiguousarray(img[..., :3], np.float32)
+
+
+# ----------------------------------------------------------------------------- subcommands
+
+def cmd_tour(a):
+    from . import tour
+    rows = tour.run(a.out, lessons=a.lesson or None, progress=not a.quiet)
+    failed = [r for r in rows if r["error"]]
+    print(f"wrote {len(rows) - len(failed)} figure(s) and {Path(a.out) / 'index.html'}")
+    for r in failed:
+        print(f"FAILED {r['lesson']}/{r['key']}: {r['error']}", file=sys.stderr)
+    if not rows:
+        print("no figures are registered (glfx/figures/)", file=sys.stderr)
+        return 1
+    return 1 if failed else 0
+
+
+def _render(scene, options, width, height):
+    from .renderer import render
+    p = _plan(scene, options)
+    t0 = time.perf_counter()
+    try:
+        img = render(scene, width, height, **options)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    return img, p, (time.perf_counter() - t0) * 1e3
+
+
+def cmd_render(a):
+    from .imageio import WRITERS
+    out = Path(a.out or f"{Path(a.scene).stem}.png")
+    if out.suffix.lower() not in WRITERS:
+        raise UsageError(f"cannot write {out}: use one of {', '.join(WRITERS)}")
+    scene, options, label = load_scene(a.scene)
+    options.update(parse_options(a.option))
+    img, p, ms = _render(scene, options, a.width, a.height)
+    write_image(out, img, a.exposure, a.operator)
+    opts = ", ".join(f"{k}={v!r}" for k, v in options.items()) or "defaults"
+    print(f"rendered {label} at {a.width}x{a.height} with options {opts} in {ms:.0f} ms "
+          f"({len(p.passes)} passes: {', '.join(p.names())})")
+    print(f"image: {stats_line(img)}")
+    print(f"wrote {out}" + (f" (exposure {a.exposure:+g}, {a.operator} tone map, sRGB)" if out.suffix.lower() == ".png"
+                             else " (linear radiance)"))
+    return 0
+
+
+def cmd_plan(a):
+    scene, options, label = load_scene(a.scene)
+    options.update(parse_options(a.option))
+    p = _plan(scene, options)
+    print(f"plan for {label}:")
+    print(p.explain())
+    return 0
+
+
+def cmd_bench(a):
+    from . import bench
+    try:
+        rows = bench.run(a.ladders or None, width=a.width, height=a.height, frames=a.frames,
+                         quick=a.quick, out_dir=a.out)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if not rows:
+        print("no ladders are registered (glfx/ladders/)", file=sys.stderr)
+        return 1
+    print(bench.markdown(rows, a.width, a.height, a.frames, bench.load_ladders()))
+    out = Path(a.out)
+    print(f"wrote {out / 'bench.csv'}, {out / 'bench.md'} and {out / 'bench.png'}")
+    return 0
+
+
+def cmd_view(a):
+    p = Path(a.input)
+    if p.suffix.lower() in IMAGE_EXTS:
+        img = read_image(p)
+        label = str(p)
+        default_out = p.with_suffix(".png") if p.suffix.lower() != ".png" else p.with_name(p.stem + "_view.png")
+    else:
+        scene, options, label = load_scene(a.input)
+        options.update(parse_options(a.option))
+        img, _, ms = _render(scene, options, a.width, a.height)
+        label = f"{label} rendered at {a.width}x{a.height} in {ms:.0f} ms"
+        default_out = Path(f"{p.stem}.png")
+    print(f"{label}: {stats_line(img)}")
+    import numpy as np
+    from . import metrics
+    out = metrics.save_png(Path(a.out) if a.out else default_out, img, a.exposure, a.operator)
+    bad = int((~np.isfinite(img)).any(-1).sum())
+    print(f"wrote {out} (exposure {a.exposure:+g}, {a.operator} tone map, sRGB"
+          + (f"; {bad} NaN/inf pixel(s) shown in magenta)" if bad else ")"))
+    return 0
+
+
+def cmd_doctor(a):
+    import platform
+    from . import context
+    print(f"python   {platform.python_version()} ({sys.executable})")
+    for mod in ("moderngl", "glcontext", "numpy", "trimesh", "skimage", "imageio"):
+        print(f"{mod:<9}{_version(mod)}")
+    print("HDR I/O  " + ", ".join(f"{k}: {v}" for k, v in hdr_readers().items()))
+    try:
+        ctx = context.default()
+    except Exception as e:  # noqa: BLE001 - the doctor reports whatever stops the context
+        print(f"\nno OpenGL context: {e}", file=sys.stderr)
+        if context.INSTALL_HINT not in str(e):
+            print(context.INSTALL_HINT, file=sys.stderr)
+        return 1
+    info = context.info(ctx)
+    print(f"renderer {info['renderer']}\nversion  {info['version']} (GLSL {info['glsl']})\n"
+          f"vendor   {info['vendor']}\nEGL      {info['egl_vendor'] or 'unknown'}\n"
+          f"max texture {info['max_texture_size']}, max viewport {info['max_viewport']}")
+    rows = context.capabilities(ctx)
+    for name, ok, detail in rows:
+        print(f"  [{'ok' if ok else 'MISSING'}] {name}" + ("" if ok else f": {detail}"))
+    missing = [r for r in rows if not r[1]]
+    print("all capabilities present" if not missing else f"{len(missing)} capability(ies) missing")
+    return 1 if missing else 0
+
+
+def _version(mod):
+    import importlib
+    try:
+        m = importlib.import_module(mod)
+    except Exception:  # noqa: BLE001
+        return "not installed"
+    return getattr(m, "__version__", "installed")
+
+
+def hdr_readers() -> dict:
+    """Which maintained readers of .exr and .hdr files can be imported."""
+    import importlib.util
+    return {".exr (OpenEXR)": "yes" if importlib.util.find_spec("OpenEXR") else "no",
+            ".hdr (imagecodecs)": "yes" if importlib.util.find_spec("imagecodecs") else "no"}
+
+
+GRADING = {"check": "run an assignment's public tests on a submission",
+           "grade": "grade submissions (the autograder)",
+           "assignment": "list, scaffold or package assignments"}
+
+
+def run_grading(name: str, argv) -> int:
+    """Hand ``argv`` to ``glfx.grading.cli.<name>_main`` (imported only when asked for)."""
+    from .grading import cli as gcli
+    return int(getattr(gcli, f"{name}_main")(list(argv)) or 0)
+
+
+# ----------------------------------------------------------------------------- parser
+
+def _size_args(p, default=256):
+    p.add_argument("--width", type=_positive_int, default=default, help=f"pixels (default {default})")
+    p.add_argument("--height", type=_positive_int, default=default, help=f"pixels (default {default})")
+
+
+def _positive_int(s):
+    try:
+        v = int(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of pixels, got {s!r}") from None
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {v}")
+    return v
+
+
+def _tone_args(p):
+    p.add_argument("--exposure", type=float, default=0.0, help="stops applied before tone mapping (default 0)")
+    p.add_argument("--operator", choices=("clip", "reinhard"), default="clip", help="tone map for PNG output")
+
+
+def _option_arg(p):
+    p.add_argument("-o", "--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="render option, e.g. refraction=single or wavelengths=16 (repeatable)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="glfx", description="Teach transmittance effects with small GLSL programs "
+                                 "on a headless EGL context.")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser("tour", help="render every lesson's figures into a gallery (index.html)")
+    p.add_argument("--out", default="glfx-tour", help="output folder (default glfx-tour)")
+    p.add_argument("--lesson", action="append", help="only this lesson (repeatable), e.g. 02_refraction")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(fn=cmd_tour)
+
+    p = sub.add_parser("render", help="render a scene file or a built-in scene to .png/.npy/.exr/.hdr")
+    p.add_argument("scene", help="a .toml scene file or a built-in scene name (sphere, prism, ...)")
+    p.add_argument("--out", help="output image (default SCENE.png)")
+    _size_args(p)
+    _option_arg(p)
+    _tone_args(p)
+    p.set_defaults(fn=cmd_render)
+
+    p = sub.add_parser("plan", help="explain the passes a render of a scene will run, and why")
+    p.add_argument("scene", help="a .toml scene file or a built-in scene name")
+    _option_arg(p)
+    p.set_defaults(fn=cmd_plan)
+
+    p = sub.add_parser("bench", help="time each rung of the accuracy ladders and measure its error")
+    p.add_argument("ladders", nargs="*", metavar="LADDER", help="ladders to run (default: all)")
+    p.add_argument("--quick", action="store_true", help="fewer, cheaper rungs")
+    _size_args(p, 128)
+    p.add_argument("--frames", type=_positive_int, default=5, help="timed frames per rung (default 5)")
+    p.add_argument("--out", default="glfx-bench", help="output folder (default glfx-bench)")
+    p.set_defaults(fn=cmd_bench)
+
+    p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats")
+    p.add_argument("input", help="an image file, a .toml scene file or a built-in scene name")
+    p.add_argument("--out", help="PNG to write")
+    _size_args(p)
+    _option_arg(p)
+    _tone_args(p)
+    p.set_defaults(fn=cmd_view)
+
+    p = sub.add_parser("doctor", help="check the OpenGL context and every capability the lessons need")
+    p.set_defaults(fn=cmd_doctor)
+
+    for name, text in GRADING.items():  # their arguments are parsed by glfx.grading.cli
+        sub.add_parser(name, help=text, add_help=False)
+    return ap
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``glfx`` command; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in GRADING:
+        return run_grading(argv[0], argv[1:])
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        return args.fn(args)
+    except UsageError as e:
+        print(f"glfx {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except ContextError as e:
+        print(f"glfx {args.command}: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,214 @@
+"""Tour figures of lesson 01 (environment maps): the three map kinds of the slides, what each
+costs at its weak spot (the lat-long seam and poles, the sphere map's rim), and the dynamic
+cube map. Maps are baked on the GPU from the procedural studio, which is exact per direction.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import envmaps, meshes, metrics, shaderlib
+from ..materials import Diffuse, Glass, Mirror
+from ..renderer import render
+from ..scene import Camera, Environment, Object, Scene
+from ..tour import figure
+
+LESSON = "01_environment_maps"
+STUDIO = Environment.procedural("studio")
+
+#: The lat-long lookup without the seam and pole fix (plain texture(): implicit derivatives).
+NAIVE_LATLONG = """// The naive lat-long lookup: texture() with the implicit derivatives of (u, v).
+#include "envmap/latlong.glsl"
+vec3 latlong_sample(sampler2D tex, vec3 d) { return texture(tex, latlong_uv(d)).rgb; }
+vec3 latlong_sample_lod(sampler2D tex, vec3 d, float lod) { return textureLod(tex, latlong_uv(d), lod).rgb; }
+"""
+
+
+def _plt():
+    import matplotlib.pyplot as plt   # the tour selects Agg; a notebook keeps its inline backend
+    return plt
+
+
+def _panels(images, titles, exposure=0.0, width=2.2):
+    """Linear images side by side with titles (a matplotlib Figure)."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(images), figsize=(width * len(images), width + 0.35))
+    for ax, im, t in zip(np.atleast_1d(axes), images, titles):
+        ax.imshow(metrics.tonemap(im, exposure) if im.ndim == 3 else im, interpolation="nearest")
+        ax.set_title(t, fontsize=8)
+        ax.axis("off")
+    fig.tight_layout()
+    return fig
+
+
+def cube_cross(faces, gap=1.0):
+    """Unfold (6, N, N, 3) GL-order faces into a horizontal cross, (3N, 4N, 3).
+
+    Faces are laid out as stored (OpenGL's table): each one as seen from outside the cube, so
+    the strip -X, +Z, +X, -Z runs left to right with +Y above and -Y below +Z, and every edge
+    of the cross meets the edge it shares on the cube. ``gap`` fills the empty corners.
+    """
+    f = np.asarray(faces, np.float32)
+    n = f.shape[1]
+    out = np.full((3 * n, 4 * n, 3), gap, np.float32)
+    for face, (row, col) in zip((1, 4, 0, 5, 2, 3), ((1, 0), (1, 1), (1, 2), (1, 3), (0, 1), (2, 1))):
+        out[row * n:(row + 1) * n, col * n:(col + 1) * n] = f[face]
+    return out
+
+
+def mirror_scene(material=None):
+    """A unit sphere (a mirror by default) in the studio, seen by the default camera."""
+    return Scene(environment=STUDIO, objects=[Object(meshes.sphere(1.0, subdivisions=5), material or Mirror())])
+
+
+def dynamic_cube_scene():
+    """A glass sphere with a magenta box hidden behind it (seen only through the glass) and a
+    yellow box in front, to the left, in the studio."""
+    def box(at, colour, size):
+        t = np.eye(4)
+        t[:3, 3] = at
+        return Object(meshes.box(size), Diffuse(colour), transform=t)
+    return Scene(camera=Camera(eye=(0.0, 0.3, 4.0), target=(0.0, 0.0, 0.0), fov_y=50.0), environment=STUDIO,
+                 objects=[Object(meshes.sphere(1.0, subdivisions=5), Glass(ior=1.5), name="glass sphere"),
+                          box((-0.7, 0.0, -2.5), (0.9, 0.05, 0.9), 1.0), box((-1.3, -0.7, 1.1), (0.95, 0.8, 0.05), 0.5)])
+
+
+def seam_views(size=64):
+    """(fixed, naive) renders of a smooth lat-long map looking across the u seam (+Z)."""
+    smooth = envmaps.make_latlong(STUDIO, 64)
+    scene = Scene(camera=Camera(eye=(0, 0, 0), target=(0.02, -0.05, 1.0), fov_y=60.0),
+                  environment=Environment.latlong(smooth))
+    fixed = render(scene, size, size)
+    with shaderlib.overridden({"envmap/latlong_sample.glsl": NAIVE_LATLONG}):
+        naive = render(scene, size, size)
+    return fixed, naive
+
+
+# ----------------------------------------------------------------------------- the three maps
+
+@figure(LESSON, "latlong_map", title="The studio as a lat-long map (Blinn & Newell)",
+        caption="u = 0.5 + atan(x, -z)/2pi across, v = atan(|xz|, y)/pi down: row 0 is straight up, the centre "
+                "column looks down -Z, the left and right edges meet at the seam (+Z, the yellow panel). Each "
+                "pole is one point stretched over a whole row.", order=10)
+def latlong_map():
+    return envmaps.make_latlong(STUDIO, 112)
+
+
+@figure(LESSON, "sphere_map", title="The studio as a sphere map (Miller & Hoffman)",
+        caption="A photograph of a mirrored ball (GL_SPHERE_MAP) for the default view: the centre reflects the "
+                "viewer's own direction (+Z), the whole rim is the one direction straight behind the ball (-Z).",
+        order=20)
+def sphere_map():
+    return envmaps.make_sphere_map(STUDIO, 160)
+
+
+@figure(LESSON, "cube_cross", title="The studio as a cube map (Greene), unfolded",
+        caption="Six 90-degree faces in OpenGL's table, stored as seen from outside the cube: -X, +Z, +X, -Z "
+                "across, +Y above and -Y below +Z. The faces meet without seams (seamless filtering).", order=30)
+def cube_cross_figure():
+    return cube_cross(envmaps.latlong_to_cube(STUDIO, 48))
+
+
+@figure(LESSON, "mirror_each_kind", title="A mirror sphere reflecting each map kind",
+        caption="Low-resolution maps (lat-long 32 x 64, cube 16 x 16 x 6, sphere 48 x 48) to show their texels; "
+                "the sphere map falls apart at the mirror's rim, which reflects the map's singular direction.",
+        order=40)
+def mirror_each_kind():
+    scene = mirror_scene()
+    size = 112
+    images = [render(scene, size, size, envmap="latlong", envmap_size=32),
+              render(scene, size, size, envmap="cube", cube_size=16),
+              render(scene, size, size, envmap="sphere", envmap_size=48),
+              render(scene, size, size, envmap="procedural")]
+    return _panels(images, ["lat-long 32", "cube 16", "sphere 48", "exact (procedural)"], width=1.7)
+
+
+@figure(LESSON, "sphere_rim_error", title="Sphere map error at the rim",
+        caption="A mirror sphere with a 128 x 128 sphere map against the exact environment: the error (log scale) "
+                "grows toward the mirror's rim, where the map squeezes all directions near -Z into its last "
+                "texels, and peaks at the singular point.", order=50)
+def sphere_rim_error():
+    plt = _plt()
+    scene = mirror_scene()
+    size = 128
+    approx = render(scene, size, size, envmap="sphere", envmap_size=128)
+    exact = render(scene, size, size, envmap="procedural")
+    err = np.abs(approx - exact).max(-1)
+    fig, axes = plt.subplots(1, 3, figsize=(6.6, 2.5))
+    for ax, im, t in zip(axes[:2], (approx, exact), ("sphere map 128", "exact")):
+        ax.imshow(metrics.tonemap(im))
+        ax.set_title(t, fontsize=8)
+        ax.axis("off")
+    shown = axes[2].imshow(np.log10(np.maximum(err, 1e-4)), cmap="magma", vmin=-4, vmax=1)
+    axes[2].set_title("log10 |error|", fontsize=8)
+    axes[2].axis("off")
+    fig.colorbar(shown, ax=axes[2], fraction=0.046)
+    fig.tight_layout()
+    return fig
+
+
+# ----------------------------------------------------------------------------- texels, seam, poles
+
+@figure(LESSON, "texel_solid_angle", title="Texel solid angle and stretch per map kind",
+        caption="Left: solid angle of a texel relative to an even split of the sphere (lat-long 64 x 128, cube "
+                "6 x 32^2, sphere 96^2, about the same texel count). Right: texel anisotropy (longest over "
+                "shortest edge). The sphere map is equal-area, but its texels stretch without bound at the rim.",
+        order=60)
+def texel_solid_angle():
+    plt = _plt()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.0, 2.8))
+    for kind, size, colour in (("latlong", 64, "tab:blue"), ("cube", 32, "tab:green"), ("sphere", 96, "tab:red")):
+        x, rel, aniso = texel_profile(kind, size)
+        a.plot(x, rel, color=colour, label=kind)
+        b.plot(x, aniso, color=colour, label=kind)
+    a.set(xlabel="degrees from the map's best-sampled direction", ylabel="texel solid angle / (4 pi / texels)",
+          yscale="log")
+    b.set(xlabel="degrees from the map's best-sampled direction", ylabel="longest / shortest edge", yscale="log",
+          ylim=(0.9, 1e3))
+    a.legend(fontsize=7)
+    for ax in (a, b):
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def texel_profile(kind, size):
+    """Texel solid angle (relative to 4 pi / number of texels) and anisotropy along a profile:
+    lat-long from the equator to a pole, cube from a face centre to a corner, sphere map from the
+    centre to the rim (the angle of the reflected direction from +Z). Returns (degrees, rel, aniso)."""
+    sa = envmaps.texel_solid_angles(kind, size)
+    longest, shortest = envmaps.texel_extent(kind, size)
+    aniso = longest / np.maximum(shortest, 1e-12)
+    if kind == "latlong":
+        rows = np.arange(size // 2, size)
+        x = np.degrees(np.pi * (rows + 0.5) / size) - 90.0
+        return x, sa[rows, 0] / (4 * np.pi / sa.size), aniso[rows, 0]
+    if kind == "cube":
+        k = np.arange(size // 2, size)
+        d = envmaps.cube_texel_dirs(size)[4, k, k]
+        return np.degrees(np.arccos(d[:, 2])), sa[4, k, k] / (4 * np.pi / sa.size), aniso[4, k, k]
+    k = np.arange(size // 2, size)
+    d = envmaps.sphere_texel_dirs(size)[size // 2, k]
+    inside = np.count_nonzero(sa)
+    return np.degrees(np.arccos(np.clip(d[:, 2], -1, 1))), sa[size // 2, k] / (4 * np.pi / inside), aniso[size // 2, k]
+
+
+@figure(LESSON, "seam_fix", title="The lat-long seam: naive mip selection and the fix",
+        caption="Looking across u = 0/1 (+Z): the implicit derivative of u jumps by 1 there, so the naive lookup "
+                "picks the coarsest mip level in the pixel quads that straddle it (a line of the map's average). "
+                "textureGrad with the smaller derivative of u and fract(u + 0.5) removes it.", order=70)
+def seam_fix():
+    fixed, naive = seam_views(64)
+    return _panels([naive, fixed, np.abs(naive - fixed).max(-1)], ["naive texture()", "fixed", "|difference|"])
+
+
+@figure(LESSON, "dynamic_cube", title="A dynamic cube map (generated in real time)",
+        caption="A magenta box hides behind the glass sphere. Left: the glass reads the distant studio only, so the "
+                "box is missing from it. Right: a cube map rendered each frame from the sphere's centre (the "
+                "background and the other objects, 6 faces of 128^2): the box appears through the glass, refracted "
+                "and flipped.", order=80)
+def dynamic_cube():
+    scene = dynamic_cube_scene()
+    size = 128
+    off = render(scene, size, size, dynamic_cube="off")
+    on = render(scene, size, size, dynamic_cube="on", cube_size=128)
+    return _panels([off, on], ["static map (dynamic_cube='off')", "dynamic cube map ('on')"], width=2.4)

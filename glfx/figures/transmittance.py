@@ -1,0 +1,130 @@
+"""Figures of lesson 05, transmittance: Beer-Lambert with a colour at depth, and thickness.
+
+Slides "Basic Transmittance" and "Transmittance" (two passes, depth peeling) and the k-buffer
+reference (Bavoil et al. 2007), whose figure pairs a high and a low absorption coefficient.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import render, scenes
+from ..ladders.thickness import ladder_scene
+from ..materials import Glass
+from ..passes.thickness import thickness_map
+from ..scene import Object, Scene
+from ..tour import figure
+
+LESSON = "05_transmittance"
+
+
+def _with_glass(scene, glass):
+    o = scene.objects[0]
+    return Scene(camera=scene.camera, environment=scene.environment,
+                 objects=[Object(o.mesh, glass, o.transform, o.name)])
+
+
+@figure(LESSON, "absorption_high_low", title="High and low absorption",
+        caption="The amber torus with the same colour reached at depth 0.05 (left, high absorption "
+                "coefficient) and at depth 1.5 (right, low): T = color^(d / depth) per channel, "
+                "multiplied into the refracted light, with Fresnel reflection on top.", order=10)
+def absorption_high_low():
+    base = scenes.builtin("torus")
+    imgs = [render(_with_glass(base, Glass(ior=1.5, absorption_color="#ffb070", absorption_depth=depth)),
+                   128, 128, thickness="additive") for depth in (0.05, 1.5)]
+    return np.concatenate(imgs, axis=1)
+
+
+def _imshow(ax, img, title, cmap="magma", vmax=None):
+    im = ax.imshow(np.where(np.isnan(img), 0.0, img), cmap=cmap, vmin=0.0, vmax=vmax)
+    ax.set_title(title, fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return im
+
+
+@figure(LESSON, "thickness_map", title="Thickness map and depth complexity",
+        caption="Left: the view-ray thickness of the wine glass seen from above (additive pass, "
+                "exact for a closed mesh). Right: surfaces crossed per pixel (k-buffer count): "
+                "up to 8, so two passes cannot be enough.", order=20)
+def thickness_and_complexity():
+    import matplotlib.pyplot as plt
+    scene = ladder_scene()
+    add = thickness_map(scene, 0, 128, 128, "additive", with_layers=False)
+    kb = thickness_map(scene, 0, 128, 128, "kbuffer", 8, with_layers=False)
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.3))
+    fig.colorbar(_imshow(axes[0], add.thickness, "thickness d (world units)"), ax=axes[0], shrink=0.8)
+    im = _imshow(axes[1], kb.count, "crossings per pixel", cmap="viridis", vmax=8)
+    fig.colorbar(im, ax=axes[1], shrink=0.8, ticks=range(0, 9, 2))
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "peeled_layers", title="Depth peeling, layer by layer",
+        caption="Everitt's depth peeling: pass k keeps the nearest surface beyond layer k-1. "
+                "Each panel is one layer's distance along the view ray; blue titles are front "
+                "faces entering the glass, red back faces leaving. d = sum of (leave - enter).",
+        order=30)
+def peeled_layers():
+    import matplotlib.pyplot as plt
+    r = thickness_map(ladder_scene(), 0, 96, 96, "peel", 8)
+    vmax = float(np.nanmax(r.layers))
+    fig, axes = plt.subplots(2, 4, figsize=(8.0, 4.4))
+    for k, ax in enumerate(axes.ravel()):
+        front, back = int((r.facing[k] < 0).sum()), int((r.facing[k] > 0).sum())
+        _imshow(ax, r.layers[k], f"layer {k + 1}: {front} in, {back} out", cmap="cividis", vmax=vmax)
+        ax.title.set_color("tab:blue" if front >= back else "tab:red")
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "convex_assumption", title="The convex assumption failing",
+        caption="Two passes (farthest back face minus nearest front face) count the air inside the "
+                "cup as glass: the bowl comes out far too dark. The additive pass (like peeling all "
+                "layers or the k-buffer) matches the ray-cast thickness to 2e-5.", order=40)
+def convex_assumption():
+    import matplotlib.pyplot as plt
+    scene = ladder_scene()
+    two = thickness_map(scene, 0, 96, 96, "two-pass", with_layers=False).thickness
+    exact = thickness_map(scene, 0, 96, 96, "additive", with_layers=False).thickness
+    vmax = float(two.max())
+    fig, axes = plt.subplots(2, 2, figsize=(6.4, 6.4))
+    _imshow(axes[0, 0], two, "two-pass thickness", vmax=vmax)
+    _imshow(axes[0, 1], exact, "additive thickness (exact)", vmax=vmax)
+    for ax, mode in zip(axes[1], ("two-pass", "additive")):
+        img = render(scene, 96, 96, thickness=mode)
+        ax.imshow(np.clip(img, 0.0, 1.0) ** (1 / 2.2))
+        ax.set_title(f"rendered, thickness={mode!r}", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "peel_convergence", title="Peeling converges with K",
+        caption="Largest and mean thickness error as the number of peeled layers K grows (wine "
+                "glass from above; peeling K layers keeps the first K of the 8 peeled here), "
+                "against the additive pass, which is exact for a closed mesh (it matches the "
+                "ray-cast oracle to 2e-5: tests/test_thickness.py). Two-pass and the k-buffer "
+                "(K = 4 and 8) for comparison.", order=50)
+def peel_convergence():
+    import matplotlib.pyplot as plt
+    from ..thickness import resolve_crossings
+    scene = ladder_scene()
+    exact = thickness_map(scene, 0, 64, 64, "additive", with_layers=False).thickness
+    peel = thickness_map(scene, 0, 64, 64, "peel", 8)
+    crossings = np.moveaxis(np.nan_to_num(peel.layers) * peel.facing, 0, -1)
+    ks = np.arange(1, 9)
+    errs = np.array([np.abs(resolve_crossings(crossings[..., :k]) - exact) for k in ks])
+    fig, ax = plt.subplots(figsize=(5.2, 3.4))
+    ax.semilogy(ks, np.maximum(errs.max(axis=(1, 2)), 1e-7), "o-", label="peel: max error")
+    ax.semilogy(ks, np.maximum(errs.mean(axis=(1, 2)), 1e-9), "s--", label="peel: mean error")
+    for mode, k, color, ls in (("two-pass", 2, "r", ":"), ("kbuffer", 4, "g", "-."), ("kbuffer", 8, "k", "-")):
+        e = np.abs(thickness_map(scene, 0, 64, 64, mode, k, with_layers=False).thickness - exact).max()
+        label = f"{mode}{f' K={k}' if mode == 'kbuffer' else ''}: max error"
+        ax.axhline(max(float(e), 1e-7), ls=ls, color=color, lw=1, label=label)
+    ax.set_xlabel("peeled layers K")
+    ax.set_ylabel("thickness error (world units)")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig

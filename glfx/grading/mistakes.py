@@ -1,0 +1,212 @@
+"""Known wrong versions of the assigned functions, in float64 numpy.
+
+Each has the same arguments as the GLSL function it imitates. When a student's results miss
+the reference but match one of these, the grader says which mistake it looks like (see
+:data:`glfx.grading.registry.ASSIGNMENTS`). Several are the lecture slides' errata
+(PHYSICS.md section 1); the others are the mistakes students make most often.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import envmaps, optics
+
+
+def _f(x):
+    return np.asarray(x, np.float64)
+
+
+# ----------------------------------------------------------------------------- lat-long
+
+def latlong_uv_v_flipped(d):
+    """v measured from the bottom pole."""
+    uv = envmaps.latlong_uv(d)
+    return np.stack([uv[..., 0], 1.0 - uv[..., 1]], -1)
+
+
+def latlong_uv_no_offset(d):
+    """u without the + 0.5 (the seam in the middle of the image)."""
+    uv = envmaps.latlong_uv(d)
+    return np.stack([uv[..., 0] - 0.5, uv[..., 1]], -1)
+
+
+def latlong_uv_mirrored(d):
+    """u running the other way round (atan(-d.x, -d.z))."""
+    d = _f(d)
+    return envmaps.latlong_uv(d * np.array([-1.0, 1.0, 1.0]))
+
+
+def latlong_uv_atan_swapped(d):
+    """atan(-d.z, d.x) instead of atan(d.x, -d.z)."""
+    d = _f(d)
+    uv = envmaps.latlong_uv(d)
+    u = 0.5 + np.arctan2(-d[..., 2], d[..., 0]) / (2 * np.pi)
+    return np.stack([u, uv[..., 1]], -1)
+
+
+def latlong_dir_theta_from_bottom(uv):
+    """theta = pi (1 - v): the image upside down."""
+    uv = _f(uv)
+    return envmaps.latlong_dir(np.stack([uv[..., 0], 1.0 - uv[..., 1]], -1))
+
+
+def latlong_dir_no_offset(uv):
+    """phi = 2 pi u (half a turn off)."""
+    uv = _f(uv)
+    return envmaps.latlong_dir(np.stack([uv[..., 0] + 0.5, uv[..., 1]], -1))
+
+
+# ----------------------------------------------------------------------------- refraction
+
+def refract_bec97_slide_k(L, N, n):
+    """The slide's k = n sqrt(1 + (w - n)(w + n)) (extra factor n)."""
+    return optics.refract_bec97_slide(L, N, n)
+
+
+def refract_bec97_eta_inverted(L, N, n):
+    """n = n2/n1 (the slide's IOR) where n1/n2 is meant."""
+    return optics.refract_bec97(L, N, 1.0 / _f(n))
+
+
+def refract_bec97_l_as_i(L, N, n):
+    """L taken as pointing toward the surface (the formula applied to -L)."""
+    with np.errstate(invalid="ignore"):
+        w = _f(n) * np.sum(-_f(L) * _f(N), -1)
+        n = _f(n)
+        rad = 1.0 + (w - n) * (w + n)
+        k = np.sqrt(np.maximum(rad, 0.0))
+        t = (w - k)[..., None] * _f(N) + n[..., None] * _f(L)
+    return np.where((rad < 0)[..., None], 0.0, t)
+
+
+def refract_bec97_no_tir(L, N, n):
+    """No total-internal-reflection test: sqrt of a negative radicand (NaN in GLSL)."""
+    L, N, n = _f(L), _f(N), _f(n)
+    w = n * np.sum(L * N, -1)
+    with np.errstate(invalid="ignore"):
+        k = np.sqrt(1.0 + (w - n) * (w + n))
+    return (w - k)[..., None] * N - n[..., None] * L
+
+
+# ----------------------------------------------------------------------------- Fresnel
+
+def _r0(n1, n2):
+    return ((_f(n1) - _f(n2)) / (_f(n1) + _f(n2))) ** 2
+
+
+def fresnel_schlick_slide_exponent(cos_i, n1, n2):
+    """The slide's R0 + (1 - R0)^5 cos^5."""
+    c = np.clip(_f(cos_i), 0.0, 1.0)
+    r0 = _r0(n1, n2)
+    return r0 + (1.0 - r0) ** 5 * c ** 5
+
+
+def fresnel_schlick_theta_i_inside(cos_i, n1, n2):
+    """Schlick with cos(theta_i) on both sides of the interface (no theta_t, no TIR)."""
+    c = np.clip(_f(cos_i), 0.0, 1.0)
+    r0 = _r0(n1, n2)
+    return r0 + (1.0 - r0) * (1.0 - c) ** 5
+
+
+def fresnel_schlick_r0_not_squared(cos_i, n1, n2):
+    """R0 = |n1 - n2| / (n1 + n2), not squared (theta_t handled correctly)."""
+    ci = np.clip(_f(cos_i), 0.0, 1.0)
+    n1, n2 = np.broadcast_arrays(_f(n1), _f(n2))
+    r0 = np.abs(n1 - n2) / (n1 + n2)
+    k = 1.0 - (n1 / n2) ** 2 * (1.0 - ci * ci)
+    c = np.where(n1 > n2, np.sqrt(np.maximum(k, 0.0)), ci)
+    r = r0 + (1.0 - r0) * (1.0 - c) ** 5
+    return np.where((n1 > n2) & (k <= 0.0), 1.0, r)
+
+
+def _rs_rp(cos_i, n1, n2):
+    ci = np.clip(_f(cos_i), 0.0, 1.0)
+    n1, n2 = _f(n1), _f(n2)
+    k = 1.0 - (n1 / n2) ** 2 * (1.0 - ci * ci)
+    ct = np.sqrt(np.maximum(k, 0.0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rs = (n1 * ci - n2 * ct) / (n1 * ci + n2 * ct)
+        rp = (n2 * ci - n1 * ct) / (n2 * ci + n1 * ct)
+    return rs, rp, k <= 0.0
+
+
+def fresnel_exact_minus(cos_i, n1, n2):
+    """The slide's sign: (rs^2 - rp^2) / 2."""
+    rs, rp, tir = _rs_rp(cos_i, n1, n2)
+    return np.where(tir, 1.0, 0.5 * (rs * rs - rp * rp))
+
+
+def fresnel_exact_no_half(cos_i, n1, n2):
+    """rs^2 + rp^2 without the 1/2."""
+    rs, rp, tir = _rs_rp(cos_i, n1, n2)
+    return np.where(tir, 1.0, rs * rs + rp * rp)
+
+
+def fresnel_exact_n_swapped(cos_i, n1, n2):
+    """n1 and n2 exchanged."""
+    return optics.fresnel_exact(cos_i, n2, n1)
+
+
+# ----------------------------------------------------------------------------- absorption
+
+def absorption_sigma_log10(color, depth):
+    """-log10(color) / depth."""
+    return optics.absorption_sigma(color, depth) / np.log(10.0)
+
+
+def absorption_sigma_positive_log(color, depth):
+    """ln(color) / depth (the minus sign missing)."""
+    return -optics.absorption_sigma(color, depth)
+
+
+def absorption_sigma_times_depth(color, depth):
+    """-ln(color) * depth."""
+    c = np.clip(_f(color), 1e-4, 1.0)
+    return -np.log(c) * _f(depth)[..., None]
+
+
+def absorption_sigma_unclamped(color, depth):
+    """-ln(color) / depth without clamping black to 1e-4 (inf for a black channel)."""
+    with np.errstate(divide="ignore"):
+        return -np.log(_f(color)) / _f(depth)[..., None]
+
+
+def beer_lambert_no_minus(sigma, d):
+    """exp(+sigma d)."""
+    with np.errstate(over="ignore"):
+        return np.exp(np.minimum(_f(sigma) * np.maximum(_f(d), 0.0)[..., None], 80.0))
+
+
+def beer_lambert_negative_d(sigma, d):
+    """exp(-sigma d) without clamping d at 0."""
+    with np.errstate(over="ignore"):
+        return np.exp(-np.minimum(_f(sigma) * _f(d)[..., None], 80.0))
+
+
+# ----------------------------------------------------------------------------- thickness
+
+def two_pass_thickness_signed(t_front, t_back, start_inside):
+    """t_back - t_front, nothing clamped, no missing faces handled."""
+    return _f(t_back) - _f(t_front)
+
+
+def two_pass_thickness_swapped(t_front, t_back, start_inside):
+    """max(t_front - t_back, 0)."""
+    return np.maximum(_f(t_front) - _f(t_back), 0.0)
+
+
+def two_pass_thickness_sum(t_front, t_back, start_inside):
+    """t_front + t_back."""
+    return _f(t_front) + _f(t_back)
+
+
+def two_pass_thickness_no_missing_front(t_front, t_back, start_inside):
+    """max(t_back - t_front, 0) everywhere: a missing front face (t_front = 0) gives t_back
+    even with the camera outside."""
+    return np.where(_f(t_back) > 0.0, np.maximum(_f(t_back) - _f(t_front), 0.0), 0.0)
+
+
+def two_pass_thickness_no_inside(t_front, t_back, start_inside):
+    """0 wherever the front face is missing, even with the camera inside the object."""
+    tf, tb = _f(t_front), _f(t_back)
+    return np.where((tb > 0.0) & (tf > 0.0), np.maximum(tb - tf, 0.0), 0.0)

@@ -1,0 +1,121 @@
+"""Expected results: the float64 twin over each function test's inputs, glfx's own render of
+each scene test. They are computed once into ``.npz`` files (one per test) and reused while
+the test, glfx's reference chunk and the glfx version stay the same.
+
+Public expected results go beside the scaffold (``glfx assignment export``); hidden ones only
+into the grading bundle (``glfx grade --package``); ``glfx check`` and a lecturer's local
+``glfx grade`` compute missing ones into a cache folder.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from . import compose, registry, spec
+from .. import __version__
+
+#: A student edition (``glfx assignment edition``) has scaffolds for chunks: it cannot make references.
+STUDENT_EDITION = (Path(__file__).resolve().parent.parent / "data" / "STUDENT_EDITION").exists()
+_PARAM = re.compile(r"^\s*(?:in\s+|const\s+)*([A-Za-z_]\w*)\s+([A-Za-z_]\w*)\s*$")
+
+
+def reference_signature(assignment, function: str):
+    """``(return type, [(type, name), ...])`` of ``function`` in glfx's own chunk."""
+    heads = compose.signatures(compose.reference_source(assignment.chunk))
+    if function not in heads:
+        raise spec.SpecError(f"assignment {assignment.name}: glfx's {assignment.chunk} defines no {function}()")
+    head = heads[function]
+    ret = head.split()[0]
+    inner = head[head.index("(") + 1:head.rindex(")")].strip()
+    params = []
+    for p in filter(None, (s.strip() for s in inner.split(","))):
+        m = _PARAM.match(p)
+        if not m:
+            raise spec.SpecError(f"cannot read parameter {p!r} of {function}")
+        params.append((m.group(1), m.group(2)))
+    return ret, params
+
+
+def cache_root() -> Path:
+    """``$GLFX_CACHE`` or ``$XDG_CACHE_HOME/glfx`` (default ``~/.cache/glfx``), ``/grading``."""
+    base = os.environ.get("GLFX_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "glfx"
+    return Path(base) / "grading"
+
+
+def expected_key(assignment, test) -> str:
+    """Hash of everything an expected result depends on."""
+    h = hashlib.sha1()
+    fields = {k: v for k, v in vars(test).items() if k not in ("points", "visibility", "timeout_s", "memory_mb", "name")}
+    h.update(repr(sorted(fields.items())).encode())
+    h.update(compose.reference_source(assignment.chunk).encode())
+    h.update(__version__.encode())
+    return h.hexdigest()[:20]
+
+
+def path_for(data_dir, test) -> Path:
+    return Path(data_dir) / f"{test.id}.npz"
+
+
+def load(data_dir, assignment, test, *, check_key=True) -> dict | None:
+    """The stored expected data of ``test``, or None when missing or stale."""
+    p = path_for(data_dir, test)
+    if not p.is_file():
+        return None
+    with np.load(p, allow_pickle=False) as z:
+        data = {k: z[k] for k in z.files}
+    if check_key and str(data.get("key", "")) != expected_key(assignment, test):
+        return None
+    return data
+
+
+def function_expected(assignment, test) -> dict:
+    """Inputs and twin outputs of a function test (no GL needed)."""
+    ret, params = reference_signature(assignment, test.function)
+    inputs = spec.make_inputs(test, params)
+    fn = registry.twin(test.function)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        expected = np.asarray(fn(*[inputs[p] for _, p in params]), np.float64)
+    return {**{f"in_{k}": v for k, v in inputs.items()}, "expected": expected}
+
+
+def scene_job(test, composition=None) -> dict:
+    return {"kind": "scene", "composition": composition, "scene": test.scene, "scene_params": test.params,
+            "options": test.options, "size": test.size}
+
+
+def build(assignment, tests, data_dir, sandbox, *, force=False) -> list:
+    """Make sure every test in ``tests`` has expected data in ``data_dir``.
+
+    Scene references are rendered with glfx's own chunk in a child process. Returns the
+    paths written. A reference that cannot be made is a lecturer's error: RuntimeError.
+    """
+    data_dir = Path(data_dir)
+    data_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for t in tests:
+        if not force and load(data_dir, assignment, t) is not None:
+            continue
+        if STUDENT_EDITION:
+            raise RuntimeError("this is a student edition of glfx (its assigned chunks are scaffolds), so it cannot "
+                               f"compute the expected results of {t.name!r}: use the expected/ folder that "
+                               "`glfx assignment export` wrote, or install the regular glfx")
+        if t.kind == "function":
+            data = function_expected(assignment, t)
+        else:
+            out = sandbox.run(scene_job(t), timeout_s=max(t.timeout_s, 60.0), memory_mb=max(t.memory_mb, 2048))
+            if out.status != "ok":
+                raise RuntimeError(f"reference render of test {t.name!r} failed ({out.status}): {out.message}")
+            if not np.all(np.isfinite(out.value)):
+                raise RuntimeError(f"reference render of test {t.name!r} has non-finite pixels")
+            data = {"expected": out.value}
+        data["key"] = np.array(expected_key(assignment, t))
+        p = path_for(data_dir, t)
+        np.savez_compressed(p, **data)
+        written.append(p)
+    return written

@@ -1,0 +1,240 @@
+"""The assignments: which chunk a student rewrites, which functions, and the known mistakes.
+
+Each :class:`Assignment` names a glfx chunk (the reference solution), the student's file that
+replaces it, and the functions in it the student writes. Public material (scaffold, README,
+public tests) lives in ``lessons/assignments/<name>/``, shipped in the package as
+``glfx/grading/assignments`` (a link); hidden tests live in ``grading/hidden/<name>/`` at the
+top of a checkout and nowhere in the package.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import mistakes as _m
+
+_HERE = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class Mistake:
+    """A known wrong version of an assigned function, recognised to give a helpful hint.
+
+    Parameters
+    ----------
+    function : str
+        The assigned GLSL function it imitates.
+    twin : callable
+        float64 numpy function with the same arguments as ``function``.
+    message : str
+        What the student most likely did and how to fix it.
+    """
+    function: str
+    twin: object
+    message: str
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """One assignment.
+
+    Parameters
+    ----------
+    name : str
+        Short name (``"fresnel"``): the folder and the ``--assignment`` value.
+    title : str
+        One line for listings.
+    chunk : str
+        The glfx chunk the student's file replaces (``"optics/fresnel.glsl"``).
+    student_file : str
+        File name the student edits and submits (``"fresnel.glsl"``).
+    functions : tuple of str
+        The functions the student writes; the rest of the chunk is kept from glfx.
+    lesson : str
+        The lesson notebook that teaches it.
+    mistakes : tuple of Mistake
+        Known wrong versions, recognised in the output of a failing test.
+    """
+    name: str
+    title: str
+    chunk: str
+    student_file: str
+    functions: tuple
+    lesson: str = ""
+    mistakes: tuple = field(default_factory=tuple)
+
+    @property
+    def folder(self) -> Path:
+        """The public assignment folder (scaffold, README, public tests)."""
+        return assignments_root() / self.name
+
+    @property
+    def public_tests(self) -> Path:
+        return self.folder / "tests.toml"
+
+    @property
+    def scaffold(self) -> Path:
+        return self.folder / self.student_file
+
+    def hidden_tests(self, hidden_root=None) -> Path | None:
+        """The hidden test file, when this is a checkout or a grading bundle provides one."""
+        root = Path(hidden_root) if hidden_root else hidden_root_default()
+        p = root / self.name / "tests.toml" if root else None
+        return p if p is not None and p.is_file() else None
+
+    def mistakes_of(self, function: str) -> list:
+        return [m for m in self.mistakes if m.function == function]
+
+
+def assignments_root() -> Path:
+    """``glfx/grading/assignments`` (installed) or ``lessons/assignments`` (checkout)."""
+    for p in (_HERE / "assignments", _HERE.parent.parent / "lessons" / "assignments"):
+        if p.is_dir():
+            return p
+    raise FileNotFoundError("the assignment folders are missing from this glfx installation "
+                            "(expected glfx/grading/assignments or lessons/assignments)")
+
+
+def hidden_root_default() -> Path | None:
+    """Hidden tests: ``$GLFX_HIDDEN_TESTS`` or ``grading/hidden`` beside the package (a checkout)."""
+    env = os.environ.get("GLFX_HIDDEN_TESTS")
+    if env:
+        return Path(env)
+    p = _HERE.parent.parent / "grading" / "hidden"
+    return p if p.is_dir() else None
+
+
+TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness")
+
+
+def twin(function: str):
+    """The float64 twin of GLSL function ``function`` (same name, same arguments)."""
+    for mod in TWIN_MODULES:
+        try:
+            m = importlib.import_module(mod)
+        except ImportError:
+            continue
+        if callable(getattr(m, function, None)):
+            return getattr(m, function)
+    raise LookupError(f"no float64 twin named {function!r} in {', '.join(TWIN_MODULES)}")
+
+
+def _mk(function, twin_fn, message):
+    return Mistake(function, twin_fn, message)
+
+
+ASSIGNMENTS: dict[str, Assignment] = {a.name: a for a in (
+    Assignment(
+        "envmap", "Lat-long environment lookup (Blinn & Newell 1976)", "envmap/latlong.glsl", "latlong.glsl",
+        ("latlong_uv", "latlong_dir"), lesson="lessons/01_environment_maps.ipynb",
+        mistakes=(
+            _mk("latlong_uv", _m.latlong_uv_v_flipped,
+                "v looks flipped: v = 0 is straight UP (+Y), v = 1 straight down; use "
+                "v = atan(length(d.xz), d.y) / pi."),
+            _mk("latlong_uv", _m.latlong_uv_no_offset,
+                "u is off by half a turn: the centre column (u = 0.5) looks down -Z, so "
+                "u = 0.5 + atan(d.x, -d.z) / (2 pi)."),
+            _mk("latlong_uv", _m.latlong_uv_mirrored,
+                "u runs the wrong way round: u = 0.75 must look toward +X; check the signs in "
+                "atan(d.x, -d.z)."),
+            _mk("latlong_uv", _m.latlong_uv_atan_swapped,
+                "atan's arguments look swapped: GLSL atan(y, x) is atan2; the azimuth is "
+                "atan(d.x, -d.z)."),
+            _mk("latlong_dir", _m.latlong_dir_theta_from_bottom,
+                "theta is measured from the wrong pole: theta = pi v is 0 straight up, so "
+                "d.y = cos(theta)."),
+            _mk("latlong_dir", _m.latlong_dir_no_offset,
+                "phi is off by half a turn: phi = 2 pi (u - 0.5)."),
+        )),
+    Assignment(
+        "refract", "Refraction direction, Bec 1997 corrected", "optics/refract_bec97.glsl", "refract_bec97.glsl",
+        ("refract_bec97",), lesson="lessons/02_refraction.ipynb",
+        mistakes=(
+            _mk("refract_bec97", _m.refract_bec97_slide_k,
+                "This is the slide's k = n sqrt(1 + (w - n)(w + n)) with the extra factor n (an "
+                "erratum): k must be sqrt(1 + (w - n)(w + n)), which is cos(theta_t); with the "
+                "extra n the result is not unit length and bends the wrong amount."),
+            _mk("refract_bec97", _m.refract_bec97_eta_inverted,
+                "Your directions match n inverted: n is n1/n2 (incident side over far side, GLSL's "
+                "eta), not the slide's IOR n2/n1."),
+            _mk("refract_bec97", _m.refract_bec97_l_as_i,
+                "L points AWAY from the surface (L = -I, toward the viewer): your result matches "
+                "the formula applied to -L."),
+            _mk("refract_bec97", _m.refract_bec97_no_tir,
+                "Total internal reflection: when 1 + (w - n)(w + n) < 0 there is no refracted ray; "
+                "return vec3(0.0) as GLSL refract() does (sqrt of a negative number is undefined)."),
+        )),
+    Assignment(
+        "fresnel", "Fresnel reflectance: Schlick and exact", "optics/fresnel.glsl", "fresnel.glsl",
+        ("fresnel_schlick", "fresnel_exact"), lesson="lessons/03_fresnel.ipynb",
+        mistakes=(
+            _mk("fresnel_schlick", _m.fresnel_schlick_slide_exponent,
+                "This is the slide's R0 + (1 - R0)^5 cos^5 (an erratum): the fifth power belongs "
+                "on (1 - cos): R0 + (1 - R0)(1 - cos)^5. At normal incidence the slide's form "
+                "gives 0.86 for glass instead of 0.04."),
+            _mk("fresnel_schlick", _m.fresnel_schlick_theta_i_inside,
+                "Leaving the denser medium (n1 > n2) Schlick must use cos(theta_t), and return 1 "
+                "beyond the critical angle (total internal reflection)."),
+            _mk("fresnel_schlick", _m.fresnel_schlick_r0_not_squared,
+                "R0 = ((n1 - n2) / (n1 + n2))^2: the ratio must be squared."),
+            _mk("fresnel_exact", _m.fresnel_exact_minus,
+                "R = (rs^2 + rp^2) / 2: the s and p reflectances are averaged (the slide's minus "
+                "sign and its 1/2 on one term only are errata)."),
+            _mk("fresnel_exact", _m.fresnel_exact_no_half,
+                "R is the AVERAGE of rs^2 and rp^2: multiply their sum by 1/2."),
+            _mk("fresnel_exact", _m.fresnel_exact_n_swapped,
+                "n1 and n2 look swapped: n1 is the index on the incident side, and "
+                "cos(theta_t) = sqrt(1 - (n1/n2)^2 (1 - cos_i^2))."),
+        )),
+    Assignment(
+        "beer_lambert", "Beer-Lambert absorption from a colour at a depth", "optics/beer_lambert.glsl",
+        "beer_lambert.glsl", ("absorption_sigma", "beer_lambert"), lesson="lessons/04_absorption.ipynb",
+        mistakes=(
+            _mk("absorption_sigma", _m.absorption_sigma_log10,
+                "Use the natural logarithm: GLSL log() is ln, so sigma = -log(color) / depth "
+                "(a base-10 absorbance needs a factor ln 10)."),
+            _mk("absorption_sigma", _m.absorption_sigma_positive_log,
+                "sigma must be positive: ln(color) < 0 for a colour below 1, so sigma = -ln(color) / depth."),
+            _mk("absorption_sigma", _m.absorption_sigma_times_depth,
+                "Divide by the depth: T(depth) = color means exp(-sigma depth) = color, so "
+                "sigma = -ln(color) / depth."),
+            _mk("absorption_sigma", _m.absorption_sigma_unclamped,
+                "A black channel gives ln(0) = -inf: clamp the colour to at least 1e-4 first, so "
+                "sigma stays finite (sigma = inf times d = 0 is NaN)."),
+            _mk("beer_lambert", _m.beer_lambert_no_minus,
+                "Transmittance falls with distance: T = exp(-sigma d), with the minus sign."),
+            _mk("beer_lambert", _m.beer_lambert_negative_d,
+                "A negative thickness (depth precision) must count as 0: use max(d, 0.0), or T "
+                "exceeds 1."),
+        )),
+    Assignment(
+        "thickness", "Two-pass thickness of a convex object", "thickness/two_pass.glsl", "two_pass.glsl",
+        ("two_pass_thickness",), lesson="lessons/04_absorption.ipynb",
+        mistakes=(
+            _mk("two_pass_thickness", _m.two_pass_thickness_signed,
+                "Front and back silhouettes rasterise slightly differently, so t_back - t_front can come "
+                "out negative, and a pass that drew nothing leaves t = 0: clamp the thickness to 0 and "
+                "handle the missing faces."),
+            _mk("two_pass_thickness", _m.two_pass_thickness_swapped,
+                "The ray enters at the front face and leaves at the back face: the thickness is "
+                "t_back - t_front, not the other way round."),
+            _mk("two_pass_thickness", _m.two_pass_thickness_sum,
+                "The thickness is the DIFFERENCE of the two distances along the ray, not their sum."),
+            _mk("two_pass_thickness", _m.two_pass_thickness_no_missing_front,
+                "t_front = 0 means the front pass drew nothing there: with the camera outside "
+                "(start_inside = 0) the ray never entered the object, so the thickness is 0."),
+            _mk("two_pass_thickness", _m.two_pass_thickness_no_inside,
+                "With the camera inside the object (start_inside = 1) there is no front face in "
+                "front of the eye: the segment starts at the eye, so the thickness is t_back."),
+        )),
+)}
+
+
+def get(name: str) -> Assignment:
+    """The assignment called ``name``; a ValueError lists the known ones."""
+    try:
+        return ASSIGNMENTS[name]
+    except KeyError:
+        raise ValueError(f"no assignment named {name!r}; known: {', '.join(ASSIGNMENTS)}") from None

@@ -1,0 +1,93 @@
+"""Scenes the assignment tests render, by name, with their parameters from the test file.
+
+Each builder returns a fresh :class:`glfx.Scene`; the test's ``options`` pick the rungs
+(``envmap``, ``fresnel``, ``thickness``, ...). They are small on purpose: a scene test renders
+at 64x64 to 128x128 and takes a fraction of a second on llvmpipe.
+
+================ ====================================================================
+name             what it exercises
+================ ====================================================================
+latlong_view     the background through a lat-long map of a coded test pattern
+mirror_sphere    a mirror sphere reflecting that pattern (the lookup per fragment)
+glass_sphere     a glass sphere (refraction, Fresnel; absorption when coloured)
+glass_box        a rotated glass cube (flat faces, long and short chords)
+================ ====================================================================
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import meshes
+from ..materials import Glass, Mirror
+from ..scene import Camera, Environment, Object, Scene
+
+
+def coded_pattern(height: int = 64) -> np.ndarray:
+    """A lat-long image whose every texel says where it is: red grows with u, green with v,
+    blue is a 12 x 6 checkerboard, and a bright marker sits at u = 0.75 (toward +X).
+
+    Parameters
+    ----------
+    height : int, default 64
+        Rows (the width is twice that), >= 8.
+    """
+    if height < 8:
+        raise ValueError(f"coded_pattern height must be >= 8 rows; got {height}")
+    h, w = height, 2 * height
+    u = (np.arange(w) + 0.5) / w
+    v = (np.arange(h) + 0.5) / h
+    uu, vv = np.meshgrid(u, v)
+    check = ((np.floor(uu * 12) + np.floor(vv * 6)) % 2).astype(np.float64)
+    img = np.stack([0.1 + 0.8 * uu, 0.1 + 0.8 * vv, 0.15 + 0.6 * check], -1)
+    marker = (np.abs(uu - 0.75) < 0.03) & (np.abs(vv - 0.5) < 0.06)
+    img[marker] = (2.0, 2.0, 0.2)
+    return img.astype(np.float32)
+
+
+def _camera(eye, target, fov_y):
+    return Camera(eye=tuple(eye), target=tuple(target), up=(0.0, 1.0, 0.0), fov_y=float(fov_y))
+
+
+def latlong_view(target=(0.0, 0.0, -1.0), fov_y=100.0, pattern=64):
+    """Camera at the origin looking at ``target`` through a lat-long map of :func:`coded_pattern`."""
+    return Scene(camera=_camera((0.0, 0.0, 0.0), target, fov_y),
+                 environment=Environment.latlong(coded_pattern(pattern)), objects=[])
+
+
+def mirror_sphere(eye=(0.0, 0.0, 3.0), fov_y=45.0, pattern=64):
+    """A unit mirror sphere in the :func:`coded_pattern` environment."""
+    return Scene(camera=_camera(eye, (0.0, 0.0, 0.0), fov_y), environment=Environment.latlong(coded_pattern(pattern)),
+                 objects=[Object(meshes.sphere(1.0, 3), Mirror((1.0, 1.0, 1.0)))])
+
+
+def glass_sphere(ior=1.5, absorption_color=None, absorption_depth=1.0, eye=(0.0, 0.0, 4.0), fov_y=35.0,
+                 environment="studio"):
+    """A unit glass sphere in a procedural environment."""
+    glass = Glass(ior=ior if not isinstance(ior, list) else tuple(ior),
+                  absorption_color=None if absorption_color is None else tuple(absorption_color),
+                  absorption_depth=absorption_depth)
+    return Scene(camera=_camera(eye, (0.0, 0.0, 0.0), fov_y), environment=Environment.procedural(environment),
+                 objects=[Object(meshes.sphere(1.0, 3), glass)])
+
+
+def glass_box(ior=1.5, absorption_color=(0.3, 0.6, 0.9), absorption_depth=0.5, eye=(1.6, 1.2, 3.2), fov_y=35.0,
+              environment="studio"):
+    """A rotated glass cube of side 1.4 in a procedural environment."""
+    glass = Glass(ior=ior, absorption_color=None if absorption_color is None else tuple(absorption_color),
+                  absorption_depth=absorption_depth)
+    return Scene(camera=_camera(eye, (0.0, 0.0, 0.0), fov_y), environment=Environment.procedural(environment),
+                 objects=[Object(meshes.box((1.4, 1.4, 1.4)), glass)])
+
+
+SCENES = {"latlong_view": latlong_view, "mirror_sphere": mirror_sphere, "glass_sphere": glass_sphere,
+          "glass_box": glass_box}
+
+
+def build(name: str, **params) -> Scene:
+    """The scene ``name`` with ``params``; a ValueError names the known scenes or parameters."""
+    if name not in SCENES:
+        raise ValueError(f"no grading scene {name!r}; known: {', '.join(SCENES)}")
+    try:
+        return SCENES[name](**params)
+    except TypeError as e:
+        raise ValueError(f"grading scene {name!r}: {e}") from None

@@ -1,0 +1,181 @@
+"""Scores from error bands (function tests) and SSIM bands (scene tests), with messages.
+
+A function test's score is its points times the fraction of the first band whose error bound
+holds the largest error over all rows; a scene test's, the first SSIM band it reaches. NaN or
+infinite results score 0. When a result misses, the message says by how much, and, if it
+matches a known mistake (:mod:`glfx.grading.mistakes`), what the mistake is. Messages of
+hidden tests never quote inputs or expected values.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+STATUS_TEXT = {
+    "timeout": "0 points: {message}.",
+    "crash": "0 points: {message}.",
+    "memory": "0 points: the test {message} (the limit is {memory_mb} MiB).",
+    "compile_error": "0 points: your file does not compile.\n{message}",
+    "signature": "0 points: {message}.",
+    "error": "0 points: the test could not run: {message}",
+    "nan": "0 points: {message}. Your function returns NaN or infinity for some inputs this scene uses "
+           "(the function tests show which).",
+}
+
+
+@dataclass
+class Result:
+    """One scored test, ready for results.json or a check report."""
+    name: str
+    id: str
+    kind: str
+    score: float
+    max_score: float
+    output: str
+    visibility: str = "visible"
+    wall_s: float = 0.0
+    outcome: str = "ok"
+    measured: float | None = None
+    actual: object = field(default=None, repr=False)
+    expected: object = field(default=None, repr=False)
+
+    @property
+    def passed(self) -> bool:
+        return self.score >= self.max_score - 1e-9
+
+    def gradescope(self) -> dict:
+        return {"name": self.name, "score": round(self.score, 4), "max_score": self.max_score,
+                "status": "passed" if self.passed else "failed", "output": self.output,
+                "output_format": "text", "visibility": self.visibility}
+
+
+def _points(case, frac):
+    return round(case.points * frac, 4)
+
+
+def failed(case, outcome) -> Result:
+    """0 points for a test whose child did not deliver a result."""
+    text = STATUS_TEXT.get(outcome.status, "0 points: {message}").format(message=outcome.message.rstrip("."),
+                                                                       memory_mb=case.memory_mb)
+    return Result(case.name, case.id, case.kind, 0.0, case.points, text, case.visibility, outcome.wall_s,
+                  outcome.status)
+
+
+def _wrapped_error(got, exp, wrap):
+    err = np.abs(got - exp)
+    if wrap and err.ndim == 2:
+        for i, p in enumerate(wrap[:err.shape[1]]):
+            if p > 0:
+                d = np.mod(got[:, i] - exp[:, i] + p / 2, p) - p / 2
+                err[:, i] = np.abs(d)
+    return err.reshape(len(err), -1).max(-1)
+
+
+def _fmt(a):
+    a = np.asarray(a, np.float64)
+    if a.ndim == 0:
+        return f"{float(a):.6g}"
+    return "(" + ", ".join(f"{x:.6g}" for x in a.ravel()) + ")"
+
+
+def _row_text(data, row, got, exp):
+    ins = ", ".join(f"{k[3:]}={_fmt(v[row])}" for k, v in data.items() if k.startswith("in_"))
+    return f"at {ins}: expected {_fmt(exp[row])}, got {_fmt(got[row])}"
+
+
+def hint(assignment, case, data, got) -> str:
+    """The message of the first known mistake the results match, or ''."""
+    exp = data["expected"]
+    tol = max(10 * case.full_tolerance, 1e-4)
+    flat = got.reshape(len(got), -1)
+    if len(got) > 1 and np.all(flat == flat[:1]):
+        return ("Hint: your function returns the same value for every input: is it still the scaffold's "
+                "placeholder?")
+    from .references import reference_signature
+    inputs = [data[f"in_{p}"] for _, p in reference_signature(assignment, case.function)[1]]
+    for m in assignment.mistakes_of(case.function):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            try:
+                want = np.asarray(m.twin(*inputs), np.float64).reshape(exp.shape)
+            except (ValueError, TypeError):
+                continue
+            dist = _wrapped_error(np.nan_to_num(want, nan=1e30), exp, case.wrap) > tol
+            if not dist.any():
+                continue
+            both_nan = ~np.isfinite(want) & ~np.isfinite(got)
+            near = _wrapped_error(np.nan_to_num(got, nan=-1e30), np.nan_to_num(want, nan=1e30), case.wrap) <= tol
+            rows = (both_nan.reshape(len(got), -1).all(-1) | near)[dist]
+        if rows.mean() >= 0.9:
+            return "Hint: " + m.message
+    return ""
+
+
+def score_function(assignment, case, data, outcome, *, detail: bool) -> Result:
+    """Score a function test. ``detail`` (public tests) quotes the worst row's inputs."""
+    if outcome.status != "ok":
+        return failed(case, outcome)
+    exp = np.asarray(data["expected"], np.float64)
+    got = np.asarray(outcome.value, np.float64)
+    r = Result(case.name, case.id, case.kind, 0.0, case.points, "", case.visibility, outcome.wall_s, "ok",
+               actual=got, expected=exp)
+    if got.shape != exp.shape:
+        r.output = f"0 points: {case.function} returned shape {got.shape}; expected {exp.shape}."
+        return r
+    rows = got.reshape(len(got), -1)
+    bad = ~np.isfinite(rows).all(-1)
+    if bad.any():
+        first = int(np.argmax(bad))
+        r.output = (f"0 points: {int(bad.sum())} of {len(got)} results are NaN or infinite"
+                    + (f" (first {_row_text(data, first, got, exp)})" if detail else "") + ". A NaN usually "
+                    "comes from sqrt or log of a negative number, 0/0, or normalize(vec3(0)).")
+        h = hint(assignment, case, data, got)
+        r.output += ("\n" + h) if h else ""
+        return r
+    err = _wrapped_error(got, exp, case.wrap)
+    worst = float(err.max())
+    frac = case.band_fraction(worst)
+    r.score, r.measured = _points(case, frac), worst
+    tol = case.full_tolerance
+    inside = int((err <= tol).sum())
+    head = f"{r.score:g}/{case.points:g} points: largest error {worst:.3g} (full marks need <= {tol:g}); " \
+           f"{inside} of {len(got)} rows within it."
+    if frac < 1.0:
+        bands = ", ".join(f"<= {t:g}: {f:.0%}" for t, f in case.bands)
+        head += f" Bands: {bands}."
+        if detail:
+            head += f"\nWorst row {_row_text(data, int(err.argmax()), got, exp)}."
+        h = hint(assignment, case, data, got)
+        head += ("\n" + h) if h else ""
+    r.output = head
+    return r
+
+
+def score_scene(case, data, outcome) -> Result:
+    """Score a scene test by SSIM against glfx's own render (CONVENTIONS.md settings)."""
+    from .. import metrics
+    if outcome.status != "ok":
+        return failed(case, outcome)
+    exp = np.asarray(data["expected"], np.float32)
+    got = np.asarray(outcome.value, np.float32)
+    r = Result(case.name, case.id, case.kind, 0.0, case.points, "", case.visibility, outcome.wall_s, "ok",
+               actual=got, expected=exp)
+    if got.shape != exp.shape:
+        r.output = f"0 points: the render has shape {got.shape}; expected {exp.shape}."
+        return r
+    bad = ~np.isfinite(got).all(-1)
+    if bad.any():
+        r.output = (f"0 points: {int(bad.sum())} of {bad.size} pixels are NaN or infinite: your function returns "
+                    "NaN or infinity for some inputs this scene uses (run the function tests to find which).")
+        return r
+    s = metrics.ssim(got, exp, exposure=case.exposure)
+    frac = case.band_fraction(s)
+    r.score, r.measured = _points(case, frac), s
+    r.output = f"{r.score:g}/{case.points:g} points: SSIM {s:.4f} against glfx's own render " \
+               f"(full marks need >= {case.full_tolerance:g})."
+    if frac < 1.0:
+        bands = ", ".join(f">= {t:g}: {f:.0%}" for t, f in case.ssim_bands)
+        r.output += f" Bands: {bands}. Largest pixel difference {metrics.max_abs(got, exp):.3g} (linear)."
+    return r

@@ -1,0 +1,284 @@
+"""Image-space multiple refraction: back- and front-face layers, Wyman's precompute, the exit probe.
+
+Slide "Multiple Refractions" (PHYSICS.md section 6). Three rungs between the single interface and
+the traced reference share one idea: the glass object's far side is rasterised into a layer per
+pixel, so the refracted ray can find its second interface in image space.
+
+=================  ===========================  ==============================================
+``refraction=``    passes before the surface    the second interface
+=================  ===========================  ==============================================
+``wyman``          back faces, ``d_N`` (once)   P2 = P1 + d~ T1 (Wyman 2005), normal at P2's pixel
+``two-interface``  back faces                   march T1 against the back layer (Oliveira &
+                                                Brauwers 2007), ``march_steps`` linear steps
+``davis-wyman``    back faces, front faces      the same against both layers, and on total
+                                                internal reflection reflect and march again,
+                                                up to ``tir_bounces`` times (Davis & Wyman 2007)
+=================  ===========================  ==============================================
+
+A layer (resource ``backfaces[i]`` / ``frontfaces[i]``) is an RGBA32F target holding the nearest
+back (front) face's outward world normal and its distance from the eye along the pixel ray
+(w = 0 where the object is absent). Where an exit point lands off-screen or outside the layer's
+mask, the single interface stands in and the pixel is flagged: the surface pass writes alpha 0
+into the colour target (:func:`coverage`). These modes know the refracted path, so the
+thickness passes (``refraction="single"`` only) are not planned.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import context
+from ..materials import Glass
+from ..planner import Effect, Pass, register_effect
+from ..planner import plan as make_plan
+from ..renderer import EXECUTORS, Frame, default_renderer, executor
+from .environment import bind_env
+from .surface import bind_textures, object_uniforms
+
+IMAGE_SPACE_MODES = ("wyman", "two-interface", "davis-wyman")
+MARCH_REFINE = 8
+"""Bisection steps after the linear march: the exit is found to 1/256 of a step."""
+
+
+# ----------------------------------------------------------------------------- geometry on the CPU
+
+def normal_distances(mesh) -> np.ndarray:
+    """Wyman's ``d_N`` in float64 (the twin of :func:`gpu_normal_distances`, seconds per mesh).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The mesh as drawn (vertex normals outward), object space.
+
+    Returns
+    -------
+    ndarray, shape (V,), float64
+        World units of ``mesh``; 0 where the ray along ``-N`` meets nothing (an open mesh).
+    """
+    from ..reference.trace import first_hits
+    v = np.asarray(mesh.vertices, np.float64)
+    n = np.asarray(mesh.vertex_normals, np.float64)
+    n = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    scale = float(np.ptp(v, axis=0).max()) or 1.0
+    eps = 1e-6 * scale
+    hit, _, t = first_hits(mesh, v - eps * n, -n)
+    return np.where(hit, t + eps, 0.0)
+
+
+def gpu_normal_distances(ctx, gpu_mesh) -> np.ndarray:
+    """Wyman's ``d_N`` for the vertices of ``gpu_mesh.shaded``, ray cast on the GPU through the
+    tracer's BVH (``programs/normal_distance.vert``, transform feedback): milliseconds, float32.
+
+    Parameters
+    ----------
+    ctx : moderngl.Context
+    gpu_mesh : glfx.renderer.GpuMesh
+
+    Returns
+    -------
+    ndarray, shape (V,), float32
+        Object units; 0 where the ray along ``-N`` meets nothing.
+    """
+    import moderngl
+
+    from .. import shaderlib
+    from .trace import BINDINGS, pack_scene
+    m = gpu_mesh.shaded
+    tri = np.asarray(m.triangles, np.float64)
+    nodes, tris, _ = pack_scene(tri, np.zeros_like(tri), np.zeros(len(tri), np.int64))
+    scale = float(np.ptp(m.vertices, axis=0).max()) or 1.0
+    prog = shaderlib.program(ctx, "programs/normal_distance.vert", varyings=("out_distance",))
+    prog["u_epsilon"].value = 1e-5 * scale
+    bufs = [ctx.buffer(nodes.tobytes()), ctx.buffer(tris.tobytes()), ctx.buffer(reserve=4 * len(m.vertices))]
+    vao = ctx.vertex_array(prog, [(gpu_mesh.vbo, "3f 3f", "in_position", "in_normal")])
+    fbo = ctx.simple_framebuffer((1, 1))   # surfaceless EGL: draws need some framebuffer bound
+    bufs += [fbo]
+    try:
+        fbo.use()
+        bufs[0].bind_to_storage_buffer(BINDINGS["nodes"])
+        bufs[1].bind_to_storage_buffer(BINDINGS["triangles"])
+        vao.transform(bufs[2], mode=moderngl.POINTS, vertices=len(m.vertices))
+        return np.frombuffer(bufs[2].read(), np.float32).copy()
+    finally:
+        for o in [vao, *bufs]:
+            o.release()
+
+
+def march_length(obj) -> float:
+    """The longest straight path inside ``obj``: its bounding-sphere diameter, world units."""
+    v = obj.world_vertices()
+    c = (v.min(0) + v.max(0)) / 2
+    return float(2.0 * np.linalg.norm(v - c, axis=1).max())
+
+
+# ----------------------------------------------------------------------------- the effect
+
+def layer_pass(scene, index: int, layer: str) -> Pass:
+    """The pass that rasterises object ``index``'s nearest ``"back"`` or ``"front"`` faces."""
+    if layer not in ("back", "front"):
+        raise ValueError(f"layer must be 'back' or 'front'; got {layer!r}")
+    name = f"{layer}faces[{index}]"
+    mirrored = bool(np.linalg.det(scene.objects[index].transform[:3, :3]) < 0)
+    return Pass(name, "heightfield",
+                f"object {index}'s nearest {layer} faces: outward normal + eye distance (RGBA32F)",
+                object=index, params={"layer": layer, "mirrored": mirrored}, writes=(name,))
+
+
+@register_effect
+class ImageSpaceRefractionEffect(Effect):
+    """The second interface in image space: Wyman, Oliveira & Brauwers, Davis & Wyman."""
+    name = "image-space-refraction"
+    order = 40
+
+    def applies(self, scene, index, obj, opts):
+        return isinstance(obj.material, Glass) and opts["refraction"] in IMAGE_SPACE_MODES
+
+    def defines(self, scene, index, obj, opts):
+        mode = opts["refraction"]
+        if mode == "wyman":
+            return {}
+        d = {"MARCH_STEPS": opts["march_steps"], "MARCH_REFINE": MARCH_REFINE}
+        if mode == "davis-wyman":
+            d.update(HEIGHTFIELD_FRONT=True, TIR_BOUNCES=opts["tir_bounces"])
+        return d
+
+    def params(self, scene, index, obj, opts):
+        textures = {"u_backfaces": f"backfaces[{index}]"}
+        if opts["refraction"] == "davis-wyman":
+            textures["u_frontfaces"] = f"frontfaces[{index}]"
+        return {"textures": textures, "u_march_length": march_length(obj)}
+
+    def object_passes(self, scene, index, obj, opts):
+        passes = [layer_pass(scene, index, "back")]
+        if opts["refraction"] == "davis-wyman":
+            passes.append(layer_pass(scene, index, "front"))
+        if opts["refraction"] == "wyman":
+            passes.append(Pass(f"normal-distance[{index}]", "normal-distance",
+                               f"Wyman's d_N for object {index}'s vertices: ray cast along -N (once per mesh)",
+                               object=index))
+        return passes
+
+
+# ----------------------------------------------------------------------------- executors
+
+@executor("heightfield")
+def run_heightfield(frame, p):
+    ctx = frame.ctx
+    name = p.writes[0]
+    target = frame.target(name, components=4, dtype="f4", depth=True)
+    target["fbo"].use()
+    ctx.viewport = (0, 0, frame.width, frame.height)
+    target["fbo"].clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+    ctx.disable(ctx.BLEND)
+    ctx.enable(ctx.DEPTH_TEST | ctx.CULL_FACE)
+    ctx.front_face = "cw" if p.params.get("mirrored") else "ccw"
+    ctx.cull_face = "front" if p.params["layer"] == "back" else "back"
+    try:
+        prog = frame.program("programs/surface.vert", "programs/heightfield.frag",
+                             defines={"SHADING_FRAGMENT": True})
+        frame.set_uniforms(prog, **object_uniforms(frame, p.object))
+        frame.mesh(p.object).vao(ctx, prog).render(ctx.TRIANGLES)
+    finally:
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)
+        ctx.cull_face = "back"
+        ctx.front_face = "ccw"
+    frame.res[name] = target
+
+
+@executor("normal-distance")
+def run_normal_distance(frame, p):
+    gm = frame.mesh(p.object)
+    gm.attribute(frame.ctx, "in_normal_distance", lambda shaded: gpu_normal_distances(frame.ctx, gm))
+
+
+# ----------------------------------------------------------------------------- flags and the probe
+
+def coverage(renderer=None) -> np.ndarray:
+    """Where the last render's image-space exits were found: (H, W) float32, row 0 at the top.
+
+    1 where the mode found the second interface (and on everything that is not glass), 0 where
+    the exit point was off-screen or outside the back-face mask and the single interface stood in.
+
+    Parameters
+    ----------
+    renderer : glfx.renderer.Renderer, optional
+        Defaults to the default context's renderer (the one :func:`glfx.render` uses).
+    """
+    r = renderer or default_renderer()
+    frame = r.last_frame
+    if frame is None or "color" not in frame.res:
+        raise ValueError("coverage() reads the last render's colour target: render something first")
+    with context.use(r.ctx):
+        tex = frame.res["color"]["tex"]
+        a = np.frombuffer(tex.read(), np.float32).reshape(frame.height, frame.width, -1)
+    return np.ascontiguousarray(a[::-1, :, 3])
+
+
+def refraction_exits(scene, width: int = 128, height: int = 128, *, ctx=None, **options) -> dict:
+    """Where each pixel's refracted light leaves the glass, as a refraction mode computes it.
+
+    The plan for ``options`` runs as for :func:`glfx.render`, except that every glass object's
+    surface pass is replaced by a probe that follows the refracted ray of the first dispersion
+    sample along its strongest branch (the same chunk code as the render).
+
+    Parameters
+    ----------
+    scene : Scene
+    width, height : int, default 128
+        Pixels, > 0.
+    ctx : moderngl.Context, optional
+    **options
+        Render options (``refraction``, ``march_steps``, ``tir_bounces``, ``trace_depth``, ...).
+
+    Returns
+    -------
+    dict
+        ``direction`` (H, W, 3) float32 unit exit direction (the reflection where the ray is
+        totally reflected at entry); ``path_length`` (H, W) float32 world units inside glass;
+        ``covered`` (H, W) bool, False where an image-space exit fell back to the single
+        interface; ``glass`` (H, W) bool, pixels showing glass; ``tir`` (H, W) bool, total
+        internal reflection at the first interface. Row 0 is the top.
+    """
+    renderer = default_renderer(ctx)
+    width, height = renderer._check_size(width, height)
+    plan = make_plan(scene, **options)
+    frame = Frame(renderer, scene, plan, width, height)
+    c = renderer.ctx
+    with context.use(c):
+        for ps in plan.passes:
+            if ps.kind != "surface":
+                EXECUTORS[ps.kind](frame, ps)
+        fbo, texs = _probe_target(frame)
+        fbo.use()
+        c.viewport = (0, 0, width, height)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        c.enable(c.DEPTH_TEST)
+        c.disable(c.CULL_FACE | c.BLEND)
+        for ps in plan.find("surface"):
+            if isinstance(scene.objects[ps.object].material, Glass):
+                _draw_probe(frame, ps)
+        c.disable(c.DEPTH_TEST)
+        a, b = (np.frombuffer(t.read(), np.float32).reshape(height, width, 4)[::-1] for t in texs)
+    glass = b[..., 1] > 0.5
+    return {"direction": np.ascontiguousarray(a[..., :3]), "path_length": np.ascontiguousarray(a[..., 3]),
+            "covered": ~glass | (b[..., 0] > 0.5), "glass": glass, "tir": glass & (b[..., 2] > 0.5)}
+
+
+def _probe_target(frame):
+    w, h = frame.width, frame.height
+
+    def build():
+        exit_tex, flags_tex = (frame.ctx.texture((w, h), 4, dtype="f4") for _ in range(2))
+        depth = frame.ctx.depth_texture((w, h))
+        return {"fbo": frame.ctx.framebuffer([exit_tex, flags_tex], depth), "exit": exit_tex,
+                "flags": flags_tex, "depth": depth}
+    t = frame.cache.get(("target", "refraction-probe", w, h), build)
+    return t["fbo"], (t["exit"], t["flags"])
+
+
+def _draw_probe(frame, p):
+    prog = frame.program("programs/surface.vert", "programs/refraction_probe.frag", defines=p.defines)
+    bind_env(frame, prog)
+    bind_textures(frame, prog, p.params.get("textures", {}))
+    uniforms = {k: v for k, v in p.params.items() if k.startswith("u_")}
+    frame.set_uniforms(prog, **object_uniforms(frame, p.object), **uniforms)
+    frame.mesh(p.object).vao(frame.ctx, prog).render(frame.ctx.TRIANGLES)

@@ -1,0 +1,66 @@
+"""A debug G-buffer: linear eye depth, world normals and world positions of a scene's meshes.
+
+Not part of any plan: :func:`render_gbuffer` draws every object's front-most surface with the
+same vertex stage, camera and mesh buffers as the surface pass, so the buffers show exactly
+what the rasteriser covers. Tests hold it against pyrender's depth (tests/test_pyrender_crosscheck.py)
+and against the camera rays of CONVENTIONS.md (tests/test_camera.py).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import context
+from ..planner import Plan
+from ..renderer import Frame, default_renderer
+
+
+def render_gbuffer(scene, width: int = 256, height: int = 256, *, ctx=None) -> dict:
+    """Rasterise ``scene``'s objects into depth, normal and position buffers.
+
+    Parameters
+    ----------
+    scene : Scene
+    width, height : int, default 256
+        Pixels, > 0 and within the GL maximum.
+    ctx : moderngl.Context, optional
+        Defaults to glfx's context.
+
+    Returns
+    -------
+    dict
+        ``depth`` (H, W) float32: linear eye depth in world units (distance along the camera's
+        forward axis), 0 where no object covers the pixel centre (pyrender's convention);
+        ``normal`` (H, W, 3) float32: unit world-space shading normal (interpolated vertex
+        normals, as the surface pass sees them), 0 where uncovered;
+        ``position`` (H, W, 3) float32: world position, 0 where uncovered;
+        ``mask`` (H, W) bool: covered pixels. Row 0 is the top of the image.
+    """
+    renderer = default_renderer(ctx)
+    width, height = renderer._check_size(width, height)
+    frame = Frame(renderer, scene, Plan([], {}, scene), width, height)
+    c = renderer.ctx
+    with context.use(c):
+        nd = frame.target("gbuffer-normal-depth")
+        pos = frame.cache.get(("target", "gbuffer-position", width, height),
+                              lambda: c.texture((width, height), 4, dtype="f4"))
+        fbo = frame.cache.get(("gbuffer-fbo", width, height, id(nd["tex"]), id(pos)),
+                              lambda: c.framebuffer([nd["tex"], pos], nd["depth"]))
+        fbo.use()
+        c.viewport = (0, 0, width, height)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        c.enable(c.DEPTH_TEST)
+        c.disable(c.CULL_FACE | c.BLEND)
+        prog = frame.program("programs/surface.vert", "programs/gbuffer.frag")
+        for i, obj in enumerate(scene.objects):
+            nm = np.linalg.inv(obj.transform[:3, :3]).T
+            frame.set_uniforms(prog, u_model=obj.transform, u_normal_matrix=nm)
+            frame.mesh(i).vao(c, prog).render(c.TRIANGLES)
+        c.disable(c.DEPTH_TEST)
+        a = np.frombuffer(nd["tex"].read(), np.float32).reshape(height, width, 4)[::-1]
+        p = np.frombuffer(pos.read(), np.float32).reshape(height, width, 4)[::-1]
+        frame.cache.trim()
+    mask = p[..., 3] > 0.5
+    return {"depth": np.where(mask, a[..., 3], 0.0).astype(np.float32),
+            "normal": np.where(mask[..., None], a[..., :3], 0.0).astype(np.float32),
+            "position": np.where(mask[..., None], p[..., :3], 0.0).astype(np.float32),
+            "mask": mask}

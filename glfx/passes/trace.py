@@ -1,0 +1,221 @@
+"""``refraction="traced"``: an exact reference inside glfx, a GLSL ray tracer of the scene's triangles.
+
+Every object's triangles (world space, with the vertex normals the rasteriser draws) go into
+storage buffers with a bounding-volume hierarchy built here in numpy (median splits along the
+longest axis, leaves of at most :data:`LEAF_SIZE` triangles, so a small mesh is one leaf: brute
+force). The surface pass of each glass object then traces, per pixel, the refracted and the
+reflected ray through the whole scene (``shaders/refraction/traced.glsl``): exact Fresnel
+branching to ``trace_depth`` interfaces, absorption along every inside segment, the environment
+at the end. At the depth limit the remaining weight goes on to the environment, so the white
+furnace holds. Its float64 twin is :func:`glfx.reference.trace_glass`.
+
+Buffers (std430, bindings :data:`BINDINGS`): nodes (2 vec4 each), triangles (6 vec4 each) and
+objects (2 vec4 each: index of refraction and kind, then absorption or colour). They are cached
+per context by the scene's geometry; the object table is rebuilt every frame (it is tiny).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..materials import Diffuse, Glass, Mirror
+from ..planner import Effect, Pass, register_effect
+from ..renderer import executor
+
+LEAF_SIZE = 4
+"""Most triangles per BVH leaf."""
+BVH_STACK = 32
+"""Traversal stack of ``shaders/refraction/bvh.glsl``: the tree must be shallower."""
+TRACE_STACK = 8
+"""Rays waiting on the tracer's branch stack."""
+MIN_WEIGHT = 1e-4
+"""Branches lighter than this go straight to the environment."""
+EPSILON = 1e-4
+"""Spawn offset along the normal, as a fraction of the scene's size (float32 hits err ~1e-6)."""
+BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
+KINDS = {Glass: 0, Mirror: 1, Diffuse: 2}
+
+
+# ----------------------------------------------------------------------------- BVH (numpy)
+
+def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
+    """Median-split bounding-volume hierarchy over boxes.
+
+    Parameters
+    ----------
+    lo, hi : array_like, shape (N, 3)
+        Each primitive's box corners, N >= 1.
+    leaf_size : int, default 4
+        Most primitives per leaf, >= 1.
+
+    Returns
+    -------
+    nodes_lo, nodes_hi : ndarray, shape (M, 3), float64
+        Node boxes; node 0 is the root.
+    first, count : ndarray, shape (M,), int64
+        Leaf: primitives ``order[first:first + count]``; inner node (count 0): children
+        ``first`` and ``first + 1``.
+    order : ndarray, shape (N,), int64
+        Primitive indices in leaf order.
+    depth : int
+        Levels below the root.
+    """
+    lo, hi = np.asarray(lo, np.float64), np.asarray(hi, np.float64)
+    if lo.ndim != 2 or lo.shape[1] != 3 or lo.shape != hi.shape or len(lo) == 0:
+        raise ValueError(f"build_bvh needs (N, 3) box corners with N >= 1; got {lo.shape} and {hi.shape}")
+    if int(leaf_size) < 1:
+        raise ValueError(f"leaf_size must be >= 1; got {leaf_size}")
+    centre = (lo + hi) / 2
+    boxes, links, order = [None], [None], []
+    stack, depth = [(0, np.arange(len(lo)), 0)], 0
+    while stack:
+        node, idx, level = stack.pop()
+        depth = max(depth, level)
+        boxes[node] = (lo[idx].min(0), hi[idx].max(0))
+        c = centre[idx]
+        extent = c.max(0) - c.min(0)
+        if len(idx) <= leaf_size or extent.max() <= 0.0:
+            links[node] = (len(order), len(idx))
+            order.extend(idx.tolist())
+            continue
+        axis = int(np.argmax(extent))
+        half = len(idx) // 2
+        part = np.argpartition(c[:, axis], half)
+        left = len(boxes)
+        boxes += [None, None]
+        links += [None, None]
+        links[node] = (left, 0)
+        stack += [(left + 1, idx[part[half:]], level + 1), (left, idx[part[:half]], level + 1)]
+    nodes_lo = np.array([b[0] for b in boxes])
+    nodes_hi = np.array([b[1] for b in boxes])
+    first = np.array([k[0] for k in links], np.int64)
+    count = np.array([k[1] for k in links], np.int64)
+    return nodes_lo, nodes_hi, first, count, np.asarray(order, np.int64), depth
+
+
+def scene_triangles(scene, meshes):
+    """World-space triangles of every object, oriented outward, with vertex normals.
+
+    Parameters
+    ----------
+    scene : Scene
+    meshes : list of trimesh.Trimesh
+        Each object's mesh as drawn (``GpuMesh.shaded``), object space.
+
+    Returns
+    -------
+    p : ndarray, (T, 3, 3) float64
+        Corners; ``cross(p1 - p0, p2 - p0)`` points out of the object.
+    n : ndarray, (T, 3, 3) float64
+        Unit world vertex normals at the corners.
+    obj : ndarray, (T,) int64
+        Object index of each triangle.
+    """
+    ps, ns, os_ = [], [], []
+    for k, (o, m) in enumerate(zip(scene.objects, meshes)):
+        M = o.transform
+        v = np.asarray(m.vertices, np.float64) @ M[:3, :3].T + M[:3, 3]
+        vn = np.asarray(m.vertex_normals, np.float64) @ np.linalg.inv(M[:3, :3])
+        vn /= np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)
+        f = np.asarray(m.faces, np.int64)
+        if np.linalg.det(M[:3, :3]) < 0:       # a mirroring transform turns the winding inside out
+            f = f[:, [0, 2, 1]]
+        ps.append(v[f])
+        ns.append(vn[f])
+        os_.append(np.full(len(f), k))
+    return np.concatenate(ps), np.concatenate(ns), np.concatenate(os_)
+
+
+def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
+    """The node and triangle buffers of ``shaders/refraction/bvh.glsl`` (float32, integers as bits).
+
+    Returns
+    -------
+    nodes : ndarray, (2M, 4) float32
+    tris : ndarray, (6T, 4) float32
+    stats : dict
+        ``triangles``, ``nodes``, ``depth``.
+    """
+    lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size)
+    if depth + 2 > BVH_STACK:
+        raise ValueError(f"the scene's BVH is {depth} levels deep; the GLSL traversal stack holds {BVH_STACK}")
+    nodes = np.zeros((len(lo), 2, 4), np.float32)
+    nodes[:, 0, :3], nodes[:, 1, :3] = lo, hi
+    nodes[:, 0, 3] = first.astype(np.int32).view(np.float32)
+    nodes[:, 1, 3] = count.astype(np.int32).view(np.float32)
+    p, n, obj = p[order], n[order], obj[order]
+    tris = np.zeros((len(p), 6, 4), np.float32)
+    tris[:, 0, :3] = p[:, 0]
+    tris[:, 0, 3] = obj.astype(np.int32).view(np.float32)
+    tris[:, 1, :3] = p[:, 1] - p[:, 0]
+    tris[:, 2, :3] = p[:, 2] - p[:, 0]
+    tris[:, 3:, :3] = n
+    return nodes.reshape(-1, 4), tris.reshape(-1, 4), {"triangles": len(p), "nodes": len(lo), "depth": depth}
+
+
+def object_table(scene) -> np.ndarray:
+    """(2K, 4) float32 rows per object: (ior at the d line, kind, 0, 0), (sigma or colour, 0)."""
+    rows = np.zeros((len(scene.objects), 2, 4), np.float32)
+    for k, o in enumerate(scene.objects):
+        m = o.material
+        kind = next((v for cls, v in KINDS.items() if isinstance(m, cls)), None)
+        if kind is None:
+            raise ValueError(f"the traced mode cannot trace object {k}'s material {type(m).__name__}")
+        rows[k, 0, :2] = (m.ior_d if kind == 0 else 1.0, kind)
+        rows[k, 1, :3] = m.sigma() if kind == 0 else m.color
+    return rows.reshape(-1, 4)
+
+
+def scene_size(scene) -> float:
+    lo, hi = scene.bounds()
+    return float(np.linalg.norm(hi - lo)) or 1.0
+
+
+# ----------------------------------------------------------------------------- the effect
+
+@register_effect
+class TracedEffect(Effect):
+    """Ray-traced refraction and reflection through the scene's triangles (the ground truth)."""
+    name = "traced"
+    order = 40
+
+    def applies(self, scene, index, obj, opts):
+        return isinstance(obj.material, Glass) and opts["refraction"] == "traced"
+
+    def defines(self, scene, index, obj, opts):
+        return {"TRACE_DEPTH": opts["trace_depth"], "TRACE_STACK": TRACE_STACK,
+                "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK}
+
+    def params(self, scene, index, obj, opts):
+        return {"u_trace_self": index, "u_trace_epsilon": EPSILON * scene_size(scene)}
+
+    def object_passes(self, scene, index, obj, opts):
+        n = sum(len(o.mesh.faces) for o in scene.objects)
+        return [Pass(f"trace-scene[{index}]", "trace-scene",
+                     f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s tracer",
+                     object=index, writes=("trace-scene",))]
+
+
+def _geometry_key(scene):
+    return ("trace-scene",) + tuple((id(o.mesh), len(o.mesh.faces), o.transform.tobytes()) for o in scene.objects)
+
+
+def scene_buffers(frame):
+    """The node and triangle buffers of ``frame``'s scene, built once per geometry (cached)."""
+    def build():
+        meshes = [frame.mesh(i).shaded for i in range(len(frame.scene.objects))]
+        nodes, tris, stats = pack_scene(*scene_triangles(frame.scene, meshes))
+        return {"nodes": frame.ctx.buffer(nodes.tobytes()), "triangles": frame.ctx.buffer(tris.tobytes()),
+                "stats": stats}
+    return frame.cache.get(_geometry_key(frame.scene), build)
+
+
+@executor("trace-scene")
+def run_trace_scene(frame, p):
+    bufs = scene_buffers(frame)
+    table = frame.cache.get(("trace-objects", len(frame.scene.objects)),
+                            lambda: frame.ctx.buffer(reserve=max(1, len(frame.scene.objects)) * 32))
+    table.write(object_table(frame.scene).tobytes())
+    bufs["nodes"].bind_to_storage_buffer(BINDINGS["nodes"])
+    bufs["triangles"].bind_to_storage_buffer(BINDINGS["triangles"])
+    table.bind_to_storage_buffer(BINDINGS["objects"])
+    frame.res["trace-scene"] = bufs

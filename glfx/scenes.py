@@ -1,0 +1,105 @@
+"""Built-in scenes, by name: what ``glfx render sphere`` draws, and what the tour and the bench use.
+
+Each builder takes no required argument and returns a fresh :class:`glfx.Scene` in the
+procedural ``studio`` environment (no download needed). The files in ``examples/scenes/``
+describe the same scenes in TOML (:mod:`glfx.scenefile`).
+
+=============== =======================================================================
+name            what it shows
+=============== =======================================================================
+empty           no objects: the environment alone (envmap and background passes only)
+sphere          a clear glass sphere, ior 1.5 (the slides' refraction shader)
+wine_glass      a wine glass of absorbing, wine-coloured glass (Beer-Lambert)
+prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection)
+mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
+torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
+=============== =======================================================================
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .materials import Diffuse, Glass, Mirror
+from .scene import Camera, Environment, Object, Scene
+
+
+def mesh(name: str, **params):
+    """Built-in mesh ``name`` (:func:`glfx.meshes.load`), remembering how it was made so a scene
+    file written by :func:`glfx.scenefile.save_scene` names it instead of storing triangles."""
+    from . import meshes
+    m = meshes.load(name, **params)
+    m.metadata["glfx_mesh"] = {"name": name, **params}
+    return m
+
+
+def translate(x, y, z) -> np.ndarray:
+    """4x4 translation matrix (world units)."""
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def _sphere():
+    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0),
+                 objects=[Object(mesh("sphere", radius=1.0, subdivisions=4), Glass(ior=1.5), name="glass sphere")])
+
+
+def _wine_glass():
+    wine = Glass(ior=1.5, absorption_color=(0.85, 0.12, 0.18), absorption_depth=0.5, name="wine glass")
+    return Scene(camera=Camera(eye=(0.0, 0.5, 4.2), target=(0.0, 0.1, 0.0), fov_y=38.0),
+                 objects=[Object(mesh("wine_glass"), wine, name="wine glass")])
+
+
+def _prism():
+    return Scene(camera=Camera(eye=(1.6, 0.9, 2.6), target=(0.0, 0.0, 0.0), fov_y=38.0),
+                 objects=[Object(mesh("prism", angle_deg=45.0, size=1.2, height=1.2), Glass(ior="sf11"), name="flint prism")])
+
+
+def _mirror_diffuse():
+    return Scene(camera=Camera(eye=(0.0, 0.6, 4.5), target=(0.0, 0.0, 0.0), fov_y=40.0),
+                 objects=[Object(mesh("sphere", radius=0.8, subdivisions=4), Mirror((0.95, 0.95, 0.95)), translate(-0.9, 0, 0),
+                                 name="mirror sphere"),
+                          Object(mesh("box", size=1.0), Diffuse((0.7, 0.3, 0.2)), translate(1.0, -0.3, 0),
+                                 name="diffuse box")])
+
+
+def _torus():
+    rot = np.eye(4)
+    c, s = np.cos(np.radians(60)), np.sin(np.radians(60))
+    rot[1:3, 1:3] = [[c, -s], [s, c]]
+    amber = Glass(ior=1.5, absorption_color="#ffb070", absorption_depth=0.3, name="amber glass")
+    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0),
+                 objects=[Object(mesh("torus", major=0.8, minor=0.3), amber, rot, name="amber torus")])
+
+
+BUILTINS = {
+    "empty": lambda: Scene(camera=Camera(), environment=Environment.procedural("studio"), objects=[]),
+    "sphere": _sphere,
+    "wine_glass": _wine_glass,
+    "prism": _prism,
+    "mirror_diffuse": _mirror_diffuse,
+    "torus": _torus,
+}
+
+
+def names() -> list:
+    """The built-in scene names."""
+    return list(BUILTINS)
+
+
+def builtin(name: str) -> Scene:
+    """A fresh built-in scene.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`names` (``"empty"``, ``"sphere"``, ``"wine_glass"``, ``"prism"``,
+        ``"mirror_diffuse"``, ``"torus"``).
+
+    Returns
+    -------
+    Scene
+    """
+    if name not in BUILTINS:
+        raise ValueError(f"no built-in scene {name!r}; known: {', '.join(BUILTINS)}")
+    return BUILTINS[name]()

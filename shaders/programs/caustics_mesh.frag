@@ -1,0 +1,29 @@
+#version 430 core
+// Caustic map (PHYSICS.md section 7), blended ONE, ONE into RGBA32F so folded sheets add up:
+//   rgb += E0 (1 - F)(-l . N~) exp(-sigma len) (A0/A1),   a += 1 (sheets covering the pixel).
+// CAUSTIC_AREA_DERIVATIVES: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area, per fragment;
+// CAUSTIC_AREA_GEOMETRY: the triangle's A0/A1 from caustics_mesh.geom.
+#include "caustics/area_ratio.glsl"
+uniform vec3 u_light_color;
+uniform float u_pixel_area;
+uniform float u_max_ratio;
+#if defined(CAUSTIC_AREA_DERIVATIVES)
+in vec2 v_source;
+in vec3 v_weight;
+#elif defined(CAUSTIC_AREA_GEOMETRY)
+in vec3 g_weight;
+flat in float g_ratio;
+#else
+#error "no CAUSTIC_AREA_* defined: WaterCaustics(area=...) chooses derivatives or geometry"
+#endif
+out vec4 frag_caustic;
+void main() {
+#if defined(CAUSTIC_AREA_DERIVATIVES)
+    float ratio = area_ratio(dFdx(v_source), dFdy(v_source), u_pixel_area, u_max_ratio);
+    vec3 weight = v_weight;
+#else
+    float ratio = g_ratio;
+    vec3 weight = g_weight;
+#endif
+    frag_caustic = vec4(u_light_color * weight * ratio, 1.0);
+}

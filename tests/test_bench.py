@@ -1,0 +1,67 @@
+"""``glfx bench``: every ladder's quick run at a tiny size writes CSV, markdown and a plot, with
+one row per rung and finite errors measured against the ladder's reference in the same run."""
+import csv
+import math
+
+import pytest
+
+from glfx import bench
+
+W = H = 24
+
+
+@pytest.fixture(scope="module")
+def result(gl, tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench")
+    ladders = bench.load_ladders()
+    expected = {k: [r.name for r in lad.build(W, H, True)[1]] for k, lad in ladders.items()}
+    rows = bench.run(None, width=W, height=H, frames=1, quick=True, out_dir=out, progress=False)
+    return out, rows, expected
+
+
+def test_ladders_are_registered():
+    assert bench.load_ladders(), "no ladders under glfx/ladders/"
+
+
+def test_one_row_per_rung_with_finite_numbers(result):
+    _, rows, expected = result
+    for lad, names in expected.items():
+        got = [r["rung"] for r in rows if r["ladder"] == lad]
+        assert got == names, lad
+    for r in rows:
+        for k in ("ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim"):
+            assert math.isfinite(r[k]) and r[k] >= 0, (r["ladder"], r["rung"], k, r[k])
+        assert r["ratio"] >= 1.0 - 1e-9 and r["ssim"] <= 1.0 + 1e-6
+
+
+def test_each_ladder_has_a_fastest_rung(result):
+    _, rows, expected = result
+    for lad in expected:
+        assert min(r["ratio"] for r in rows if r["ladder"] == lad) == pytest.approx(1.0)
+
+
+def test_reference_rungs_have_about_zero_error(result):
+    _, rows, _ = result
+    for r in rows:
+        if r["reference"]:
+            assert r["rel_rmse"] < 1e-3, (r["ladder"], r["rung"], r["rel_rmse"])
+
+
+def test_reports_are_written(result):
+    out, rows, _ = result
+    with open(out / "bench.csv") as f:
+        table = list(csv.DictReader(f))
+    assert len(table) == len(rows)
+    assert [t["rung"] for t in table] == [r["rung"] for r in rows]
+    md = (out / "bench.md").read_text()
+    assert md.count("| rung |") == len({r["ladder"] for r in rows})
+    for r in rows:
+        assert r["rung"] in md
+    png = (out / "bench.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+    assert (out / "images").is_dir()
+
+
+def test_unknown_ladder_is_an_error(gl):
+    with pytest.raises(ValueError, match="unknown ladder"):
+        bench.run(["nope"], width=8, height=8, frames=1, quick=True, progress=False)
