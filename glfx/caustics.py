@@ -448,7 +448,7 @@ class WaterSurface:
             Multiplies every amplitude (0: flat).
         """
         modes = [(3, 1), (-2, 3), (1, -4), (5, 2), (-4, -5)]
-        amps = np.array([2.2e-3, 2.0e-3, 1.6e-3, 1.0e-3, 0.6e-3]) * size * scale
+        amps = np.array([4.4e-3, 4.0e-3, 3.2e-3, 2.0e-3, 1.2e-3]) * size * scale
         return cls.tiled(size, modes, amps, phases=[0.0, 1.3, 2.1, 4.0, 5.2])
 
     def __len__(self):
@@ -493,3 +493,599 @@ class WaterSurface:
 
 TWIN_SURFACE = WaterSurface.pool(1.0)
 """The surface compiled into the GLSL for the cross-language test of the water_* twins."""
+
+
+# ----------------------------------------------------------------------------- image helpers
+
+def box_filter(image, size, periodic=True):
+    """Mean over a ``size`` x ``size`` box around each pixel (the comparisons' common filter).
+
+    Parameters
+    ----------
+    image : (H, W) or (H, W, C) array
+    size : int, odd, >= 1, pixels
+    periodic : bool, default True
+        Wrap around the edges (a periodic patch); otherwise repeat the edge pixels.
+
+    Returns
+    -------
+    ndarray, float32, the shape of ``image``.
+    """
+    if not isinstance(size, numbers.Integral) or size < 1 or size % 2 == 0:
+        raise ValueError(f"box filter size must be an odd number of pixels >= 1 (an even box shifts the "
+                         f"image by half a pixel); got {size!r}")
+    a = _f64(image)
+    r = size // 2
+    for axis in (0, 1):
+        if periodic:
+            a = sum(np.roll(a, s, axis=axis) for s in range(-r, r + 1)) / size
+        else:
+            pad = [(0, 0)] * a.ndim
+            pad[axis] = (r, r)
+            p = np.pad(a, pad, mode="edge")
+            n = a.shape[axis]
+            a = sum(np.take(p, range(s, s + n), axis=axis) for s in range(size)) / size
+    return a.astype(np.float32)
+
+
+def floor_flux(image, size):
+    """Power landing on the floor patch: ``sum E A_bin`` per channel (world units^2 x E).
+
+    Parameters
+    ----------
+    image : (H, W, 3) array
+        Caustic irradiance.
+    size : float, world units, > 0
+        Side of the square patch the image covers.
+    """
+    a = _f64(image)
+    return a.sum(axis=(0, 1)) * (size * size / (a.shape[0] * a.shape[1]))
+
+
+# ----------------------------------------------------------------------------- the effect
+
+def _positive_number(name, v, why):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
+        raise ValueError(f"WaterCaustics {name} must be a finite number > 0 ({why}); got {v!r}")
+    return float(v)
+
+
+def _count(name, v, low, high, why):
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not low <= v <= high:
+        raise ValueError(f"WaterCaustics {name} must be an integer in [{low}, {high}] ({why}); got {v!r}")
+    return int(v)
+
+
+class WaterCaustics:
+    """Caustic irradiance on a pool floor under a wavy water surface.
+
+    Parameters
+    ----------
+    surface : WaterSurface
+        The water, around y = 0.
+    depth : float, world units, > the surface's largest height
+        The floor is the plane y = -depth.
+    light : glfx.Light, default sun at the zenith, colour (1, 1, 1)
+        Directional light; it must shine downward, at most 85 degrees from the zenith.
+        ``color`` is E0, the irradiance on a surface facing it.
+    grid : int, default 128, [2, 2048]
+        Grid cells per patch side: the wave mesh (mesh) or the floor mesh (gsc).
+    ior : float, default 1.333, >= 1
+        Index of the water (air above is 1).
+    sigma : float or (3,) float, default :data:`WATER_SIGMA`, 1/world units, >= 0
+        Absorption coefficient of the water per RGB channel (0: clear).
+    method : {"gsc", "mesh", "photons"}, default "mesh"
+    size : float, default 1.0, world units, > 0
+        Side of the square floor patch.
+    center : (2,) float, default (0, 0), world units
+        (x, z) of the patch centre.
+    area : {"derivatives", "geometry"}, default "derivatives"
+        How the mesh method finds A0/A1: screen-space derivatives in the fragment shader, or
+        triangle areas in a geometry shader.
+    photons : int or None, default None, [2, 8192]
+        Photons per patch side for method "photons" (M, so M^2 rays); None: 8 per pixel side.
+    max_ratio : float or None, default None (:func:`etendue_limit`), > 0
+        Cusp clamp of A0/A1 for the mesh method.
+    sun_radius, halo_radius : float, default 0.265 and 2.65, degrees, 0 < sun < halo < 45
+        GSC's sun disc and halo (the sun texture).
+    seed : int, default 0
+        Photon jitter.
+    ctx : moderngl.Context, optional
+        Defaults to glfx's context.
+    """
+
+    def __init__(self, surface, depth, light=None, grid=128, ior=N_WATER, sigma=WATER_SIGMA, method="mesh",
+                 size=1.0, center=(0.0, 0.0), area="derivatives", photons=None, max_ratio=None,
+                 sun_radius=SUN_RADIUS_DEG, halo_radius=HALO_RADIUS_DEG, seed=0, ctx=None):
+        from .scene import Light
+        if not isinstance(surface, WaterSurface):
+            raise TypeError(f"WaterCaustics surface must be a glfx.caustics.WaterSurface; got {type(surface).__name__}")
+        self.surface = surface
+        self.depth = _positive_number("depth", depth, "the floor is the plane y = -depth")
+        if self.depth <= surface.max_height():
+            raise ValueError(f"WaterCaustics depth {depth!r} must exceed the surface's largest height "
+                             f"{surface.max_height():.4g}: the troughs would reach through the floor")
+        self.light = Light() if light is None else light
+        if not isinstance(self.light, Light):
+            raise TypeError(f"WaterCaustics light must be a glfx.Light; got {type(self.light).__name__}")
+        if self.light.direction[1] >= -math.cos(math.radians(85.0)):
+            raise ValueError(f"WaterCaustics light direction {self.light.direction} must travel downward, at most "
+                             "85 degrees from the zenith (y < -0.087): grazing light crosses many patches")
+        self.grid = _count("grid", grid, 2, 2048, "cells per patch side")
+        self.ior = _positive_number("ior", ior, "the water's refractive index; air is 1")
+        if self.ior < 1.0:
+            raise ValueError(f"WaterCaustics ior must be >= 1 (water is denser than the air above it); got {ior!r}")
+        s = np.broadcast_to(_f64(sigma), (3,)).copy() if np.ndim(sigma) in (0, 1) and np.size(sigma) in (1, 3) \
+            else None
+        if s is None or not np.all(np.isfinite(s)) or np.any(s < 0):
+            raise ValueError(f"WaterCaustics sigma must be a number or 3 numbers >= 0 (absorption per world unit); "
+                             f"got {sigma!r}")
+        self.sigma = s
+        if method not in METHODS:
+            raise ValueError(f"WaterCaustics method must be one of {', '.join(METHODS)}; got {method!r}")
+        if area not in AREAS:
+            raise ValueError(f"WaterCaustics area must be one of {', '.join(AREAS)}; got {area!r}")
+        self.method, self.area = method, area
+        self.size = _positive_number("size", size, "side of the floor patch")
+        c = _f64(center)
+        if c.shape != (2,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"WaterCaustics center must be 2 finite numbers (x, z); got {center!r}")
+        self.center = c
+        self.photons = None if photons is None else _count("photons", photons, 2, 8192, "photons per patch side")
+        self.max_ratio = etendue_limit(self.ior) if max_ratio is None else \
+            _positive_number("max_ratio", max_ratio, "the cusp clamp of A0/A1")
+        self.sun_radius = _positive_number("sun_radius", sun_radius, "degrees")
+        self.halo_radius = _positive_number("halo_radius", halo_radius, "degrees")
+        if not self.sun_radius < self.halo_radius < 45.0:
+            raise ValueError(f"WaterCaustics needs 0 < sun_radius < halo_radius < 45 degrees; got "
+                             f"{sun_radius!r}, {halo_radius!r}")
+        self.seed = int(seed)
+        self.ctx = ctx
+
+    # ---- geometry
+    @property
+    def periodic(self) -> bool:
+        """Whether the surface tiles the patch (then the energy balance is exact)."""
+        return self.surface.is_periodic(self.size)
+
+    @property
+    def patch(self):
+        """``(x_min, z_min, side)`` of the floor patch."""
+        half = self.size / 2
+        return float(self.center[0] - half), float(self.center[1] - half), self.size
+
+    def reach(self) -> float:
+        """Bound on the horizontal distance light travels from the surface to the floor.
+
+        The refracted ray lies on the arc between the light and -N, so its angle from the
+        vertical is at most ``min(max(tau, theta_l), theta_l + g(theta_l + tau))`` with tau the
+        largest normal tilt and ``g(theta) = theta - asin(sin(theta) / n)`` the bending.
+        """
+        down = math.acos(min(1.0, -self.light.direction[1]))
+        tau = math.atan(self.surface.max_slope())
+        t = min(down + tau, math.pi / 2)
+        bend = t - math.asin(math.sin(t) / self.ior)
+        angle = min(max(tau, down), down + bend)
+        return (self.depth + self.surface.max_height()) * math.tan(angle)
+
+    def source_region(self, cells: int):
+        """``(x_min, z_min, side, cells)``: the surface region whose light can land on the patch,
+        on a lattice of ``cells`` per patch side (extended by whole cells)."""
+        h = self.size / cells
+        ext = int(math.ceil(self.reach() / h - 1e-9))
+        if ext > 4 * cells:
+            raise ValueError(f"light can travel {self.reach():.3g} world units sideways, more than 4 patch "
+                             "widths: lower the waves' slope or the depth, or raise the sun")
+        x0, z0, _ = self.patch
+        return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
+
+    # ---- what runs
+    def plan(self):
+        """The passes :meth:`render` runs, as :class:`glfx.planner.Pass` records."""
+        from .planner import Pass
+        n = self.grid
+        defines = {"WATER_WAVE_COUNT": len(self.surface)}
+        if self.method == "gsc":
+            return [Pass("gsc_sun", "texture", f"bake the sun texture: disc {self.sun_radius} deg, halo "
+                         f"{self.halo_radius} deg ({SUN_TEXELS} texels of gsc_sun)", writes=("sun",)),
+                    Pass("gsc_floor", "caustics", f"floor grid {n}x{n}: vertical ray up to the wave, refract in "
+                         "reverse (eta = n), angle to the vertical -> sun texture; no focusing, not energy "
+                         "conserving", defines=defines, reads=("sun",), writes=("caustic_map",),
+                         params={"program": ("programs/caustics_gsc.vert", "programs/caustics_gsc.frag")})]
+        if self.method == "mesh":
+            cells = self.source_region(n)[3]
+            how = ("fragment shader: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area" if self.area == "derivatives"
+                   else "geometry shader: A0/A1 = source / landing triangle area")
+            geom = ("programs/caustics_mesh.geom",) if self.area == "geometry" else ()
+            return [Pass("caustic_mesh", "caustics",
+                         f"wave grid {cells}x{cells} ({n} per patch side): refract the light at each vertex, hit "
+                         f"the floor, additive ONE+ONE into RGBA32F; {how}, clamped at {self.max_ratio:.3g}",
+                         defines={**defines, f"CAUSTIC_AREA_{self.area.upper()}": True}, writes=("caustic_map",),
+                         params={"program": ("programs/caustics_mesh.vert", "programs/caustics_mesh.frag") + geom})]
+        return [Pass("photon_trace", "numpy", "float64: M^2 jittered photons through the analytic surface, "
+                     "refracted, attenuated and landed on the floor", writes=("photons",)),
+                Pass("photon_histogram", "numpy", "bin the photons on the floor, normalised by ray density "
+                     "(E = sum of photon flux / bin area)", reads=("photons",), writes=("caustic_map",))]
+
+    def render(self, width, height, time=0.0, box=1):
+        """Caustic irradiance on the floor patch seen from straight above.
+
+        Parameters
+        ----------
+        width, height : int, pixels, [1, 4096]
+        time : float, default 0.0, seconds
+        box : int, default 1, odd
+            Box filter applied to the result (1: none); the comparisons use the same box for
+            every method.
+
+        Returns
+        -------
+        ndarray (H, W, 3) float32, linear irradiance (units of ``light.color``), row 0 at z_min.
+        """
+        width = _count("width", width, 1, 4096, "pixels")
+        height = _count("height", height, 1, 4096, "pixels")
+        if isinstance(time, bool) or not isinstance(time, numbers.Real) or not math.isfinite(time):
+            raise ValueError(f"WaterCaustics time must be a finite number of seconds; got {time!r}")
+        if self.method == "photons":
+            img = self._photons(width, height, float(time))
+        else:
+            img = self._raster(width, height, float(time))[..., :3]
+        if box != 1:
+            img = box_filter(img, box, self.periodic)
+        bad = ~np.isfinite(img)
+        if bad.any():
+            from .renderer import RenderError
+            raise RenderError(f"caustics ({self.method}) produced {int(bad.any(-1).sum())} NaN or inf pixels")
+        return np.ascontiguousarray(img, dtype=np.float32)
+
+    def sheet_count(self, width, height, time=0.0):
+        """How many refracted sheets of the wave mesh cover each floor pixel (mesh method only):
+        1 where the light is not folded, 3, 5, ... inside a caustic's fold.
+
+        Returns
+        -------
+        ndarray (H, W) float32.
+        """
+        if self.method != "mesh":
+            raise ValueError(f"sheet_count needs method='mesh'; this WaterCaustics uses {self.method!r}")
+        return self._raster(_count("width", width, 1, 4096, "pixels"),
+                            _count("height", height, 1, 4096, "pixels"), float(time))[..., 3].copy()
+
+    def transmitted_flux(self, time=0.0, samples=512):
+        """Power entering the water over the patch, ``E0 A mean((1 - F)(-l . N~))``, by float64
+        quadrature on a ``samples`` x ``samples`` grid (spectrally accurate when periodic).
+
+        With sigma = 0 and a periodic surface this is exactly what reaches the floor.
+
+        Returns
+        -------
+        ndarray (3,) float64.
+        """
+        n = _count("samples", samples, 2, 8192, "quadrature points per side")
+        x0, z0, L = self.patch
+        u = (np.arange(n) + 0.5) / n * L
+        x, z = np.meshgrid(x0 + u, z0 + u)
+        _, gx, gz = _surface(x, z, time, self.surface.waves, height=False)
+        w = caustic_weight(np.asarray(self.light.direction), _normal(gx, gz), self.ior, 0.0, 0.0)
+        return w.mean(axis=(0, 1)) * np.asarray(self.light.color) * L * L
+
+    # ---- photons (the float64 reference)
+    def _photons(self, width, height, time):
+        M = self.photons or 8 * max(width, height)
+        sx, sz, side, cells = self.source_region(M)
+        h = side / cells
+        x_min, z_min, L = self.patch
+        ld = np.asarray(self.light.direction)
+        acc = np.zeros((3, height * width))
+        rng = np.random.default_rng(self.seed)
+        rows = max(1, (1 << 18) // cells)
+        for i0 in range(0, cells, rows):
+            i = np.arange(i0, min(cells, i0 + rows))[:, None]
+            j = np.arange(cells)[None, :]
+            x = (sx + (j + rng.random((len(i), cells))) * h).ravel()
+            z = (sz + (i + rng.random((len(i), cells))) * h).ravel()
+            y, gx, gz = _surface(x, z, time, self.surface.waves)
+            N = _normal(gx, gz)
+            S = np.stack([x, y, z], axis=-1)
+            X = refract_to_floor(S, N, ld, 1.0 / self.ior, -self.depth)
+            w = caustic_weight(ld, N, self.ior, self.sigma, np.linalg.norm(X - S, axis=-1))
+            col = np.floor((X[:, 0] - x_min) / L * width).astype(np.int64)
+            row = np.floor((X[:, 2] - z_min) / L * height).astype(np.int64)
+            keep = (col >= 0) & (col < width) & (row >= 0) & (row < height)
+            idx = row[keep] * width + col[keep]
+            for c in range(3):
+                acc[c] += np.bincount(idx, weights=w[keep, c], minlength=height * width)
+        scale = np.asarray(self.light.color)[:, None] * (h * h) / (L * L / (width * height))
+        return (acc * scale).T.reshape(height, width, 3)
+
+    # ---- GL
+    def _raster(self, width, height, time):
+        from . import context
+        from .renderer import set_uniform
+        ctx = context.get(self.ctx)
+        with context.use(ctx):
+            cache = _gpu_cache(ctx)
+            tgt = cache.get(("target", width, height), lambda: _target(ctx, width, height))
+            prog, uniforms, region = self._program(ctx, width, height, time)
+            vao = cache.get(("grid", region[3]), lambda: _Grid(ctx, region[3])).vao(prog)
+            tgt[1].use()
+            ctx.viewport = (0, 0, width, height)
+            tgt[1].clear(0.0, 0.0, 0.0, 0.0)
+            ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)   # folded triangles face away: keep them
+            if self.method == "mesh":
+                ctx.enable(ctx.BLEND)
+                ctx.blend_func = ctx.ONE, ctx.ONE
+            else:
+                ctx.disable(ctx.BLEND)
+                cache.get(("sun", self.sun_radius, self.halo_radius), lambda: _sun_texture(ctx, self)).use(0)
+            for k, v in uniforms.items():
+                if k in prog:
+                    set_uniform(prog, k, v)
+            vao.render()
+            ctx.disable(ctx.BLEND)
+            ctx.blend_func = ctx.DEFAULT_BLENDING
+            data = np.frombuffer(tgt[0].read(), np.float32).reshape(height, width, 4)
+        return np.ascontiguousarray(data[::-1])
+
+    def _program(self, ctx, width, height, time):
+        from . import shaderlib
+        x0, z0, L = self.patch
+        common = {"u_time": time, "u_n_water": self.ior, "u_light_color": np.asarray(self.light.color)}
+        defines = self.surface.defines()
+        if self.method == "gsc":
+            prog = shaderlib.program(ctx, "programs/caustics_gsc.vert", "programs/caustics_gsc.frag", defines=defines)
+            region = (x0, z0, L, self.grid)
+            return prog, {**common, "u_source": (x0, z0, L, L), "u_sun": 0,
+                          "u_sun_max_angle": _sun_max_angle(self), "u_sun_texels": float(SUN_TEXELS)}, region
+        defines[f"CAUSTIC_AREA_{self.area.upper()}"] = True
+        geom = "programs/caustics_mesh.geom" if self.area == "geometry" else None
+        prog = shaderlib.program(ctx, "programs/caustics_mesh.vert", "programs/caustics_mesh.frag", geom, defines)
+        region = self.source_region(self.grid)
+        return prog, {**common, "u_source": (region[0], region[1], region[2], region[2]), "u_patch": (x0, z0, L),
+                      "u_light_dir": np.asarray(self.light.direction), "u_floor_y": -self.depth,
+                      "u_sigma": self.sigma, "u_pixel_area": L * L / (width * height),
+                      "u_max_ratio": self.max_ratio}, region
+
+
+SUN_TEXELS = 256
+"""Texels of GSC's sun texture, covering angles 0 to 1.25 x the halo radius."""
+
+
+def _sun_max_angle(c):
+    return 1.25 * math.radians(c.halo_radius)
+
+
+def _sun_texture(ctx, c):
+    a = np.linspace(0.0, _sun_max_angle(c), SUN_TEXELS)
+    texels = gsc_sun(a, math.radians(c.sun_radius), math.radians(c.halo_radius)).astype(np.float32)
+    tex = ctx.texture((SUN_TEXELS, 1), 1, texels.tobytes(), dtype="f4")
+    tex.filter = (ctx.LINEAR, ctx.LINEAR)
+    tex.repeat_x = tex.repeat_y = False
+    return tex
+
+
+class _Grid:
+    """A (cells + 1)^2 vertex grid over [0, 1]^2 (attribute ``in_uv``), two triangles per cell,
+    with one vertex array per program that draws it."""
+
+    def __init__(self, ctx, cells):
+        u = np.arange(cells + 1, dtype=np.float64) / cells
+        uu, vv = np.meshgrid(u, u)
+        n = cells + 1
+        k = np.arange(cells * n).reshape(cells, n)[:, :cells].ravel()
+        tris = np.stack([k, k + 1, k + n, k + 1, k + n + 1, k + n], axis=1).astype(np.int32)
+        self.ctx = ctx
+        self.vbo = ctx.buffer(np.stack([uu, vv], -1).astype("f4").tobytes())
+        self.ibo = ctx.buffer(tris.tobytes())
+        self.vaos: dict = {}
+
+    def vao(self, prog):
+        if id(prog) not in self.vaos:
+            self.vaos[id(prog)] = self.ctx.vertex_array(prog, [(self.vbo, "2f", "in_uv")], index_buffer=self.ibo)
+        return self.vaos[id(prog)]
+
+    def release(self):
+        for v in self.vaos.values():
+            v.release()
+        self.vbo.release()
+        self.ibo.release()
+
+
+def _target(ctx, width, height):
+    tex = ctx.texture((width, height), 4, dtype="f4")
+    tex.filter = (ctx.NEAREST, ctx.NEAREST)
+    return tex, ctx.framebuffer([tex])
+
+
+_caches: dict = {}
+
+
+def _gpu_cache(ctx):
+    from .renderer import GpuCache
+    if id(ctx) not in _caches:
+        _caches[id(ctx)] = GpuCache(ctx, limit=24)
+    return _caches[id(ctx)]
+
+
+# ----------------------------------------------------------------------------- twin specs
+
+def _f32(a):
+    return np.asarray(a, dtype=np.float32).astype(np.float64)
+
+
+def _unit(v):
+    v = _f64(v)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _tilted(tilt_deg, azimuth_deg):
+    """Upward unit normals tilted ``tilt`` degrees from +Y toward azimuth (from +X to +Z)."""
+    t, a = np.radians(tilt_deg), np.radians(azimuth_deg)
+    return np.stack([np.sin(t) * np.cos(a), np.cos(t), np.sin(t) * np.sin(a)], axis=-1)
+
+
+def _downward(angle_deg, azimuth_deg):
+    """Light directions ``angle`` degrees from straight down."""
+    n = _tilted(angle_deg, azimuth_deg)
+    return n * np.array([1.0, -1.0, 1.0])
+
+
+def _rows(rows, names, labels_at=0):
+    labels = [r[labels_at] for r in rows]
+
+    def hard():
+        return {n: _f32([r[i + 1] for r in rows]) for i, n in enumerate(names)}
+    return labels, hard
+
+
+def _surface_sample(rng, n):
+    return {"x": _f32(rng.uniform(-2.0, 2.0, n)), "z": _f32(rng.uniform(-2.0, 2.0, n)),
+            "t": _f32(rng.uniform(0.0, 10.0, n))}
+
+
+_SURFACE_LABELS, _surface_hard = _rows([
+    ("origin, t = 0", 0.0, 0.0, 0.0),
+    ("patch corner", 0.5, 0.5, 0.0),
+    ("far from the origin", 20.0, -20.0, 0.0),
+    ("late time", 0.25, -0.75, 60.0),
+], ("x", "z", "t"))
+
+
+def _floor_sample(rng, n):
+    xz = rng.uniform(-1.0, 1.0, (n, 2))
+    S = np.stack([xz[:, 0], rng.uniform(-0.02, 0.02, n), xz[:, 1]], axis=-1)
+    N = _tilted(rng.uniform(0.0, 40.0, n), rng.uniform(0.0, 360.0, n))
+    L = _downward(rng.uniform(0.0, 40.0, n), rng.uniform(0.0, 360.0, n))
+    return {"S": _f32(S), "N": _f32(N), "light_dir": _f32(L), "eta": _f32(np.full(n, 1 / N_WATER)),
+            "floor_y": _f32(rng.uniform(-3.0, -0.5, n))}
+
+
+_FLOOR_ROWS = [
+    ("sun at the zenith, flat water: straight down", (0.1, 0.0, 0.2), (0, 1, 0), (0, -1, 0), 1 / N_WATER, -1.0),
+    ("oblique sun, flat water: Snell", (0.0, 0.0, 0.0), (0, 1, 0), tuple(_downward(40.0, 0.0)), 1 / N_WATER, -1.0),
+    ("steep facet (70 deg)", (0.0, 0.01, 0.0), tuple(_tilted(70.0, 30.0)), (0, -1, 0), 1 / N_WATER, -2.0),
+    ("grazing sun (85 deg) on flat water", (0.0, 0.0, 0.0), (0, 1, 0), tuple(_downward(85.0, 90.0)), 1 / N_WATER,
+     -1.0),
+    ("facet facing away from the light", (0.3, 0.0, -0.3), tuple(_tilted(60.0, 0.0)), tuple(_downward(70.0, 0.0)),
+     1 / N_WATER, -1.0),
+    ("eta > 1: total internal reflection", (0.0, 0.0, 0.0), tuple(_tilted(60.0, 0.0)), (0, -1, 0), 1.5, -1.0),
+    ("index matched (eta = 1)", (0.2, 0.0, 0.2), tuple(_tilted(20.0, 45.0)), tuple(_downward(30.0, 10.0)), 1.0, -1.0),
+]
+_FLOOR_LABELS, _floor_hard = _rows(_FLOOR_ROWS, ("S", "N", "light_dir", "eta", "floor_y"))
+
+
+def _weight_sample(rng, n):
+    N = _tilted(rng.uniform(0.0, 60.0, n), rng.uniform(0.0, 360.0, n))
+    L = _downward(rng.uniform(0.0, 70.0, n), rng.uniform(0.0, 360.0, n))
+    return {"light_dir": _f32(L), "N": _f32(N), "n_water": _f32(rng.uniform(1.0, 1.8, n)),
+            "sigma": _f32(rng.uniform(0.0, 2.0, (n, 3))), "path": _f32(rng.uniform(0.0, 5.0, n))}
+
+
+_WEIGHT_LABELS, _weight_hard = _rows([
+    ("normal incidence: 1 - R0 = 0.980", (0, -1, 0), (0, 1, 0), N_WATER, (0, 0, 0), 1.0),
+    ("pure water over 1 m", (0, -1, 0), (0, 1, 0), N_WATER, WATER_SIGMA, 1.0),
+    ("grazing 89 deg", tuple(_downward(89.0, 0.0)), (0, 1, 0), N_WATER, (0, 0, 0), 1.0),
+    ("facet facing away: 0", tuple(_downward(70.0, 0.0)), tuple(_tilted(60.0, 0.0)), N_WATER, (0, 0, 0), 1.0),
+    ("tilted facet toward the light: beam > 1", tuple(_downward(40.0, 180.0)), tuple(_tilted(30.0, 0.0)), N_WATER,
+     (0, 0, 0), 1.0),
+    ("sigma d capped at 80", (0, -1, 0), (0, 1, 0), N_WATER, (1e3, 50.0, 0.0), 10.0),
+    ("index matched: no reflection", (0, -1, 0), tuple(_tilted(10.0, 0.0)), 1.0, (0, 0, 0), 0.0),
+], ("light_dir", "N", "n_water", "sigma", "path"))
+
+
+def _ratio_sample(rng, n):
+    return {"dsdx": _f32(rng.normal(0.0, 0.01, (n, 2))), "dsdy": _f32(rng.normal(0.0, 0.01, (n, 2))),
+            "pixel_area": _f32(rng.uniform(1e-5, 2e-4, n)), "max_ratio": _f32(np.full(n, 1e3))}
+
+
+_RATIO_LABELS, _ratio_hard = _rows([
+    ("flat: one source pixel per pixel", (0.01, 0.0), (0.0, 0.01), 1e-4, 8e4),
+    ("folded sheet (mirrored): |det|", (0.0, 0.01), (0.01, 0.0), 1e-4, 8e4),
+    ("stretched to nothing: 0", (0.0, 0.0), (0.0, 0.01), 1e-4, 8e4),
+    ("cusp: clamped", (1.0, 0.0), (0.0, 1.0), 1e-4, 8e4),
+    ("inf derivatives: clamped", (np.inf, 0.0), (0.0, 1.0), 1e-4, 8e4),
+], ("dsdx", "dsdy", "pixel_area", "max_ratio"))
+
+
+def _triangle_sample(rng, n):
+    a0 = rng.uniform(0.0, 1.0, (n, 2))
+    b0, c0 = a0 + rng.uniform(-0.01, 0.01, (n, 2)), a0 + rng.uniform(-0.01, 0.01, (n, 2))
+    off = rng.uniform(-0.2, 0.2, (n, 2))
+    J = rng.normal(0.0, 1.0, (n, 2, 2)) + np.eye(2)
+
+    def land(p):
+        return a0 + off + np.einsum("nij,nj->ni", J, p - a0)
+    return {"a0": _f32(a0), "b0": _f32(b0), "c0": _f32(c0), "a1": _f32(land(a0)), "b1": _f32(land(b0)),
+            "c1": _f32(land(c0)), "max_ratio": _f32(np.full(n, 1e3))}
+
+
+_TRIANGLE_LABELS, _triangle_hard = _rows([
+    ("identity: 1", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0.01, 0), (0, 0.01), 8e4),
+    ("folded (reversed winding): positive", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0, 0.01), (0.01, 0), 8e4),
+    ("focused 4x", (0, 0), (0.02, 0), (0, 0.02), (0.3, 0.3), (0.31, 0.3), (0.3, 0.31), 8e4),
+    ("collapsed to a line (cusp): max_ratio", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0.01, 0), (0.02, 0), 8e4),
+    ("collapsed to a point: max_ratio", (0, 0), (0.01, 0), (0, 0.01), (0.5, 0.5), (0.5, 0.5), (0.5, 0.5), 8e4),
+], ("a0", "b0", "c0", "a1", "b1", "c1", "max_ratio"))
+
+
+def _gsc_angle_sample(rng, n):
+    tilt = rng.uniform(0.0, 70.0, n)
+    tilt = np.where(np.abs(tilt - 48.6) < 1.0, tilt - 2.0, tilt)   # the critical angle's sqrt(k ~ 0)
+    return {"N": _f32(_tilted(tilt, rng.uniform(0.0, 360.0, n))), "eta": _f32(np.full(n, N_WATER))}
+
+
+_GSC_ANGLE_LABELS, _gsc_angle_hard = _rows([
+    ("flat water: 0", (0, 1, 0), N_WATER),
+    ("small tilt 0.5 deg: about 0.17 deg", tuple(_tilted(0.5, 0.0)), N_WATER),
+    ("tilt 30 deg", tuple(_tilted(30.0, 120.0)), N_WATER),
+    ("tilt 47 deg, just below critical", tuple(_tilted(47.0, 0.0)), N_WATER),
+    ("tilt 50 deg: total internal reflection, pi/2", tuple(_tilted(50.0, 0.0)), N_WATER),
+    ("index matched: 0", tuple(_tilted(20.0, 0.0)), 1.0),
+], ("N", "eta"))
+
+
+def _gsc_sun_sample(rng, n):
+    rs, rh = math.radians(SUN_RADIUS_DEG), math.radians(HALO_RADIUS_DEG)
+    a = rng.uniform(0.0, 1.3 * rh, n)
+    a = np.where(np.abs(a - rs) < 1e-5, a + 2e-5, a)   # the disc's edge is a step
+    return {"angle": _f32(a), "sun_radius": _f32(np.full(n, rs)), "halo_radius": _f32(np.full(n, rh))}
+
+
+_RS, _RH = math.radians(SUN_RADIUS_DEG), math.radians(HALO_RADIUS_DEG)
+_GSC_SUN_LABELS, _gsc_sun_hard = _rows([
+    ("centre of the disc", 0.0, _RS, _RH),
+    ("inside the disc edge", 0.99 * _RS, _RS, _RH),
+    ("halo just outside the disc", 1.01 * _RS, _RS, _RH),
+    ("halo half way", 0.5 * (_RS + _RH), _RS, _RH),
+    ("beyond the halo: 0", 2.0 * _RH, _RS, _RH),
+    ("no sun (TIR angle pi/2): 0", GSC_NO_SUN, _RS, _RH),
+], ("angle", "sun_radius", "halo_radius"))
+
+
+def _spec(sample, hard, labels, atol, chunk, rtol=0.0, defines=None):
+    s = {"sample": sample, "hard": hard, "hard_labels": labels, "atol": atol, "rtol": rtol, "chunk": chunk}
+    if defines:
+        s["defines"] = defines
+    return s
+
+
+_SURFACE_DEFINES = TWIN_SURFACE.defines()
+TWIN_SPECS = {
+    "water_height": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 2e-6, "caustics/water_surface.glsl",
+                          defines=_SURFACE_DEFINES),
+    "water_gradient": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 5e-5, "caustics/water_surface.glsl",
+                            defines=_SURFACE_DEFINES),
+    "water_normal": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 5e-5, "caustics/water_surface.glsl",
+                          defines=_SURFACE_DEFINES),
+    "refract_to_floor": _spec(_floor_sample, _floor_hard, _FLOOR_LABELS, 2e-5, "caustics/refract_to_floor.glsl",
+                              rtol=2e-5),
+    "caustic_weight": _spec(_weight_sample, _weight_hard, _WEIGHT_LABELS, 2e-6, "caustics/caustic_irradiance.glsl",
+                            rtol=1e-5),
+    "area_ratio": _spec(_ratio_sample, _ratio_hard, _RATIO_LABELS, 1e-6, "caustics/area_ratio.glsl", rtol=1e-5),
+    "triangle_area_ratio": _spec(_triangle_sample, _triangle_hard, _TRIANGLE_LABELS, 1e-6,
+                                 "caustics/area_ratio.glsl", rtol=2e-3),
+    "gsc_angle": _spec(_gsc_angle_sample, _gsc_angle_hard, _GSC_ANGLE_LABELS, 2e-6, "caustics/gsc_sun.glsl",
+                       rtol=1e-5),
+    "gsc_sun": _spec(_gsc_sun_sample, _gsc_sun_hard, _GSC_SUN_LABELS, 1e-6, "caustics/gsc_sun.glsl"),
+}
+"""Cross-language test registry: GLSL function name -> how to compare it with its twin."""

@@ -530,7 +530,8 @@ def evaluate(env, dirs, view=None):
 
 
 def as_environment(env):
-    """An ``Environment`` from an ``Environment`` or an (H, W, 3) lat-long array."""
+    """An ``Environment`` from an ``Environment``, a procedural name (``"studio"``) or an
+    (H, W, 3) lat-long array."""
     from .scene import Environment
     if isinstance(env, Environment):
         return env
@@ -745,7 +746,7 @@ def make_latlong(env, height, ctx=None):
     Parameters
     ----------
     env : glfx.Environment or (H, W, 3) array
-        Any kind; an array is a lat-long map.
+        Any kind; an array is a lat-long map, a string a procedural environment's name.
     height : int
         Rows, in [2, 8192]; the map has 2 * height columns.
     ctx : moderngl.Context, optional
@@ -764,7 +765,7 @@ def make_sphere_map(env, size, view=np.eye(4), ctx=None):
     Parameters
     ----------
     env : glfx.Environment or (H, W, 3) array
-        Any kind; an array is a lat-long map.
+        Any kind; an array is a lat-long map, a string a procedural environment's name.
     size : int
         Image side in texels, in [2, 8192].
     view : (4, 4) float, default identity
@@ -785,8 +786,8 @@ def latlong_to_cube(img_or_env, size, ctx=None):
 
     Parameters
     ----------
-    img_or_env : (H, W, 3) array or glfx.Environment
-        A lat-long map, or any environment.
+    img_or_env : (H, W, 3) array, glfx.Environment or str
+        A lat-long map, any environment, or a procedural environment's name.
     size : int
         Face size in texels, in [1, 4096].
     ctx : moderngl.Context, optional
@@ -805,7 +806,7 @@ def lookup(env, dirs, *, lod=0.0, view=None, nearest=False, ctx=None):
 
     Parameters
     ----------
-    env : glfx.Environment or (H, W, 3) array
+    env : glfx.Environment, (H, W, 3) array or str
         Read as it is (a lat-long, cube or sphere texture, or the procedural function).
     dirs : (..., 3) float
         World directions, non-zero (normalised here).

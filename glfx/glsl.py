@@ -26,7 +26,7 @@ BUILTINS = {
 
 #: Modules whose ``TWIN_SPECS`` registries tests/test_twins.py walks: each maps a GLSL function
 #: name to how it is compared with the module's float64 twin of the same name.
-TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.refraction", "glfx.sss")
+TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.refraction", "glfx.sss", "glfx.caustics")
 
 #: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
 #: define (``{dispatcher: {define: target}}``). They have no twin of their own; the

@@ -50,7 +50,7 @@ class Glass(Material):
     absorption_depth : float, default 1.0
         World units, > 0.
     abbe : float, optional
-        Abbe number V_d > 0: with a numeric ``ior`` (taken as n_d) it gives dispersion by the
+        Abbe number V_d > 0: with a numeric ``ior`` >= 1 (taken as n_d) it gives dispersion by the
         glTF KHR_materials_dispersion model.
     """
     transmissive = True

@@ -57,7 +57,8 @@ for _o in (
     Option("envmap_size", 512, low=4, high=8192, kind=int, doc="lat-long height / sphere size when a map is baked"),
     Option("cube_size", 256, low=2, high=4096, kind=int, doc="cube face size in texels"),
     Option("dynamic_cube", "auto", ("auto", "on", "off"),
-           doc="render a cube map from each glass object's centre when other objects are visible to it"),
+           doc="render a cube map from each glass or mirror object's centre "
+               "('auto': when the scene has other objects for it to see)"),
     Option("shading", "fragment", ("fragment", "vertex"), doc="where reflection and refraction are computed"),
     Option("fresnel", "exact", ("exact", "schlick"), doc="Fresnel reflectance formula"),
     Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "traced"),

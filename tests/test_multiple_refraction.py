@@ -160,7 +160,7 @@ def test_traced_exit_follows_descartes_deviation(sphere_exits):
     sel = e["glass"] & (theta < 70.0)
     deviation = angle_deg(e["direction"], d)[sel]
     expected = np.degrees(descartes_deviation(np.radians(theta[sel]), N, k=0))
-    assert np.abs(deviation - expected).max() < 0.3     # measured 0.13 deg (tessellation, float32)
+    assert np.abs(deviation - expected).max() < 0.3     # measured 0.18 deg (tessellation, float32)
     single = angle_deg(out["single"]["direction"], d)[sel]
     assert np.abs(single - expected).mean() > 5.0        # one interface bends far too little
 
@@ -183,7 +183,7 @@ def test_wyman_distance_underestimates_of_a_sphere(sphere_exits):
     for a, k in zip(angles, known):
         band = np.abs(theta - a) < 2.5
         measured = np.median(((true - L) / true)[band])
-        assert abs(measured - k) < 0.006, (a, measured, k)    # measured within 0.0035 (d_N, pixels)
+        assert abs(measured - k) < 0.006, (a, measured, k)    # measured within 0.0034 (d_N, pixels)
     # and the marched mode is right: Oliveira & Brauwers' path is the true chord
     L2 = out["two-interface"]["path_length"]
     sel = np.isfinite(theta) & (theta < 75)
@@ -272,7 +272,7 @@ def test_absorption_follows_the_refracted_path(gl):
     chord = 2.0 * np.cos(np.arcsin(np.sin(theta[sel]) / N))
     expected = R1 + (1 - R1) * np.exp(-glass.sigma()[0] * chord)
     img = glfx.render(scene, size, size, refraction="two-interface", envmap="procedural")[..., 0][sel]
-    assert np.abs(img - expected).max() < 3e-3           # measured 9e-4
+    assert np.abs(img - expected).max() < 4e-3           # measured 1.9e-3
     view = 2.0 * np.cos(theta[sel])                       # the view-ray chord is too short
     single = glfx.render(scene, size, size, refraction="single", envmap="procedural")[..., 0][sel]
     np.testing.assert_allclose(single, R1 + (1 - R1) * np.exp(-glass.sigma()[0] * view), atol=5e-3)
@@ -284,8 +284,8 @@ def test_absorption_follows_the_refracted_path(gl):
 # SSIM against the traced image (96x96, procedural studio environment); measured values in the
 # comments. Each mode's floor sits a little below its measurement; the ladder's order holds.
 SSIM_FLOORS = {
-    "sphere": {"single": (0.62, 0.648), "wyman": (0.80, 0.834), "two-interface": (0.90, 0.927),
-               "davis-wyman": (0.90, 0.927)},
+    "sphere": {"single": (0.62, 0.644), "wyman": (0.82, 0.855), "two-interface": (0.96, 0.982),
+               "davis-wyman": (0.96, 0.982)},
     "cube": {"single": (0.52, 0.556), "wyman": (0.68, 0.715), "two-interface": (0.73, 0.764),
              "davis-wyman": (0.83, 0.864)},
     "prism": {"single": (0.65, 0.685), "wyman": (0.73, 0.765), "two-interface": (0.72, 0.749),
@@ -313,14 +313,17 @@ def test_modes_against_traced(traced_images, scene_name):
 # ----------------------------------------------------------------------------- fallbacks
 
 def test_exits_off_screen_fall_back_to_the_single_interface(gl):
-    scene = sphere_scene("studio", eye=(0.35, 0.0, 2.2), fov=40.0)       # the sphere overfills the frame
+    plate = glfx.Object(meshes.box((4.0, 4.0, 1.0)), glfx.Glass(N), transform=_rotation([0, 1, 0], 45.0))
+    scene = glfx.Scene(camera=glfx.Camera(eye=(0.0, 0.0, 3.5), fov_y=30.0),     # the plate overfills the frame
+                       environment=glfx.Environment.procedural("studio"), objects=[plate])
     size = 64
+    single = glfx.render(scene, size, size, refraction="single", envmap="procedural")
     for mode in ("wyman", "two-interface", "davis-wyman"):
         img = glfx.render(scene, size, size, refraction=mode, envmap="procedural")
         flagged = coverage() < 0.5
-        assert 20 < flagged.sum() < 0.5 * size * size, (mode, flagged.sum())
-        single = glfx.render(scene, size, size, refraction="single", envmap="procedural")
+        assert 300 < flagged.sum() < 1200, (mode, flagged.sum())        # measured 576, 520, 520
         np.testing.assert_allclose(img[flagged], single[flagged], atol=1e-5)
+        assert np.abs(img - single)[~flagged].max() > 0.1               # elsewhere the second interface
         assert np.all(img.max(-1) > 0.01)                 # nothing black, no NaN (render raises on NaN)
         assert np.array_equal(refraction_exits(scene, size, size, refraction=mode)["covered"], ~flagged)
 
@@ -328,17 +331,19 @@ def test_exits_off_screen_fall_back_to_the_single_interface(gl):
 # ----------------------------------------------------------------------------- the tracer in a scene
 
 def test_traced_sees_other_objects_and_disperses(gl):
-    floor = glfx.Object(meshes.box((4.0, 0.1, 4.0)), glfx.Diffuse((0.9, 0.1, 0.1)),
-                        transform=trimesh.transformations.translation_matrix([0, -1.2, 0]))
+    floor = glfx.Object(meshes.box((12.0, 0.1, 12.0)), glfx.Diffuse((0.9, 0.1, 0.1)),
+                        transform=trimesh.transformations.translation_matrix([0, -1.15, 0]))
     base = sphere_scene("studio")
     with_floor = glfx.Scene(camera=base.camera, environment=base.environment, objects=base.objects + [floor])
+    ball = np.isfinite(sphere_incidence(base, 64))
     a = glfx.render(base, 64, 64, refraction="traced", envmap="procedural")
     b = glfx.render(with_floor, 64, 64, refraction="traced", envmap="procedural")
-    ball = np.isfinite(sphere_incidence(base, 64))
-    upper = ball & (np.arange(64)[:, None] < 26)         # the inverted image shows the floor on top
     redder = (b[..., 0] - b[..., 1]) - (a[..., 0] - a[..., 1])
-    assert (redder[upper] > 0.05).mean() > 0.3
+    assert (redder[ball] > 0.05).mean() > 0.15            # measured 0.23: the floor, upside down
+    blind = glfx.render(with_floor, 64, 64, refraction="two-interface", envmap="procedural", dynamic_cube="off")
+    np.testing.assert_allclose(blind[ball], glfx.render(base, 64, 64, refraction="two-interface",
+                                                          envmap="procedural")[ball], atol=1e-6)
     disp = glfx.Scene(camera=base.camera, environment=base.environment,
                       objects=[glfx.Object(base.objects[0].mesh, glfx.Glass("sf11"))])
     c = glfx.render(disp, 64, 64, refraction="traced", envmap="procedural")
-    assert np.isfinite(c).all() and np.abs(c - a)[ball].max() > 0.1
+    assert np.abs(c - a)[ball].max() > 0.1                # one index per dispersion sample

@@ -13,12 +13,23 @@ from glfx.renderer import Renderer
 W = H = 48
 
 
+@pytest.fixture(scope="module")
+def own_ctx(gl):
+    """A context of this module's own, so program counts do not depend on other tests."""
+    from glfx import context
+    ctx = context.create()
+    yield ctx
+    shaderlib.forget(ctx)
+    ctx.release()
+
+
 @pytest.fixture
-def r(gl):
-    """A fresh renderer (its own cache) on the shared context."""
-    rend = Renderer(gl)
+def r(own_ctx):
+    """A fresh renderer (its own GPU cache)."""
+    rend = Renderer(own_ctx)
     yield rend
-    rend.cache.clear()
+    with glfx.context.use(own_ctx):
+        rend.cache.clear()
 
 
 def counts(r):
@@ -125,10 +136,10 @@ def test_the_cache_is_trimmed_between_frames_not_during_them(r):
     assert len(r.cache.items) <= 2
 
 
-def test_shader_expansion_is_skipped_on_a_repeat_request(gl):
+def test_shader_expansion_is_skipped_on_a_repeat_request(own_ctx):
     before = dict(shaderlib.stats)
-    p1 = shaderlib.program(gl, "programs/fullscreen.vert", "programs/background.frag",
+    p1 = shaderlib.program(own_ctx, "programs/fullscreen.vert", "programs/background.frag",
                            defines={"ENVMAP_TYPE_LATLONG": True})
-    p2 = shaderlib.program(gl, "programs/fullscreen.vert", "programs/background.frag",
+    p2 = shaderlib.program(own_ctx, "programs/fullscreen.vert", "programs/background.frag",
                            defines={"ENVMAP_TYPE_LATLONG": True})
     assert p1 is p2 and shaderlib.stats["cache_hits"] > before["cache_hits"]

@@ -52,16 +52,17 @@ def check_main(argv) -> int:
     ap.add_argument("--out", help="report folder (default ASSIGNMENT_DIR/check)")
     ap.add_argument("--timeout", type=float, help="seconds per test (default: from tests.toml)")
     ap.add_argument("--no-report", action="store_true", help="print the table only")
+    ap.add_argument("--only", metavar="TEXT", help="run only the tests whose name contains TEXT")
     args = ap.parse_args(argv)
     from . import grader as gr, report
     folder = Path(args.folder)
     try:
         name = args.assignment or infer_assignment(folder)
         a = registry.get(name)
+        g = gr.Grader(a, gr.sources(a, student_dir=folder, include_hidden=False), detail=True,
+                      keep_images=not args.no_report, timeout_s=args.timeout, only=args.only)
     except ValueError as e:
         return _err("glfx check", e)
-    g = gr.Grader(a, gr.sources(a, student_dir=folder, include_hidden=False), detail=True,
-                  keep_images=not args.no_report, timeout_s=args.timeout)
     rep = g.grade(folder)
     print(report.table(rep))
     if not args.no_report:

@@ -112,14 +112,19 @@ class Grader:
         Keep actual and expected arrays on the results (for check reports).
     timeout_s : float, optional
         Override every test's time limit (seconds).
+    only : str, optional
+        Run only the tests whose name contains this text (case-insensitive).
     """
 
-    def __init__(self, assignment, sources_=None, *, sandbox=None, detail=False, keep_images=False, timeout_s=None):
+    def __init__(self, assignment, sources_=None, *, sandbox=None, detail=False, keep_images=False, timeout_s=None,
+                 only=None):
         self.assignment = registry.get(assignment) if isinstance(assignment, str) else assignment
         self.sources = sources_ or sources(self.assignment)
         self.sandbox = sandbox or Sandbox()
         self.detail, self.keep_images, self.timeout_s = detail, keep_images, timeout_s
-        self.cases = self.sources.cases()
+        self.cases = [c for c in self.sources.cases() if not only or only.lower() in c.name.lower()]
+        if not self.cases:
+            raise ValueError(f"no test of {self.assignment.name} has {only!r} in its name")
         if self.sources.build_missing:
             references.build(self.assignment, self.cases, self.sources.data, self.sandbox)
 

@@ -1,0 +1,163 @@
+"""Tour figures of lesson 06 (multiple refractions): image-space second interfaces and the tracer.
+
+Renders use the procedural studio environment (evaluated exactly), at most 128 x 128 pixels per
+panel; the exit-direction maps come from :func:`glfx.passes.backfaces.refraction_exits` and the
+float64 oracles of :mod:`glfx.reference`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import meshes, metrics, reference
+from ..materials import Glass
+from ..passes.backfaces import coverage, refraction_exits
+from ..renderer import render
+from ..scene import Camera, Environment, Object, Scene
+from ..tour import figure
+
+LESSON = "06_multiple_refractions"
+SIZE = 112
+N_GLASS = 1.5
+MODE_TITLES = {"single": "single interface", "wyman": "Wyman 2005", "two-interface": "Oliveira & Brauwers",
+               "davis-wyman": "Davis & Wyman", "traced": "traced"}
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _rotation(axis, degrees):
+    import trimesh
+    return trimesh.transformations.rotation_matrix(np.radians(degrees), axis)
+
+
+def cube_scene(glass=None):
+    """A glass cube turned 35 degrees about (1, 1, 0): total internal reflection everywhere."""
+    return Scene(camera=Camera(eye=(0.0, 0.3, 4.0), fov_y=35.0), environment=Environment.procedural("studio"),
+                 objects=[Object(meshes.box((1.3, 1.3, 1.3)), glass or Glass(N_GLASS),
+                                 transform=_rotation([1, 1, 0], 35.0))])
+
+
+def sphere_scene(glass=None, env="studio"):
+    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0), environment=Environment.procedural(env),
+                 objects=[Object(meshes.sphere(1.0, 4), glass or Glass(N_GLASS))])
+
+
+def prism_scene():
+    """The 45 degree prism of glfx.meshes seen from the left: every entering ray reflects totally."""
+    return Scene(camera=Camera(eye=(-1.2, 0.4, 3.0), fov_y=35.0), environment=Environment.procedural("studio"),
+                 objects=[Object(meshes.prism(45.0, 1.0, 1.0), Glass(N_GLASS))])
+
+
+def _panels(images, titles, width=2.0):
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(images), figsize=(width * len(images), width + 0.4))
+    for ax, img, title in zip(np.atleast_1d(axes), images, titles):
+        ax.imshow(metrics.tonemap(img) if img.ndim == 3 else img)
+        ax.set_title(title, fontsize=8)
+        ax.axis("off")
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "modes_cube", title="One cube, five ways through it",
+        caption="A glass cube (n = 1.5) turned toward the camera. The single interface reads the environment "
+                "right after the front face; Wyman estimates the exit point, Oliveira & Brauwers march to it "
+                "in the back faces' depth; Davis & Wyman also follow total internal reflection; the traced "
+                "reference splits every ray by Fresnel to 8 interfaces. SSIM against traced in the titles.",
+        order=10)
+def modes_cube():
+    scene = cube_scene()
+    imgs = {m: render(scene, SIZE, SIZE, refraction=m, envmap="procedural") for m in MODE_TITLES}
+    titles = [f"{MODE_TITLES[m]}\nSSIM {metrics.ssim(imgs[m], imgs['traced']):.3f}" for m in MODE_TITLES]
+    return _panels(list(imgs.values()), titles)
+
+
+@figure(LESSON, "exit_error", title="Where the light leaves a sphere: error of each mode",
+        caption="Angle (degrees) between each mode's exit direction and the analytic one through a glass "
+                "sphere (PHYSICS.md section 11). Wyman's estimated distance is short away from the centre, so "
+                "his exit point and normal are wrong; marching finds the exit to a twentieth of a degree.",
+        order=20)
+def exit_error():
+    plt = _plt()
+    scene = sphere_scene(env="sky")
+    c = scene.camera
+    dirs = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, 96, 96)
+    ref = reference.sphere_exit_direction(np.asarray(c.eye), dirs, n=N_GLASS)
+    fig, axes = plt.subplots(1, 4, figsize=(9.6, 2.6))
+    for ax, mode in zip(axes, ("single", "wyman", "two-interface", "traced")):
+        e = refraction_exits(scene, 96, 96, refraction=mode)
+        err = np.degrees(np.arccos(np.clip((e["direction"] * ref).sum(-1), -1, 1)))
+        im = ax.imshow(np.where(e["glass"], err, np.nan), cmap="magma", vmin=0, vmax=10 if mode != "traced" else 0.5)
+        ax.set_title(f"{MODE_TITLES[mode]}: median {np.median(err[e['glass']]):.2f} deg", fontsize=8)
+        ax.axis("off")
+        fig.colorbar(im, ax=ax, fraction=0.046)
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "wyman_distance", title="Wyman's distance estimate is short at grazing incidence",
+        caption="d~ = (theta_t/theta_i) d_V + (1 - theta_t/theta_i) d_N against the true chord 2R cos theta_t "
+                "of a sphere: the curve is the float64 formula, the dots are the path lengths the renderer "
+                "used, one per pixel (0.3, 3.2, 7.4, 13.5, 21.1 % at 10..75 degrees).", order=30)
+def wyman_distance():
+    plt = _plt()
+    scene = sphere_scene(env="sky")
+    c = scene.camera
+    e = refraction_exits(scene, 96, 96, refraction="wyman")
+    dirs = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, 96, 96)
+    eye = np.asarray(c.eye)
+    b = dirs @ eye
+    t = -b - np.sqrt(np.maximum(b * b - (eye @ eye - 1.0), 0.0))
+    cos_i = np.clip(-np.einsum("ijk,ijk->ij", dirs, eye + t[..., None] * dirs), 0, 1)
+    theta = np.degrees(np.arccos(cos_i))[e["glass"]]
+    true = 2 * np.cos(np.arcsin(np.sin(np.radians(theta)) / N_GLASS))
+    fig, ax = plt.subplots(figsize=(5.0, 3.0))
+    ax.plot(theta, 100 * (true - e["path_length"][e["glass"]]) / true, ".", ms=2, alpha=0.4, label="rendered")
+    grid = np.linspace(0, 85, 200)
+    ax.plot(grid, 100 * reference.wyman_distance_error(grid, N_GLASS), "k", label="formula (float64)")
+    marks = np.array([10, 30, 45, 60, 75])
+    ax.plot(marks, 100 * reference.wyman_distance_error(marks, N_GLASS), "o", color="tab:red", label="PHYSICS.md")
+    ax.set(xlabel="angle of incidence (deg)", ylabel="underestimate (%)", xlim=(0, 85), ylim=(-2, 40))
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "tir_prism", title="Total internal reflection in a prism",
+        caption="Every ray entering the front face meets the hypotenuse at more than the critical angle "
+                "(41.8 degrees). Oliveira & Brauwers (and Davis & Wyman with k = 0) send it out there anyway; "
+                "k = 1 reflects once and finds the real exit.", order=40)
+def tir_prism():
+    scene = prism_scene()
+    runs = [("two-interface", {}), ("davis-wyman", {"tir_bounces": 1}), ("davis-wyman", {"tir_bounces": 2}),
+            ("traced", {})]
+    imgs = [render(scene, SIZE, SIZE, refraction=m, envmap="procedural", **o) for m, o in runs]
+    titles = ["Oliveira & Brauwers", "Davis & Wyman, k = 1", "Davis & Wyman, k = 2", "traced"]
+    return _panels(imgs, [f"{t}\nSSIM {metrics.ssim(i, imgs[-1]):.3f}" for t, i in zip(titles, imgs)])
+
+
+@figure(LESSON, "fallback_coverage", title="Exits off screen: the fallback and its flag",
+        caption="A glass plate that overfills the frame: near the edge the refracted ray leaves the plate "
+                "outside the image, where no back face was rendered. Those pixels fall back to the single "
+                "interface (never black or NaN) and are flagged with alpha 0 (right, white).", order=50)
+def fallback_coverage():
+    scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=30.0), environment=Environment.procedural("studio"),
+                  objects=[Object(meshes.box((4.0, 4.0, 1.0)), Glass(N_GLASS), transform=_rotation([0, 1, 0], 45))])
+    img = render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural")
+    flag = 1.0 - coverage()
+    return _panels([img, np.repeat(flag[..., None], 3, -1)], ["Oliveira & Brauwers", "fallback flag"])
+
+
+@figure(LESSON, "absorption_paths", title="Absorption along the refracted path",
+        caption="Coloured glass: the single interface absorbs along the view ray (too short at the rim by "
+                "cos theta_i / cos theta_t), Oliveira & Brauwers along the marched refracted chord, and the "
+                "tracer along every segment of every bounce.", order=60)
+def absorption_paths():
+    scene = sphere_scene(Glass(N_GLASS, absorption_color=(0.95, 0.55, 0.25), absorption_depth=1.0))
+    runs = ("single", "two-interface", "traced")
+    return _panels([render(scene, SIZE, SIZE, refraction=m, envmap="procedural") for m in runs],
+                   [MODE_TITLES[m] for m in runs])

@@ -1,0 +1,50 @@
+"""Multiple-refraction ladder: single, Wyman, Oliveira & Brauwers (4 to 64 steps), Davis & Wyman
+(k TIR bounces), traced (depth 2 to 8), against the traced reference at depth 16.
+
+Slide "Multiple Refractions"; PHYSICS.md section 6, ladder. The object is a glass torus seen from
+above: not convex, so a ray can leave and re-enter it, and its tube traps light by total internal
+reflection, which is what separates the rungs. The environment is evaluated exactly
+(``envmap="procedural"``), so each rung's error is its refraction alone; every rung shares the
+tessellation with the reference.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..bench import Rung, ladder
+
+REFERENCE_DEPTH = 16
+
+
+def torus_scene():
+    """A glass torus (n = 1.5, major 0.7, minor 0.3) tilted toward a camera above it, in the studio."""
+    import trimesh
+
+    import glfx
+    from glfx import meshes
+    tilt = trimesh.transformations.rotation_matrix(np.radians(20.0), [1.0, 0.0, 0.0])
+    return glfx.Scene(camera=glfx.Camera(eye=(0.0, 1.5, 3.5), fov_y=35.0),
+                      environment=glfx.Environment.procedural("studio"),
+                      objects=[glfx.Object(meshes.torus(), glfx.Glass(ior=1.5), transform=tilt)])
+
+
+@ladder("refraction", title="Multiple refractions (single, Wyman, Oliveira & Brauwers, Davis & Wyman, "
+        f"traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
+def build(width, height, quick):
+    from ..renderer import render
+    scene = torus_scene()
+    base = {"envmap": "procedural"}
+    reference = render(scene, width, height, refraction="traced", trace_depth=REFERENCE_DEPTH, **base)
+    steps = (4, 64) if quick else (4, 8, 16, 32, 64)
+    bounces = (2,) if quick else (0, 1, 2, 4)
+    depths = (4,) if quick else (2, 4, 8)
+    note = f"reference: traced, depth {REFERENCE_DEPTH}"
+    rungs = [Rung("single interface", scene, {**base, "refraction": "single"}, note=note),
+             Rung("Wyman 2005", scene, {**base, "refraction": "wyman"}, note=note)]
+    rungs += [Rung(f"Oliveira & Brauwers, {n} steps", scene,
+                   {**base, "refraction": "two-interface", "march_steps": n}, note=note) for n in steps]
+    rungs += [Rung(f"Davis & Wyman, k = {k}", scene,
+                   {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
+    rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
+              for d in depths]
+    return reference, rungs

@@ -1,0 +1,391 @@
+"""The assignments, ``glfx check`` and the autograder (glfx.grading).
+
+The reference solution (glfx's own chunk, submitted as the student's file) must score full
+marks on every public and hidden test; each injected fault must score what it should, within
+its time limit, with a message that helps: a compile error, an endless loop, NaN output, eta
+inverted, the slide's Schlick exponent and the slide's k with the extra factor n.
+results.json must be valid whatever the submission does, and hidden tests must not leak.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from glfx import glsl, shaderlib
+from glfx.errors import ShaderError
+from glfx.grading import compose, edition, gradescope, registry, spec
+from glfx.grading import cli as gcli
+from glfx.grading.grader import Grader, Sources, sources
+from glfx.grading.sandbox import Sandbox
+
+ROOT = Path(__file__).resolve().parent.parent
+VIS = {"visible", "hidden", "after_due_date", "after_published"}
+
+
+@pytest.fixture(scope="session")
+def box(gl, tmp_path_factory):
+    """One fork server for the whole file, and a private cache of expected results."""
+    old = os.environ.get("GLFX_CACHE")
+    os.environ["GLFX_CACHE"] = str(tmp_path_factory.mktemp("grading-cache"))
+    yield Sandbox()
+    if old is None:
+        os.environ.pop("GLFX_CACHE", None)
+    else:
+        os.environ["GLFX_CACHE"] = old
+
+
+def submit(tmp_path, a, text, name="sub"):
+    d = tmp_path / name
+    d.mkdir(exist_ok=True)
+    (d / a.student_file).write_text(text)
+    return d
+
+
+def reference_text(a):
+    return (shaderlib.SHADER_ROOT / a.chunk).read_text()
+
+
+def replaced(a, old, new):
+    text = reference_text(a)
+    assert old in text, f"fault injection: {old!r} not in {a.chunk}"
+    return text.replace(old, new)
+
+
+def valid_results(data):
+    """Gradescope's results.json schema, as the autograder promises it."""
+    json.loads(json.dumps(data, allow_nan=False))
+    assert set(data) >= {"score", "execution_time", "tests"}
+    assert abs(data["score"] - sum(t["score"] for t in data["tests"])) < 1e-6
+    for t in data["tests"]:
+        assert set(t) == {"name", "score", "max_score", "status", "output", "output_format", "visibility"}
+        assert t["status"] in ("passed", "failed") and t["visibility"] in VIS and t["output_format"] == "text"
+        assert 0.0 <= t["score"] <= t["max_score"] + 1e-9 and isinstance(t["output"], str)
+
+
+def by_name(report):
+    return {r.name: r for r in report.results}
+
+
+# ----------------------------------------------------------------------------- reference
+
+@pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
+def test_reference_solution_scores_full_marks(box, tmp_path, name):
+    a = registry.get(name)
+    src = sources(a)
+    assert src.hidden is not None, "the checkout's hidden tests must be found"
+    g = Grader(a, src, sandbox=box, timeout_s=20)
+    rep = g.grade(submit(tmp_path, a, reference_text(a)))
+    assert rep.compiled, rep.compile_output
+    bad = [f"{r.name}: {r.output}" for r in rep.results if not r.passed]
+    assert not bad, "\n".join(bad)
+    assert rep.score == rep.max_score > 0
+    assert any(c.hidden for c in g.cases) and any(not c.hidden for c in g.cases)
+    valid_results(gradescope.results(rep))
+
+
+@pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
+def test_scaffold_declares_the_assigned_functions_and_scores_little(box, tmp_path, name):
+    a = registry.get(name)
+    text = a.scaffold.read_text()
+    assert "TODO" in text
+    assert not compose.missing_functions(a, text) and not compose.signature_mismatches(a, text)
+    for f in ("README.md", "tests.toml"):
+        assert (a.folder / f).is_file()
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, timeout_s=20).grade(submit(tmp_path, a, text))
+    assert rep.compiled, rep.compile_output
+    assert rep.score <= 0.15 * rep.max_score
+    assert any("placeholder" in r.output for r in rep.results)
+
+
+# ----------------------------------------------------------------------------- faults
+
+def test_compile_error_names_the_students_file_and_line(box, tmp_path):
+    a = registry.get("fresnel")
+    text = replaced(a, "    float ct = sqrt(k);\n", "    float ct = sqrt(k)\n")
+    line = text.splitlines().index("    float ct = sqrt(k)") + 1
+    rep = Grader(a, sources(a), sandbox=box).grade(submit(tmp_path, a, text))
+    assert not rep.compiled and rep.score == 0
+    assert f"fresnel.glsl:{line + 1}:" in rep.compile_output          # reported at the next token
+    assert "missing ';'" in rep.compile_output
+    assert all(r.score == 0 and "not run" in r.output for r in rep.results)
+    data = gradescope.results(rep)
+    valid_results(data)
+    assert data["tests"][0]["status"] == "failed" and "fresnel.glsl:" in data["tests"][0]["output"]
+
+
+LONG_LOOP = """#define S8 x = sin(x) + c; x = sin(x) + c; x = sin(x) + c; x = sin(x) + c; \\
+           x = sin(x) + c; x = sin(x) + c; x = sin(x) + c; x = sin(x) + c;
+#define S64 S8 S8 S8 S8 S8 S8 S8 S8
+float fresnel_schlick(float cos_i, float n1, float n2) {
+    float x = cos_i, c = n1;
+    for (int i = 0; i < 100000000; i++) { S64 S64 S64 S64 S64 S64 S64 S64 }
+    return x;
+}
+"""
+
+
+def _exact_only(a):
+    text = reference_text(a)
+    head = text.index("float fresnel_schlick(")
+    end = text.index("#if defined(FRESNEL_EXACT)")
+    return text[:head] + text[end:]
+
+
+def test_endless_loop_is_killed_and_scores_zero_alone(box, tmp_path):
+    a = registry.get("fresnel")
+    text = LONG_LOOP + _exact_only(a)
+    g = Grader(a, Sources(a.public_tests, None, Path(os.environ["GLFX_CACHE"]) / "fresnel"), sandbox=box,
+               timeout_s=2.0, only="air to glass")
+    rep = g.grade(submit(tmp_path, a, text))
+    res = by_name(rep)
+    hung = res["fresnel_schlick, air to glass"]
+    assert hung.score == 0 and hung.outcome == "timeout" and "time limit" in hung.output
+    assert hung.wall_s < 2.0 + 1.5
+    assert res["fresnel_exact, air to glass"].passed          # the other tests are still scored
+    valid_results(gradescope.results(rep))
+
+
+def test_loop_without_exit_is_explained(box, tmp_path):
+    a = registry.get("fresnel")
+    text = replaced(a, "    float r0 = (n1 - n2) / (n1 + n2);\n    r0 *= r0;\n",
+                    "    float r0 = (n1 - n2) / (n1 + n2);\n    for (;;) { r0 += 1e-7; }\n    return r0;\n")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, only="schlick, air to glass").grade(
+        submit(tmp_path, a, text))
+    (r,) = rep.results
+    assert r.score == 0 and "never returns" in r.output and "endless loop" in r.output
+
+
+def test_nan_output_scores_zero_with_a_message(box, tmp_path):
+    a = registry.get("fresnel")
+    text = replaced(a, "    return clamp(0.5 * (rs * rs + rp * rp), 0.0, 1.0);",
+                    "    return sqrt(ci - 2.0) * 0.5 * (rs * rs + rp * rp);")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box).grade(submit(tmp_path, a, text))
+    res = by_name(rep)
+    nan = res["fresnel_exact, air to glass"]
+    assert nan.score == 0 and "NaN" in nan.output and "cos_i=" in nan.output
+    assert res["glass sphere rendered with fresnel='exact'"].score == 0
+    assert "NaN" in res["glass sphere rendered with fresnel='exact'"].output
+    assert res["fresnel_schlick, air to glass"].passed
+    assert res["glass sphere rendered with fresnel='schlick'"].passed
+    valid_results(gradescope.results(rep))
+
+
+def test_slides_schlick_exponent_is_recognised(box, tmp_path):
+    a = registry.get("fresnel")
+    text = replaced(a, "    return r0 + (1.0 - r0) * x2 * x2 * x;",
+                    "    return r0 + pow(1.0 - r0, 5.0) * pow(cos_i, 5.0);")
+    g = Grader(a, sources(a), sandbox=box)
+    rep = g.grade(submit(tmp_path, a, text))
+    res = by_name(rep)
+    schlick = [r for r in rep.results if r.kind == "function" and "schlick" in r.name and "total internal" not in r.name]
+    assert schlick and all(r.score == 0 and "(1 - R0)^5 cos^5" in r.output for r in schlick)
+    assert all(r.passed for r in rep.results if "exact" in r.name)
+    assert res["glass sphere rendered with fresnel='schlick'"].score < 0.5 * 2
+    again = g.grade(submit(tmp_path, a, text, name="again"))
+    assert [r.score for r in again.results] == [r.score for r in rep.results]   # deterministic
+
+
+def test_eta_inverted_is_recognised(box, tmp_path):
+    a = registry.get("refract")
+    text = replaced(a, "vec3 refract_bec97(vec3 L, vec3 N, float n) {\n",
+                    "vec3 refract_bec97(vec3 L, vec3 N, float n) {\n    n = 1.0 / n;\n")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box).grade(submit(tmp_path, a, text))
+    res = by_name(rep)
+    r = res["air to glass (n = 1/1.5), random normals and angles"]
+    assert r.score == 0 and "n inverted" in r.output and "Worst row" in r.output
+    assert res["glass sphere (refraction through the front surface)"].score == 0
+    assert rep.score <= 1.0
+    valid_results(gradescope.results(rep))
+
+
+def test_slides_k_with_the_extra_factor_n_is_recognised(box, tmp_path):
+    a = registry.get("refract")
+    text = replaced(a, "    float k = sqrt(radicand);\n    return (w - k) * N - n * L;\n}\n\nvec3 refract_bec97_slide",
+                    "    float k = n * sqrt(radicand);\n    return (w - k) * N - n * L;\n}\n\nvec3 refract_bec97_slide")
+    rep = Grader(a, sources(a), sandbox=box).grade(submit(tmp_path, a, text))
+    refracting = [r for r in rep.results if r.kind == "function" and "total internal" not in r.name]
+    assert all(r.score == 0 for r in refracting)
+    assert any("extra factor n" in r.output for r in refracting)
+    hidden = [r for r in rep.results if r.visibility != "visible"]
+    assert hidden and not any("Worst row" in r.output or "expected (" in r.output for r in hidden)
+
+
+def test_missing_file_bad_include_and_garbage_still_give_valid_results(box, tmp_path):
+    a = registry.get("fresnel")
+    g = Grader(a, sources(a, include_hidden=False), sandbox=box)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    rep = g.grade(empty)
+    assert not rep.compiled and "fresnel.glsl is missing" in rep.compile_output
+    valid_results(gradescope.results(rep))
+    leak = submit(tmp_path, a, '#include "../../grading/hidden/fresnel/tests.toml"\n' + reference_text(a), "leak")
+    rep = g.grade(leak)
+    assert not rep.compiled and "not allowed" in rep.compile_output and "seed" not in rep.compile_output
+    (tmp_path / "bin").mkdir()
+    (tmp_path / "bin" / "fresnel.glsl").write_bytes(bytes(range(256)) * 4)
+    rep = g.grade(tmp_path / "bin")
+    assert not rep.compiled and "UTF-8" in rep.compile_output
+    valid_results(gradescope.results(rep))
+
+
+def test_child_memory_limit_gives_an_outcome_not_an_exception(box):
+    case = spec.load(registry.get("fresnel").public_tests)[-1]
+    from glfx.grading.references import scene_job
+    out = box.run(scene_job(case), timeout_s=20, memory_mb=256)
+    assert out.status in ("memory", "crash", "error") and out.message
+
+
+# ----------------------------------------------------------------------------- shaderlib, spec
+
+def test_override_compile_error_names_the_override_file_and_line(gl, tmp_path):
+    f = tmp_path / "broken.glsl"
+    f.write_text("float fresnel_exact(float cos_i, float n1, float n2) {\n    return cos_i +;\n}\n"
+                 "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
+    with shaderlib.overridden({"optics/fresnel.glsl": f}):
+        with pytest.raises(ShaderError) as e:
+            glsl.evaluate("fresnel_exact", cos_i=np.zeros(2), n1=1.0, n2=1.5)
+    assert e.value.chunk == str(f) and e.value.line == 2
+
+
+def test_spec_errors_name_the_file_and_field(tmp_path):
+    p = tmp_path / "tests.toml"
+    p.write_text('[[test]]\nname = "x"\nkind = "function"\nfunction = "f"\ninputs.a = 1.0\n'
+                 'bands = [[1e-3, 0.5], [1e-4, 1.0]]\n')
+    with pytest.raises(spec.SpecError, match="bands thresholds must be strictly increasing"):
+        spec.load(p)
+    p.write_text('[[test]]\nname = "x"\nkind = "movie"\n')
+    with pytest.raises(spec.SpecError, match="kind must be one of"):
+        spec.load(p)
+
+
+def test_inputs_are_seeded_unit_and_on_the_float32_grid():
+    case = spec.load(registry.get("refract").public_tests)[0]
+    params = [("vec3", "L"), ("vec3", "N"), ("float", "n")]
+    a, b = spec.make_inputs(case, params), spec.make_inputs(case, params)
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    assert np.allclose(np.linalg.norm(a["L"], axis=-1), 1, atol=1e-6)
+    assert np.all(np.sum(a["L"] * a["N"], -1) >= 0.0)
+    assert np.array_equal(a["L"], a["L"].astype(np.float32).astype(np.float64))
+
+
+# ----------------------------------------------------------------------------- security, packaging
+
+def _hidden_markers():
+    names = []
+    for a in registry.ASSIGNMENTS.values():
+        names += [c.name for c in spec.load(a.hidden_tests(), hidden=True)]
+    return names
+
+
+def _texts(root):
+    for p in Path(root).rglob("*"):
+        if p.is_file() and p.suffix in (".py", ".glsl", ".toml", ".md", ".txt", ".json", ".html", ""):
+            try:
+                yield p, p.read_text()
+            except UnicodeDecodeError:
+                continue
+
+
+def test_hidden_tests_are_not_in_the_package_or_the_student_folder(box, tmp_path):
+    import glfx
+    markers = _hidden_markers()
+    assert len(markers) > 10
+    pkg = Path(glfx.__file__).resolve().parent
+    for p, text in _texts(pkg):
+        hit = [m for m in markers if m in text]
+        assert not hit, f"hidden test {hit[0]!r} appears in {p}"
+    assert not list(pkg.rglob("hidden*")), "no hidden folder may live inside the package"
+    out = tmp_path / "student"
+    gcli.export("fresnel", out)
+    assert (out / "fresnel.glsl").is_file() and list((out / "expected").glob("p*.npz"))
+    assert not list((out / "expected").glob("h*"))
+    for p, text in _texts(out):
+        assert not any(m in text for m in markers), p
+
+
+def test_package_zip_grades_from_the_bundle(box, tmp_path):
+    a = registry.get("beer_lambert")
+    z = gradescope.package(a, tmp_path / "dist", box)
+    with zipfile.ZipFile(z) as f:
+        names = set(f.namelist())
+        f.extractall(tmp_path / "bundle")
+    assert {"setup.sh", "run_autograder", "grading/public.toml", "grading/hidden.toml"} <= names
+    assert any(n.startswith("grading/data/h") for n in names) and "glfx-src/pyproject.toml" in names
+    assert not any(n.startswith("glfx-src/grading/hidden") or "/hidden/" in n for n in names)
+    assert os.access(tmp_path / "bundle" / "run_autograder", os.X_OK)
+    results = tmp_path / "results.json"
+    sub = submit(tmp_path, a, reference_text(a))
+    code = gcli.grade_main([str(sub), "--bundle", str(tmp_path / "bundle" / "grading"), "--results", str(results)])
+    data = json.loads(results.read_text())
+    valid_results(data)
+    assert code == 0 and data["tests"][0]["name"] == "Your file compiles"
+    assert data["score"] == sum(t["max_score"] for t in data["tests"]) > 0
+    assert any(t["visibility"] == "after_due_date" for t in data["tests"])
+
+
+def test_batch_grades_a_folder_with_two_workers(box, tmp_path):
+    a = registry.get("thickness")
+    small = tmp_path / "tests.toml"
+    text = a.public_tests.read_text()
+    small.write_text(text[:text.index("[[test]]\nname = \"absorbing glass sphere")])
+    src = Sources(small, None, tmp_path / "data")
+    root = tmp_path / "subs"
+    for name, body in (("good", reference_text(a)), ("stub", a.scaffold.read_text()),
+                       ("broken", "float two_pass_thickness(float a, float b, float c) { return a +; }\n")):
+        submit(root, a, body, name)
+    from glfx.grading import batch
+    summary = batch.grade_batch("thickness", root, 2, tmp_path / "results", src)
+    rows = {r["submission"]: r for r in summary["submissions"]}
+    assert rows["good"]["score"] == rows["good"]["max_score"] == 5
+    assert rows["stub"]["score"] < 5 and rows["broken"]["score"] == 0
+    assert all(r["latency_s"] > 0 for r in rows.values())
+    for name in rows:
+        valid_results(json.loads((tmp_path / "results" / f"{name}.json").read_text()))
+
+
+# ----------------------------------------------------------------------------- check, edition, CLI
+
+def test_check_writes_images_and_a_report(box, tmp_path, capsys):
+    a = registry.get("envmap")
+    d = submit(tmp_path, a, reference_text(a))
+    shutil.copy(a.public_tests, d / "tests.toml")
+    code = gcli.check_main([str(d), "--only", "background"])
+    out = capsys.readouterr().out
+    assert code == 0 and "PASS" in out and "Total:" in out
+    (sub,) = [p for p in (d / "check").iterdir() if p.is_dir()]
+    assert {"actual.png", "expected.png", "diff.png", "ssim.png", "flip.png"} <= {p.name for p in sub.iterdir()}
+    assert "background" in (d / "check" / "index.html").read_text()
+
+
+def test_grade_list_and_usage_errors(capsys):
+    assert gcli.grade_main(["--list"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in registry.ASSIGNMENTS)
+    assert gcli.grade_main(["somewhere"]) == 2
+    assert gcli.grade_main(["somewhere", "--assignment", "nope"]) == 2
+    assert "no assignment named 'nope'" in capsys.readouterr().err
+
+
+def test_student_edition_renders_with_the_students_files(gl, tmp_path):
+    a = registry.get("fresnel")
+    d = tmp_path / "students"
+    (d / "fresnel").mkdir(parents=True)
+    (d / "fresnel" / a.student_file).write_text(a.scaffold.read_text())
+    try:
+        assert edition.use(d) == ["optics/fresnel.glsl"]
+        assert np.all(glsl.evaluate("fresnel_exact", cos_i=np.array([1.0]), n1=1.0, n2=1.5) == 0.0)
+    finally:
+        shaderlib.clear_overrides()
+    assert np.allclose(glsl.evaluate("fresnel_exact", cos_i=np.array([1.0]), n1=1.0, n2=1.5), 0.04, atol=1e-6)
+    code = ("import numpy as np; from glfx import glsl; "
+            "print(float(glsl.evaluate('fresnel_exact', cos_i=np.array([1.0]), n1=1.0, n2=1.5)[0]))")
+    env = {**os.environ, edition.ENV: str(d)}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert float(out.stdout.strip()) == 0.0
