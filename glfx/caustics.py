@@ -679,6 +679,14 @@ class WaterCaustics:
         x0, z0, _ = self.patch
         return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
 
+    def _mesh_region(self):
+        """The mesh's source region: :meth:`source_region` shifted by an irrational fraction of a
+        cell (and one cell wider), so grid vertices do not sit on pixel centres: a point-sampled
+        vertex picks one of its triangles by angle, not area, which biases the flux."""
+        sx, sz, side, cells = self.source_region(self.grid)
+        h = side / cells
+        return sx - MESH_OFFSET[0] * h, sz - MESH_OFFSET[1] * h, side + h, cells + 1
+
     # ---- what runs
     def plan(self):
         """The passes :meth:`render` runs, as :class:`glfx.planner.Pass` records."""
@@ -693,7 +701,7 @@ class WaterCaustics:
                          "conserving", defines=defines, reads=("sun",), writes=("caustic_map",),
                          params={"program": ("programs/caustics_gsc.vert", "programs/caustics_gsc.frag")})]
         if self.method == "mesh":
-            cells = self.source_region(n)[3]
+            cells = self._mesh_region()[3]
             how = ("fragment shader: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area" if self.area == "derivatives"
                    else "geometry shader: A0/A1 = source / landing triangle area")
             geom = ("programs/caustics_mesh.geom",) if self.area == "geometry" else ()
@@ -840,13 +848,15 @@ class WaterCaustics:
         defines[f"CAUSTIC_AREA_{self.area.upper()}"] = True
         geom = "programs/caustics_mesh.geom" if self.area == "geometry" else None
         prog = shaderlib.program(ctx, "programs/caustics_mesh.vert", "programs/caustics_mesh.frag", geom, defines)
-        region = self.source_region(self.grid)
+        region = self._mesh_region()
         return prog, {**common, "u_source": (region[0], region[1], region[2], region[2]), "u_patch": (x0, z0, L),
                       "u_light_dir": np.asarray(self.light.direction), "u_floor_y": -self.depth,
                       "u_sigma": self.sigma, "u_pixel_area": L * L / (width * height),
-                      "u_max_ratio": self.max_ratio}, region
+                      "u_pixel_ndc": (2.0 / width, 2.0 / height), "u_max_ratio": self.max_ratio}, region
 
 
+MESH_OFFSET = (0.3819660112501051, 0.6180339887498949)
+"""Shift of the mesh's source lattice, in cells (the golden ratio's fractional parts)."""
 SUN_TEXELS = 256
 """Texels of GSC's sun texture, covering angles 0 to 1.25 x the halo radius."""
 

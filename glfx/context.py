@@ -96,7 +96,8 @@ current = use
 def info(ctx=None) -> dict:
     """Renderer, version and vendor strings of ``ctx``."""
     ctx = get(ctx)
-    i = ctx.info
+    with use(ctx):  # GL strings read from a context that is not current are empty
+        i = ctx.info
     out = {"renderer": i.get("GL_RENDERER"), "version": i.get("GL_VERSION"),
            "vendor": i.get("GL_VENDOR"), "glsl": _glsl_version(ctx.version_code),
            "version_code": ctx.version_code, "max_texture_size": i.get("GL_MAX_TEXTURE_SIZE"),

@@ -35,6 +35,8 @@ SSS_MODES = ("wrap", "frostbite", "depth-map", "dipole")
 
 register_option(Option("sss", "depth-map", SSS_MODES,
                        doc="how light scattered below a Translucent surface is approximated"))
+register_option(Option("sss_attenuation", "extinction", ("extinction", "dipole"),
+                       doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s"))
 register_option(Option("sss_map_size", 48, low=8, high=1024, kind=int,
                        doc="texels per side of the light-space map of sss='depth-map' and 'dipole'"))
 

@@ -560,7 +560,8 @@ EXPECTED_TWINS = {"reflect", "refract", "faceforward", "refract_bec97", "refract
                   "fresnel_exact", "fresnel_schlick", "fresnel_s", "fresnel_p", "beer_lambert",
                   "wrap_diffuse", "dipole_rd",
                   # issue 3: the slide's teaching forms and the radiance scale
-                  "fresnel_sin_tan", "fresnel_sin_tan_slide", "fresnel_schlick_slide", "transmitted_radiance_scale"}
+                  "fresnel_sin_tan", "fresnel_sin_tan_slide", "fresnel_schlick_slide", "transmitted_radiance_scale",
+                  "absorption_sigma"}  # issue 4: optics/beer_lambert.glsl
 
 
 def test_twin_specs_are_complete():

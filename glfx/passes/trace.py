@@ -38,7 +38,11 @@ KINDS = {Glass: 0, Mirror: 1, Diffuse: 2}
 # ----------------------------------------------------------------------------- BVH (numpy)
 
 def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
-    """Median-split bounding-volume hierarchy over boxes.
+    """Median-split bounding-volume hierarchy over boxes, built one level at a time.
+
+    Each node with more than ``leaf_size`` primitives (and centroids not all equal) is split at
+    the median of its centroids along their longest extent; nodes are numbered breadth first, so
+    the two children of a node are adjacent.
 
     Parameters
     ----------
@@ -64,32 +68,44 @@ def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
         raise ValueError(f"build_bvh needs (N, 3) box corners with N >= 1; got {lo.shape} and {hi.shape}")
     if int(leaf_size) < 1:
         raise ValueError(f"leaf_size must be >= 1; got {leaf_size}")
+    n = len(lo)
     centre = (lo + hi) / 2
-    boxes, links, order = [None], [None], []
-    stack, depth = [(0, np.arange(len(lo)), 0)], 0
-    while stack:
-        node, idx, level = stack.pop()
-        depth = max(depth, level)
-        boxes[node] = (lo[idx].min(0), hi[idx].max(0))
-        c = centre[idx]
-        extent = c.max(0) - c.min(0)
-        if len(idx) <= leaf_size or extent.max() <= 0.0:
-            links[node] = (len(order), len(idx))
-            order.extend(idx.tolist())
-            continue
-        axis = int(np.argmax(extent))
-        half = len(idx) // 2
-        part = np.argpartition(c[:, axis], half)
-        left = len(boxes)
-        boxes += [None, None]
-        links += [None, None]
-        links[node] = (left, 0)
-        stack += [(left + 1, idx[part[half:]], level + 1), (left, idx[part[:half]], level + 1)]
-    nodes_lo = np.array([b[0] for b in boxes])
-    nodes_hi = np.array([b[1] for b in boxes])
-    first = np.array([k[0] for k in links], np.int64)
-    count = np.array([k[1] for k in links], np.int64)
-    return nodes_lo, nodes_hi, first, count, np.asarray(order, np.int64), depth
+    order = np.arange(n)
+    starts, ends, ids = np.array([0]), np.array([n]), np.array([0])      # this level's nodes
+    nodes_lo, nodes_hi = np.zeros((2 * n, 3)), np.zeros((2 * n, 3))
+    first, count = np.zeros(2 * n, np.int64), np.zeros(2 * n, np.int64)
+    next_id, depth = 1, 0
+    while len(ids):
+        c_min, c_max = _segment_reduce(centre[order], starts, ends)
+        nodes_lo[ids] = _segment_reduce(lo[order], starts, ends)[0]
+        nodes_hi[ids] = _segment_reduce(hi[order], starts, ends)[1]
+        split = ((ends - starts) > leaf_size) & ((c_max - c_min).max(axis=1) > 0.0)
+        first[ids[~split]], count[ids[~split]] = starts[~split], (ends - starts)[~split]
+        if not split.any():
+            break
+        depth += 1
+        axis = np.argmax(c_max - c_min, axis=1)
+        sizes = ends - starts
+        segment = np.repeat(np.arange(len(ids)), sizes)
+        position = np.repeat(starts - np.cumsum(sizes) + sizes, sizes) + np.arange(sizes.sum())
+        key = np.where(split[segment], centre[order[position], axis[segment]], 0.0)
+        order[position] = order[position][np.lexsort((key, segment))]
+        s_idx = np.flatnonzero(split)
+        child = next_id + 2 * np.arange(len(s_idx))
+        first[ids[s_idx]] = child
+        mid = (starts[s_idx] + ends[s_idx]) // 2
+        starts = np.stack([starts[s_idx], mid], 1).ravel()
+        ends = np.stack([mid, ends[s_idx]], 1).ravel()
+        ids = np.stack([child, child + 1], 1).ravel()
+        next_id += 2 * len(s_idx)
+    return nodes_lo[:next_id], nodes_hi[:next_id], first[:next_id], count[:next_id], order, depth
+
+
+def _segment_reduce(a, starts, ends):
+    """Per segment [starts[k], ends[k]) of the rows of ``a``: (min, max), each (K, 3)."""
+    cuts = np.stack([starts, ends], 1).ravel()
+    padded = np.vstack([a, a[-1:]])                      # reduceat needs every index < len
+    return np.minimum.reduceat(padded, cuts)[::2], np.maximum.reduceat(padded, cuts)[::2]
 
 
 def scene_triangles(scene, meshes):

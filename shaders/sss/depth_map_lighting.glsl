@@ -1,0 +1,62 @@
+// Rung "depth-map" (Green 2004, GPU Gems 1 ch. 16): a light pass stores, per light-space texel, the first
+// surface the light meets (programs/light_map.frag); the light reaching P has travelled s = max(0, depth(P) - d_in)
+// inside (sss/light_space.glsl), read with a bilinear weight over covered texels only. Lambert in front,
+// and the light that came through leaves the back:
+//   sss_light = 1/pi [albedo max(N.L, 0) + T(s) max(-N.L, 0)]
+// with T(s) = albedo exp(-sigma_t s), Green's attenuation of the unscattered beam (SSS_ATTENUATION_EXTINCTION),
+// or T(s) = (1 - R0)^2 (P(inf) - P(s)), the dipole's reflectance carried beyond distance s (Green's "1D texture
+// indexed by distance", made from Jensen's profile; SSS_ATTENUATION_DIPOLE). Both equal the albedo at s = 0.
+// Exact chord only for convex objects; no lateral spread (the terminator stays dark).
+#include "optics/beer_lambert.glsl"
+#include "sss/light_space.glsl"
+#include "sss/dipole_profile.glsl"
+uniform sampler2D u_light_map;
+uniform vec3 u_light_origin[NUM_LIGHTS];
+uniform vec3 u_light_right[NUM_LIGHTS];
+uniform vec3 u_light_up[NUM_LIGHTS];
+uniform float u_light_extent;
+uniform vec3 u_sigma_t;
+uniform vec3 u_dipole_sigma_tr;
+uniform vec3 u_dipole_z_r;
+uniform vec3 u_dipole_z_v;
+uniform vec3 u_dipole_alpha;
+uniform vec3 u_dipole_total;   // P(inf), glfx.optics.dipole_total_reflectance
+uniform float u_r0;
+#ifndef SSS_MAP_SIZE
+#error "SSS_MAP_SIZE (light-map texels per side) must be defined by the planner"
+#endif
+
+// d_in at light-space (u, v) of light j: bilinear over the covered texels of its tile; -1 if none is covered.
+float light_depth_in(int j, vec2 uv, vec3 direction) {
+    vec2 st = uv * float(SSS_MAP_SIZE) - 0.5;
+    ivec2 base = ivec2(floor(st));
+    vec2 f = st - vec2(base);
+    float sum = 0.0, weight = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        ivec2 o = ivec2(k & 1, k >> 1);
+        ivec2 p = clamp(base + o, ivec2(0), ivec2(SSS_MAP_SIZE - 1));
+        vec4 t = texelFetch(u_light_map, ivec2(j * SSS_MAP_SIZE + p.x, p.y), 0);
+        float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
+        if (t.w >= 0.0) {
+            sum += w * dot(t.xyz - u_light_origin[j], direction);
+            weight += w;
+        }
+    }
+    return weight > 0.0 ? sum / weight : -1.0;
+}
+
+vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
+    vec3 ls = light_space(P, u_light_origin[j], u_light_right[j], u_light_up[j], -L, u_light_extent);
+    float d_in = light_depth_in(j, ls.xy, -L);
+    float s = d_in < 0.0 ? 0.0 : depth_map_path(ls.z, d_in);
+#if defined(SSS_ATTENUATION_EXTINCTION)
+    vec3 T = u_albedo * beer_lambert(u_sigma_t, s);
+#elif defined(SSS_ATTENUATION_DIPOLE)
+    vec3 beyond = u_dipole_total - dipole_cumulative(s, u_dipole_sigma_tr, u_dipole_z_r, u_dipole_z_v, u_dipole_alpha);
+    vec3 T = (1.0 - u_r0) * (1.0 - u_r0) * max(beyond, vec3(0.0));
+#else
+#error "no SSS_ATTENUATION_* defined (EXTINCTION or DIPOLE)"
+#endif
+    float c = dot(N, L);
+    return INV_PI * (u_albedo * max(c, 0.0) + T * max(-c, 0.0));
+}
