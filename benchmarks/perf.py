@@ -140,7 +140,8 @@ def timed(fn, frames):
     for _ in range(frames):
         t0 = time.perf_counter()
         fn()
-        ctx.finish()
+        with context.use(ctx):
+            ctx.finish()
         ts.append((time.perf_counter() - t0) * 1e3)
     return statistics.median(ts)
 
@@ -186,10 +187,10 @@ def overhead(rows, frames):
     ref = _in(ctx, hand.render)
     img = glfx.render(s, 512, 512)
     t_hand, t_glfx = [], []
-    for _ in range(3):  # interleaved, so a change in machine load affects both alike
-        t_hand.append(timed(lambda: _in(ctx, hand.render), frames))
-        t_glfx.append(timed(lambda: glfx.render(s, 512, 512), frames))
-    t_hand, t_glfx = min(t_hand), min(t_glfx)
+    for _ in range(3 * frames):  # frame by frame in turn, so a change in machine load affects both alike
+        t_hand.append(timed(lambda: _in(ctx, hand.render), 1))
+        t_glfx.append(timed(lambda: glfx.render(s, 512, 512), 1))
+    t_hand, t_glfx = statistics.median(t_hand), statistics.median(t_glfx)
     ssim = metrics.ssim(img, ref)
     rows.append(("hand-written moderngl, 512x512", f"{t_hand:.1f} ms", "background + glass sphere, read back"))
     rows.append(("glfx.render, same frame, 512x512", f"{t_glfx:.1f} ms",

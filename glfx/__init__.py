@@ -19,6 +19,7 @@ _LAZY = {
     "Glass": ("glfx.materials", "Glass"),
     "Mirror": ("glfx.materials", "Mirror"),
     "Diffuse": ("glfx.materials", "Diffuse"),
+    "Translucent": ("glfx.translucent", "Translucent"),
     "ShaderError": ("glfx.errors", "ShaderError"),
     "GlfxError": ("glfx.errors", "GlfxError"),
     "ContextError": ("glfx.errors", "ContextError"),

@@ -15,9 +15,10 @@ gsc       Guardado & Sanchez-Crespo (GPU Gems 1,  sun at the zenith; light trave
 mesh      the physically based forward mesh:      the light is a distant directional sun of
           refract the light at each grid vertex,  zero size (cusps are clamped at the
           hit the floor, E = E0 (1 - F) (A0/A1)   etendue limit of a 0.53 degree sun); no
-          exp(-sigma len); A0/A1 from screen-     self-shadowing between waves; cusps are
-          space derivatives (or a geometry        resolved only to the grid's projected
-          shader's triangle areas), additive      cell size
+          exp(-sigma len), blended additively;    self-shadowing between waves; cusps are
+          A0/A1 from a geometry shader's triangle resolved only to the grid's projected
+          areas (sub-pixel triangles splatted),   cell size; with "derivatives", cusp
+          or from screen-space derivatives        slivers are point-sampled (noisy)
 photons   the float64 reference: M^2 rays through the same as mesh, with Monte Carlo noise
           the analytic surface, binned on the     ~ 1/sqrt(photons per bin)
           floor, normalised by ray density
@@ -55,7 +56,7 @@ from . import optics
 
 __all__ = ["WaterSurface", "WaterCaustics", "water_height", "water_gradient", "water_normal",
            "refract_to_floor", "caustic_weight", "area_ratio", "triangle_area_ratio", "gsc_angle",
-           "gsc_sun", "box_filter", "floor_flux", "etendue_limit", "N_WATER", "SUN_RADIUS_DEG",
+           "gsc_sun", "box_filter", "pool_tiles", "floor_flux", "etendue_limit", "N_WATER", "SUN_RADIUS_DEG",
            "HALO_RADIUS_DEG", "HALO_LEVEL", "WATER_SIGMA", "GSC_NO_SUN", "METHODS", "TWIN_SPECS"]
 
 N_WATER = 1.333
@@ -438,8 +439,9 @@ class WaterSurface:
 
     @classmethod
     def pool(cls, size=1.0, scale=1.0):
-        """A swimming-pool surface: five waves that tile a ``size`` patch, focusing at about
-        one patch width below (wavelengths size/3 to size/7, slopes up to about 0.15).
+        """A swimming-pool surface: five waves that tile a ``size`` patch (wavelengths size/3.2
+        to size/6.4, summed slope bound 0.38); the light first folds into cusps about 0.8
+        patch widths below the surface.
 
         Parameters
         ----------
@@ -579,9 +581,14 @@ class WaterCaustics:
         Side of the square floor patch.
     center : (2,) float, default (0, 0), world units
         (x, z) of the patch centre.
-    area : {"derivatives", "geometry"}, default "derivatives"
-        How the mesh method finds A0/A1: screen-space derivatives in the fragment shader, or
-        triangle areas in a geometry shader.
+    area : {"geometry", "derivatives"}, default "geometry"
+        How the mesh method finds A0/A1. ``"derivatives"``: ``|det|`` of the screen-space
+        derivatives of the source position, per fragment (the WebGL-demo form); a triangle is
+        point-sampled, so a cusp sliver that happens to cover a pixel centre deposits far more
+        than its flux (smooth away from cusps, noisy at them). ``"geometry"``: the triangle's
+        area ratio in a geometry shader, and a landing triangle smaller than a pixel is
+        splatted like a photon, its flux shared between the 4 nearest pixels with bilinear
+        weights (energy exact; some photon-like grain when the grid is finer than the image).
     photons : int or None, default None, [2, 8192]
         Photons per patch side for method "photons" (M, so M^2 rays); None: 8 per pixel side.
     max_ratio : float or None, default None (:func:`etendue_limit`), > 0
@@ -595,7 +602,7 @@ class WaterCaustics:
     """
 
     def __init__(self, surface, depth, light=None, grid=128, ior=N_WATER, sigma=WATER_SIGMA, method="mesh",
-                 size=1.0, center=(0.0, 0.0), area="derivatives", photons=None, max_ratio=None,
+                 size=1.0, center=(0.0, 0.0), area="geometry", photons=None, max_ratio=None,
                  sun_radius=SUN_RADIUS_DEG, halo_radius=HALO_RADIUS_DEG, seed=0, ctx=None):
         from .scene import Light
         if not isinstance(surface, WaterSurface):
@@ -679,13 +686,16 @@ class WaterCaustics:
         x0, z0, _ = self.patch
         return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
 
-    def _mesh_region(self):
-        """The mesh's source region: :meth:`source_region` shifted by an irrational fraction of a
-        cell (and one cell wider), so grid vertices do not sit on pixel centres: a point-sampled
-        vertex picks one of its triangles by angle, not area, which biases the flux."""
+    def _mesh_region(self, width, height):
+        """The mesh's source region: :meth:`source_region` widened by one pixel (a splat reaches
+        one pixel past its centroid) and shifted by an irrational fraction of a cell, so grid
+        vertices do not sit on pixel centres: a point-sampled vertex picks one of its triangles
+        by angle, not area, which biases the flux."""
         sx, sz, side, cells = self.source_region(self.grid)
         h = side / cells
-        return sx - MESH_OFFSET[0] * h, sz - MESH_OFFSET[1] * h, side + h, cells + 1
+        pad = int(math.ceil(self.size / min(width, height) / h))
+        return (sx - (pad + MESH_OFFSET[0]) * h, sz - (pad + MESH_OFFSET[1]) * h, side + (2 * pad + 1) * h,
+                cells + 2 * pad + 1)
 
     # ---- what runs
     def plan(self):
@@ -701,12 +711,14 @@ class WaterCaustics:
                          "conserving", defines=defines, reads=("sun",), writes=("caustic_map",),
                          params={"program": ("programs/caustics_gsc.vert", "programs/caustics_gsc.frag")})]
         if self.method == "mesh":
-            cells = self._mesh_region()[3]
+            cells = self.source_region(n)[3]
             how = ("fragment shader: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area" if self.area == "derivatives"
-                   else "geometry shader: A0/A1 = source / landing triangle area")
+                   else "geometry shader: A0/A1 = source / landing triangle area, a landing triangle "
+                   "under a pixel splatted bilinearly over 2 x 2 pixels, worth exactly its flux")
             geom = ("programs/caustics_mesh.geom",) if self.area == "geometry" else ()
             return [Pass("caustic_mesh", "caustics",
-                         f"wave grid {cells}x{cells} ({n} per patch side): refract the light at each vertex, hit "
+                         f"wave grid of {cells}x{cells} cells and a pixel's margin ({n} per patch side, widened by "
+                         f"the light's reach {self.reach():.3g}): refract the light at each vertex, hit "
                          f"the floor, additive ONE+ONE into RGBA32F; {how}, clamped at {self.max_ratio:.3g}",
                          defines={**defines, f"CAUSTIC_AREA_{self.area.upper()}": True}, writes=("caustic_map",),
                          params={"program": ("programs/caustics_mesh.vert", "programs/caustics_mesh.frag") + geom})]
@@ -747,8 +759,9 @@ class WaterCaustics:
         return np.ascontiguousarray(img, dtype=np.float32)
 
     def sheet_count(self, width, height, time=0.0):
-        """How many refracted sheets of the wave mesh cover each floor pixel (mesh method only):
-        1 where the light is not folded, 3, 5, ... inside a caustic's fold.
+        """How many refracted sheets of the wave mesh cover each floor pixel's centre (mesh
+        method only, always point-sampled): 1 where the light is not folded, 3, 5, ... inside
+        a caustic's fold.
 
         Returns
         -------
@@ -757,7 +770,7 @@ class WaterCaustics:
         if self.method != "mesh":
             raise ValueError(f"sheet_count needs method='mesh'; this WaterCaustics uses {self.method!r}")
         return self._raster(_count("width", width, 1, 4096, "pixels"),
-                            _count("height", height, 1, 4096, "pixels"), float(time))[..., 3].copy()
+                            _count("height", height, 1, 4096, "pixels"), float(time), "derivatives")[..., 3].copy()
 
     def transmitted_flux(self, time=0.0, samples=512):
         """Power entering the water over the patch, ``E0 A mean((1 - F)(-l . N~))``, by float64
@@ -776,6 +789,60 @@ class WaterCaustics:
         _, gx, gz = _surface(x, z, time, self.surface.waves, height=False)
         w = caustic_weight(np.asarray(self.light.direction), _normal(gx, gz), self.ior, 0.0, 0.0)
         return w.mean(axis=(0, 1)) * np.asarray(self.light.color) * L * L
+
+    def floor_image(self, width, height, camera=None, time=0.0, albedo=None, ambient=0.15, map_size=128, box=1):
+        """The floor as a camera under water sees it: a tiled (or given) albedo lit by the
+        caustics and an ambient term, attenuated by the water between floor and camera.
+
+        ``L = albedo / pi (E + ambient E0) exp(-sigma d)`` (2 x 2 samples per pixel), with E the caustic map
+        (:meth:`render` at ``map_size``, sampled bilinearly, wrapped when periodic) and d the
+        distance along the view ray. The view ray is not refracted (the camera is under water);
+        rays that miss the floor patch see the water's ambient colour.
+
+        Parameters
+        ----------
+        width, height : int, pixels, [1, 4096]
+        camera : glfx.Camera, optional
+            Must be under the water and above the floor; default a diver's view of the patch.
+        time : float, default 0.0, seconds
+        albedo : (h, w, 3) float array in [0, 1], optional
+            Linear floor albedo over the patch (row 0 at z_min); default pool tiles.
+        ambient : float, default 0.15, >= 0
+            Sky light reaching the floor, as a fraction of E0.
+        map_size : int, default 128, [2, 2048]
+            Pixels per side of the caustic map.
+        box : int, default 1, odd
+            Box filter of the caustic map.
+
+        Returns
+        -------
+        ndarray (H, W, 3) float32, linear radiance, row 0 at the top.
+        """
+        from .scene import Camera
+        x0, z0, L = self.patch
+        cam = camera or Camera(eye=(self.center[0], -self.depth + 0.45 * L, self.center[1] + 0.8 * L),
+                               target=(self.center[0], -self.depth, self.center[1] - 0.1 * L), fov_y=55.0)
+        if not isinstance(cam, Camera):
+            raise TypeError(f"floor_image camera must be a glfx.Camera; got {type(cam).__name__}")
+        if not -self.depth < cam.eye[1] < -self.surface.max_height():
+            raise ValueError(f"floor_image camera eye y = {cam.eye[1]:.4g} must be under the water (below "
+                             f"{-self.surface.max_height():.4g}) and above the floor ({-self.depth:.4g})")
+        if not (isinstance(ambient, numbers.Real) and math.isfinite(ambient) and ambient >= 0):
+            raise ValueError(f"floor_image ambient must be a finite number >= 0; got {ambient!r}")
+        E = _f64(self.render(_count("map_size", map_size, 2, 2048, "pixels"), map_size, time, box))
+        w, h = _count("width", width, 1, 4096, "pixels"), _count("height", height, 1, 4096, "pixels")
+        d = cam.rays(2 * w, 2 * h)      # 2 x 2 samples per pixel against the tiles' aliasing
+        eye = np.asarray(cam.eye)
+        t = np.where(d[..., 1] < 0, (-self.depth - eye[1]) / np.minimum(d[..., 1], -1e-12), np.inf)
+        p = eye + np.where(np.isfinite(t), t, 0.0)[..., None] * d
+        u, v = (p[..., 0] - x0) / L, (p[..., 2] - z0) / L
+        hit = np.isfinite(t) & (self.periodic | ((u >= 0) & (u < 1) & (v >= 0) & (v < 1)))
+        light = _bilinear(E, u, v) + ambient * np.asarray(self.light.color)
+        base = _bilinear(_f64(albedo), u, v) if albedo is not None else pool_tiles(u, v)
+        radiance = base / np.pi * light * np.exp(-np.minimum(self.sigma * np.where(hit, t, 0.0)[..., None], 80.0))
+        water = ambient * np.asarray(self.light.color) * np.array([0.05, 0.16, 0.2]) / np.pi
+        img = np.where(hit[..., None], radiance, water)
+        return img.reshape(h, 2, w, 2, 3).mean(axis=(1, 3)).astype(np.float32)
 
     # ---- photons (the float64 reference)
     def _photons(self, width, height, time):
@@ -807,14 +874,14 @@ class WaterCaustics:
         return (acc * scale).T.reshape(height, width, 3)
 
     # ---- GL
-    def _raster(self, width, height, time):
+    def _raster(self, width, height, time, area=None):
         from . import context
         from .renderer import set_uniform
         ctx = context.get(self.ctx)
         with context.use(ctx):
             cache = _gpu_cache(ctx)
             tgt = cache.get(("target", width, height), lambda: _target(ctx, width, height))
-            prog, uniforms, region = self._program(ctx, width, height, time)
+            prog, uniforms, region = self._program(ctx, width, height, time, area or self.area)
             vao = cache.get(("grid", region[3]), lambda: _Grid(ctx, region[3])).vao(prog)
             tgt[1].use()
             ctx.viewport = (0, 0, width, height)
@@ -835,7 +902,7 @@ class WaterCaustics:
             data = np.frombuffer(tgt[0].read(), np.float32).reshape(height, width, 4)
         return np.ascontiguousarray(data[::-1])
 
-    def _program(self, ctx, width, height, time):
+    def _program(self, ctx, width, height, time, area):
         from . import shaderlib
         x0, z0, L = self.patch
         common = {"u_time": time, "u_n_water": self.ior, "u_light_color": np.asarray(self.light.color)}
@@ -845,10 +912,10 @@ class WaterCaustics:
             region = (x0, z0, L, self.grid)
             return prog, {**common, "u_source": (x0, z0, L, L), "u_sun": 0,
                           "u_sun_max_angle": _sun_max_angle(self), "u_sun_texels": float(SUN_TEXELS)}, region
-        defines[f"CAUSTIC_AREA_{self.area.upper()}"] = True
-        geom = "programs/caustics_mesh.geom" if self.area == "geometry" else None
+        defines[f"CAUSTIC_AREA_{area.upper()}"] = True
+        geom = "programs/caustics_mesh.geom" if area == "geometry" else None
         prog = shaderlib.program(ctx, "programs/caustics_mesh.vert", "programs/caustics_mesh.frag", geom, defines)
-        region = self._mesh_region()
+        region = self._mesh_region(width, height)
         return prog, {**common, "u_source": (region[0], region[1], region[2], region[2]), "u_patch": (x0, z0, L),
                       "u_light_dir": np.asarray(self.light.direction), "u_floor_y": -self.depth,
                       "u_sigma": self.sigma, "u_pixel_area": L * L / (width * height),
@@ -857,6 +924,31 @@ class WaterCaustics:
 
 MESH_OFFSET = (0.3819660112501051, 0.6180339887498949)
 """Shift of the mesh's source lattice, in cells (the golden ratio's fractional parts)."""
+def _bilinear(img, u, v):
+    """Bilinear, wrapped sample of an (h, w, 3) image at patch coordinates (u, v) in [0, 1)."""
+    h, w = img.shape[:2]
+    x, y = u * w - 0.5, v * h - 0.5
+    i0, j0 = np.floor(y).astype(np.int64), np.floor(x).astype(np.int64)
+    fy, fx = (y - i0)[..., None], (x - j0)[..., None]
+    i0, j0, i1, j1 = i0 % h, j0 % w, (i0 + 1) % h, (j0 + 1) % w
+    top = img[i0, j0] * (1 - fx) + img[i0, j1] * fx
+    bottom = img[i1, j0] * (1 - fx) + img[i1, j1] * fx
+    return top * (1 - fy) + bottom * fy
+
+
+def pool_tiles(u, v, tiles=8):
+    """Linear albedo of pool tiles over patch coordinates (u, v): ``tiles`` per side, light
+    turquoise with dark grout lines 6% of a tile wide.
+
+    Returns
+    -------
+    ndarray (..., 3), float64 in [0, 1].
+    """
+    fu, fv = np.mod(_f64(u) * tiles, 1.0), np.mod(_f64(v) * tiles, 1.0)
+    grout = (np.minimum(fu, 1 - fu) < 0.03) | (np.minimum(fv, 1 - fv) < 0.03)
+    return np.where(grout[..., None], np.array([0.22, 0.25, 0.25]), np.array([0.55, 0.78, 0.82]))
+
+
 SUN_TEXELS = 256
 """Texels of GSC's sun texture, covering angles 0 to 1.25 x the halo radius."""
 

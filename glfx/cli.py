@@ -12,8 +12,6 @@ from pathlib import Path
 
 from .errors import ContextError
 
-IMAGE_EXTS = (".npy", ".exr", ".hdr", ".png", ".jpg", ".jpeg")  # glfx.imageio.READERS
-
 
 class UsageError(Exception):
     """Bad arguments: reported on stderr with exit code 2."""
@@ -53,9 +51,7 @@ def load_scene(spec: str):
         from .scenefile import load_scene as load
         try:
             scene, options = load(p)
-        except FileNotFoundError as e:
-            raise UsageError(str(e)) from None
-        except ValueError as e:
+        except (FileNotFoundError, ValueError) as e:
             raise UsageError(str(e)) from None
         return scene, options, str(p)
     if spec in scenes.BUILTINS:
@@ -126,11 +122,11 @@ def cmd_tour(a):
 
 
 def _render(scene, options, width, height):
-    from .renderer import render
+    from .renderer import default_renderer
     p = _plan(scene, options)
     t0 = time.perf_counter()
     try:
-        img = render(scene, width, height, **options)
+        img = default_renderer().render(scene, width, height, plan=p)
     except ValueError as e:
         raise UsageError(str(e)) from None
     return img, p, (time.perf_counter() - t0) * 1e3
@@ -149,7 +145,7 @@ def cmd_render(a):
     print(f"rendered {label} at {a.width}x{a.height} with options {opts} in {ms:.0f} ms "
           f"({len(p.passes)} passes: {', '.join(p.names())})")
     print(f"image: {stats_line(img)}")
-    print(f"wrote {out}" + (f" (exposure {a.exposure:+g}, {a.operator} tone map, sRGB)" if out.suffix.lower() == ".png"
+    print(f"wrote {out}" + (f" (exposure {a.exposure:+g}, {a.operator} tone map, sRGB)" if out.suffix.lower() in (".png", ".jpg", ".jpeg")
                              else " (linear radiance)"))
     return 0
 
@@ -180,8 +176,9 @@ def cmd_bench(a):
 
 
 def cmd_view(a):
+    from .imageio import READERS
     p = Path(a.input)
-    if p.suffix.lower() in IMAGE_EXTS:
+    if p.suffix.lower() in READERS:
         img = read_image(p)
         label = str(p)
         default_out = p.with_suffix(".png") if p.suffix.lower() != ".png" else p.with_name(p.stem + "_view.png")
@@ -204,10 +201,10 @@ def cmd_view(a):
 def cmd_doctor(a):
     import platform
     from . import context
-    print(f"python   {platform.python_version()} ({sys.executable})")
+    print(f"python    {platform.python_version()} ({sys.executable})")
     for mod in ("moderngl", "glcontext", "numpy", "trimesh", "skimage", "imageio"):
-        print(f"{mod:<9}{_version(mod)}")
-    print("HDR I/O  " + ", ".join(f"{k}: {v}" for k, v in hdr_readers().items()))
+        print(f"{mod:<10}{_version(mod)}")
+    print("HDR I/O   " + ", ".join(f"{k}: {v}" for k, v in hdr_readers().items()))
     try:
         ctx = context.default()
     except Exception as e:  # noqa: BLE001 - the doctor reports whatever stops the context
@@ -216,8 +213,8 @@ def cmd_doctor(a):
             print(context.INSTALL_HINT, file=sys.stderr)
         return 1
     info = context.info(ctx)
-    print(f"renderer {info['renderer']}\nversion  {info['version']} (GLSL {info['glsl']})\n"
-          f"vendor   {info['vendor']}\nEGL      {info['egl_vendor'] or 'unknown'}\n"
+    print(f"renderer  {info['renderer']}\nversion   {info['version']} (GLSL {info['glsl']})\n"
+          f"vendor    {info['vendor']}\nEGL       {info['egl_vendor'] or 'unknown'}\n"
           f"max texture {info['max_texture_size']}, max viewport {info['max_viewport']}")
     rows = context.capabilities(ctx)
     for name, ok, detail in rows:

@@ -49,6 +49,8 @@ def create(require: int = REQUIRED_GL):
     except Exception as e:  # glcontext raises bare Exceptions with terse texts
         raise ContextError(f"could not create a headless OpenGL {require // 100}.{require % 100 // 10} "
                            f"context through EGL: {e}\n{INSTALL_HINT}") from e
+    with use(ctx):
+        _ = ctx.info  # moderngl caches it on first read: read it while this context is current
     return ctx
 
 

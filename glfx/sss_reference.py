@@ -189,7 +189,7 @@ def _irradiance_rings(radius, eta, n_gamma, n_r, n_phi, r_min):
     return gamma, r, G
 
 
-def sphere_dipole_exitance(gamma, radius, material, n_r=480, n_phi=161, n_gamma=181):
+def sphere_dipole_exitance(gamma, radius, material, n_r=320, n_phi=121, n_gamma=181):
     """Jensen's multiple-scattering exitance on a sphere lit by a unit directional light.
 
     ``B(gamma) = int_S R_d(|x - x_o|) F_t(N(x).L) max(N(x).L, 0) dA(x)`` for a point x_o whose
@@ -203,8 +203,9 @@ def sphere_dipole_exitance(gamma, radius, material, n_r=480, n_phi=161, n_gamma=
     gamma : array_like (...), float64, radians in [0, pi]: angle between N(x_o) and the light.
     radius : float, world units, > 0.
     material : glfx.Translucent
-    n_r, n_phi, n_gamma : int
-        Quadrature nodes in r, in phi over [0, pi] (symmetric), and the gamma table.
+    n_r, n_phi, n_gamma : int, default 320, 121, 181
+        Quadrature nodes in r, in phi over [0, pi] (symmetric), and the gamma table; the
+        defaults agree with 960 x 321 nodes to 1e-3 relative (0.25 s).
 
     Returns
     -------

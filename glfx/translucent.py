@@ -37,7 +37,7 @@ register_option(Option("sss", "depth-map", SSS_MODES,
                        doc="how light scattered below a Translucent surface is approximated"))
 register_option(Option("sss_attenuation", "extinction", ("extinction", "dipole"),
                        doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s"))
-register_option(Option("sss_map_size", 48, low=8, high=1024, kind=int,
+register_option(Option("sss_map_size", 32, low=8, high=1024, kind=int,
                        doc="texels per side of the light-space map of sss='depth-map' and 'dipole'"))
 
 
@@ -59,15 +59,18 @@ def _number(name, v, lo=None, hi=None, lo_open=False, hi_open=False, why=""):
 
 
 def _rgb(name, v, lo=0.0, hi=None, why=""):
-    a = np.asarray(v, np.float64)
-    if a.ndim == 0:
+    try:
+        a = np.asarray(v, np.float64)
+    except (TypeError, ValueError):
+        a = None
+    if a is not None and a.ndim == 0:
         a = np.full(3, float(a))
-    if a.shape != (3,) or a.dtype.kind not in "fiu":
+    if a is None or a.shape != (3,):
         raise ValueError(f"Translucent {name} must be a number or 3 numbers (r, g, b); got {v!r}")
     if not np.all(np.isfinite(a)) or np.any(a < lo) or (hi is not None and np.any(a > hi)):
-        rng = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
+        rng = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
         raise ValueError(f"Translucent {name} components must be finite and {rng}"
-                         f"{' (' + why + ')' if why else ''}; got {tuple(a)}")
+                         f"{' (' + why + ')' if why else ''}; got {tuple(float(x) for x in a)}")
     return tuple(float(x) for x in a)
 
 

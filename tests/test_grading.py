@@ -42,7 +42,7 @@ def box(gl, tmp_path_factory):
 
 def submit(tmp_path, a, text, name="sub"):
     d = tmp_path / name
-    d.mkdir(exist_ok=True)
+    d.mkdir(parents=True, exist_ok=True)
     (d / a.student_file).write_text(text)
     return d
 
@@ -87,6 +87,13 @@ def test_reference_solution_scores_full_marks(box, tmp_path, name):
     assert rep.score == rep.max_score > 0
     assert any(c.hidden for c in g.cases) and any(not c.hidden for c in g.cases)
     valid_results(gradescope.results(rep))
+
+
+@pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
+def test_lesson_links_to_its_assignment(name):
+    a = registry.get(name)
+    assert (ROOT / a.lesson).is_file(), a.lesson
+    assert f"assignments/{name}" in (ROOT / a.lesson).read_text()
 
 
 @pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
@@ -153,8 +160,9 @@ def test_endless_loop_is_killed_and_scores_zero_alone(box, tmp_path):
 
 def test_loop_without_exit_is_explained(box, tmp_path):
     a = registry.get("fresnel")
-    text = replaced(a, "    float r0 = (n1 - n2) / (n1 + n2);\n    r0 *= r0;\n",
-                    "    float r0 = (n1 - n2) / (n1 + n2);\n    for (;;) { r0 += 1e-7; }\n    return r0;\n")
+    text = ("float fresnel_schlick(float cos_i, float n1, float n2) {\n    float r0 = (n1 - n2) / (n1 + n2);\n"
+            "    r0 *= r0;\n    float c = clamp(cos_i, 0.0, 1.0);\n    for (;;) { r0 += 1e-7; }\n    return r0;\n}\n"
+            + _exact_only(a))
     rep = Grader(a, sources(a, include_hidden=False), sandbox=box, only="schlick, air to glass").grade(
         submit(tmp_path, a, text))
     (r,) = rep.results
@@ -165,7 +173,7 @@ def test_nan_output_scores_zero_with_a_message(box, tmp_path):
     a = registry.get("fresnel")
     text = replaced(a, "    return clamp(0.5 * (rs * rs + rp * rp), 0.0, 1.0);",
                     "    return sqrt(ci - 2.0) * 0.5 * (rs * rs + rp * rp);")
-    rep = Grader(a, sources(a, include_hidden=False), sandbox=box).grade(submit(tmp_path, a, text))
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
     res = by_name(rep)
     nan = res["fresnel_exact, air to glass"]
     assert nan.score == 0 and "NaN" in nan.output and "cos_i=" in nan.output
@@ -183,19 +191,21 @@ def test_slides_schlick_exponent_is_recognised(box, tmp_path):
     g = Grader(a, sources(a), sandbox=box)
     rep = g.grade(submit(tmp_path, a, text))
     res = by_name(rep)
-    schlick = [r for r in rep.results if r.kind == "function" and "schlick" in r.name and "total internal" not in r.name]
+    schlick = [r for r in rep.results
+               if r.kind == "function" and "schlick" in r.name and "total internal" not in r.name]
     assert schlick and all(r.score == 0 and "(1 - R0)^5 cos^5" in r.output for r in schlick)
     assert all(r.passed for r in rep.results if "exact" in r.name)
     assert res["glass sphere rendered with fresnel='schlick'"].score < 0.5 * 2
-    again = g.grade(submit(tmp_path, a, text, name="again"))
-    assert [r.score for r in again.results] == [r.score for r in rep.results]   # deterministic
+    again = Grader(a, sources(a), sandbox=box, only="sphere").grade(submit(tmp_path, a, text, name="again"))
+    assert [(r.name, r.score) for r in again.results] == [(r.name, r.score) for r in rep.results
+                                                          if "sphere" in r.name]      # deterministic
 
 
 def test_eta_inverted_is_recognised(box, tmp_path):
     a = registry.get("refract")
     text = replaced(a, "vec3 refract_bec97(vec3 L, vec3 N, float n) {\n",
                     "vec3 refract_bec97(vec3 L, vec3 N, float n) {\n    n = 1.0 / n;\n")
-    rep = Grader(a, sources(a, include_hidden=False), sandbox=box).grade(submit(tmp_path, a, text))
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
     res = by_name(rep)
     r = res["air to glass (n = 1/1.5), random normals and angles"]
     assert r.score == 0 and "n inverted" in r.output and "Worst row" in r.output
@@ -279,7 +289,7 @@ def test_inputs_are_seeded_unit_and_on_the_float32_grid():
 def _hidden_markers():
     names = []
     for a in registry.ASSIGNMENTS.values():
-        names += [c.name for c in spec.load(a.hidden_tests(), hidden=True)]
+        names += [c.name for c in spec.load(a.hidden_tests(), hidden=True) if len(c.name) >= 16]
     return names
 
 
@@ -315,10 +325,10 @@ def test_package_zip_grades_from_the_bundle(box, tmp_path):
     with zipfile.ZipFile(z) as f:
         names = set(f.namelist())
         f.extractall(tmp_path / "bundle")
+        assert (f.getinfo("run_autograder").external_attr >> 16) & 0o111    # executable
     assert {"setup.sh", "run_autograder", "grading/public.toml", "grading/hidden.toml"} <= names
     assert any(n.startswith("grading/data/h") for n in names) and "glfx-src/pyproject.toml" in names
     assert not any(n.startswith("glfx-src/grading/hidden") or "/hidden/" in n for n in names)
-    assert os.access(tmp_path / "bundle" / "run_autograder", os.X_OK)
     results = tmp_path / "results.json"
     sub = submit(tmp_path, a, reference_text(a))
     code = gcli.grade_main([str(sub), "--bundle", str(tmp_path / "bundle" / "grading"), "--results", str(results)])

@@ -23,9 +23,7 @@ MODE_TITLES = {"single": "single interface", "wyman": "Wyman 2005", "two-interfa
 
 
 def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt     # the tour selects the Agg backend; notebooks keep theirs
     return plt
 
 
@@ -56,7 +54,7 @@ def _panels(images, titles, width=2.0):
     plt = _plt()
     fig, axes = plt.subplots(1, len(images), figsize=(width * len(images), width + 0.4))
     for ax, img, title in zip(np.atleast_1d(axes), images, titles):
-        ax.imshow(metrics.tonemap(img) if img.ndim == 3 else img)
+        ax.imshow(metrics.tonemap(img))
         ax.set_title(title, fontsize=8)
         ax.axis("off")
     fig.tight_layout()
@@ -141,15 +139,17 @@ def tir_prism():
 
 
 @figure(LESSON, "fallback_coverage", title="Exits off screen: the fallback and its flag",
-        caption="A glass plate that overfills the frame: near the edge the refracted ray leaves the plate "
-                "outside the image, where no back face was rendered. Those pixels fall back to the single "
-                "interface (never black or NaN) and are flagged with alpha 0 (right, white).", order=50)
+        caption="A glass plate turned 60 degrees that overfills the frame: near the left edge the refracted ray "
+                "leaves the plate outside the image, where no back face was rendered. Those pixels fall back "
+                "to the single interface (never black or NaN) and are flagged with alpha 0 (magenta, right).",
+        order=50)
 def fallback_coverage():
     scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=30.0), environment=Environment.procedural("studio"),
-                  objects=[Object(meshes.box((4.0, 4.0, 1.0)), Glass(N_GLASS), transform=_rotation([0, 1, 0], 45))])
+                  objects=[Object(meshes.box((4.0, 4.0, 1.0)), Glass(N_GLASS), transform=_rotation([0, 1, 0], 60))])
     img = render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural")
-    flag = 1.0 - coverage()
-    return _panels([img, np.repeat(flag[..., None], 3, -1)], ["Oliveira & Brauwers", "fallback flag"])
+    flag = (coverage() < 0.5)[..., None]
+    overlay = np.where(flag, 0.35 * np.clip(img, 0, 1) + 0.65 * np.array([1.0, 0.0, 1.0]), img)
+    return _panels([img, overlay], ["Oliveira & Brauwers", f"fallback flag ({int(flag.sum())} pixels)"])
 
 
 @figure(LESSON, "absorption_paths", title="Absorption along the refracted path",

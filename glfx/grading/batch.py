@@ -44,6 +44,7 @@ def _grade_one(grader, sub: Path, results_dir: Path) -> dict:
 
 def _worker(assignment, sources, timeout_s, todo, done, results_dir):
     grader = Grader(assignment, sources, timeout_s=timeout_s)
+    grader.sandbox.warm()                     # latency is then the submission's own
     while True:
         item = todo.get()
         if item is None:
@@ -68,6 +69,23 @@ def _collect(done, workers, n, progress):
 
 def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=None, progress=None) -> dict:
     """Grade every submission folder in ``root`` with ``jobs`` workers.
+
+    Parameters
+    ----------
+    assignment : str
+        Assignment name.
+    root : path
+        Folder whose subfolders are the submissions.
+    jobs : int
+        Worker processes, >= 1 (more than the submissions is pointless).
+    results_dir : path
+        Receives ``<submission>.json`` (Gradescope results) and ``summary.json``.
+    sources : Sources
+        Tests and expected results (:func:`glfx.grading.grader.sources`).
+    timeout_s : float, optional
+        Per-test time limit in seconds, overriding the test files.
+    progress : callable, optional
+        Called with each submission's row as it finishes.
 
     Returns
     -------

@@ -141,7 +141,7 @@ def _grade_one(args, a) -> int:
         gradescope.write(args.results, gradescope.failure("grading did not finish (time or memory limit of the "
                                                           "grading machine)", a.name))
     try:
-        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout).grade(args.submission)
+        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout, detail=True).grade(args.submission)
         data, code = gradescope.results(rep), 0
     except Exception as e:  # noqa: BLE001 - results.json must be written whatever happened
         data, code = gradescope.failure(f"{type(e).__name__}: {e}", a.name), 1

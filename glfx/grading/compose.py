@@ -134,7 +134,21 @@ def _canonical_includes(text: str) -> str:
 
 
 def compose(assignment, student_text: str, display: str) -> Composition:
-    """The student's functions in place of glfx's in ``assignment.chunk``."""
+    """The student's functions in place of glfx's in ``assignment.chunk``.
+
+    Parameters
+    ----------
+    assignment : Assignment
+    student_text : str
+        The student's file (see :func:`read_student`).
+    display : str
+        How compile errors name the file (``"fresnel.glsl"`` or a path).
+
+    Raises
+    ------
+    SubmissionError
+        When the file includes anything but glfx's own chunks.
+    """
     check_includes(student_text, display)
     student_text = _canonical_includes(student_text)
     ref = reference_source(assignment.chunk)
@@ -165,7 +179,8 @@ def signature_mismatches(assignment, student_text: str) -> list:
 
     def norm(s):
         return re.sub(r"\s*([(),])\s*", r"\1", re.sub(r"\b(in|const|highp|mediump|lowp)\s+", "", s))
-    return [(f, ref[f], have[f]) for f in assignment.functions if f in have and f in ref and norm(have[f]) != norm(ref[f])]
+    return [(f, ref[f], have[f]) for f in assignment.functions
+            if f in have and f in ref and norm(have[f]) != norm(ref[f])]
 
 
 def explain(err: ShaderError, comp: Composition) -> str:

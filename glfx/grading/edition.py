@@ -43,6 +43,12 @@ def compositions(folder) -> list:
 def use(folder) -> list:
     """Render with the student files in ``folder`` from now on; returns the chunks replaced.
 
+    Parameters
+    ----------
+    folder : path
+        Holds ``<name>/<student file>`` or ``<student file>`` of any of the assignments.
+        :func:`glfx.shaderlib.clear_overrides` undoes it.
+
     Raises
     ------
     ValueError
@@ -81,6 +87,6 @@ def build(out_dir, folder=None) -> Path:
     for c in comps:
         (shaders / c.chunk).write_text(c.text)
     (out / "glfx" / "data").mkdir(exist_ok=True)
-    (out / "glfx" / "data" / "STUDENT_EDITION").write_text("The assigned chunks of this copy are students' files: never grade "
-                                                  "with it.\n")
+    marker = out / "glfx" / "data" / "STUDENT_EDITION"
+    marker.write_text("The assigned chunks of this copy are students' files: never grade with it.\n")
     return out

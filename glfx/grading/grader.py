@@ -172,9 +172,30 @@ class Grader:
             r.actual = r.expected = None
         return r
 
+    def _safe_case(self, case, comp) -> scoring.Result:
+        try:
+            return self._run_case(case, comp)
+        except Exception as e:  # noqa: BLE001 - a grader fault costs this test, and says so
+            return scoring.Result(case.name, case.id, case.kind, 0.0, case.points,
+                                  f"0 points: grader error ({type(e).__name__}: {e}); please tell the lecturer",
+                                  case.visibility, 0.0, "grader_error")
+
     # ---- the whole submission
     def grade(self, submission_dir) -> Report:
-        """Grade the submission in ``submission_dir``; never raises for the submission's sake."""
+        """Grade the submission in ``submission_dir``; never raises for the submission's sake.
+
+        Parameters
+        ----------
+        submission_dir : path
+            Folder holding the student's file (``assignment.student_file``; a single ``.glsl``
+            file of another name, or one in a subfolder, is accepted with a note).
+
+        Returns
+        -------
+        Report
+            One scored :class:`~glfx.grading.scoring.Result` per test, the compile output, the
+            wall-clock time and the peak memory of this process and of its test children.
+        """
         t0 = time.perf_counter()
         a = self.assignment
         try:
@@ -185,7 +206,7 @@ class Grader:
         if compiled.status in ("compile_error", "crash", "memory"):
             msg = compiled.message if compiled.status == "compile_error" else f"compiling it failed: {compiled.message}"
             return self._all_zero(submission_dir, msg, t0, notes)
-        results = [self._run_case(c, comp) for c in self.cases]
+        results = [self._safe_case(c, comp) for c in self.cases]
         ok = f"{a.student_file} compiles." + ("" if not notes else "\n" + "\n".join(notes))
         return self._report(submission_dir, results, ok, True, t0, notes)
 

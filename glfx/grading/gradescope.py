@@ -42,7 +42,7 @@ mkdir -p /autograder/results
 /opt/glfx/bin/python -m glfx.grading.cli grade /autograder/submission --assignment {name} \\
     --bundle /autograder/source/grading --results /autograder/results/results.json
 if [ ! -s /autograder/results/results.json ]; then
-  echo '{{"score": 0, "output": "The autograder failed before writing results; please tell the lecturer.", "tests": []}}' \\
+  echo '{{"score": 0, "output": "The autograder failed before writing results; tell the lecturer.", "tests": []}}' \\
     > /autograder/results/results.json
 fi
 """
@@ -108,6 +108,16 @@ def _write_script(path: Path, text: str):
 def package(assignment, out_dir, sandbox, *, hidden_root=None) -> Path:
     """Build the Gradescope autograder zip of ``assignment`` in ``out_dir``; returns its path.
 
+    Parameters
+    ----------
+    assignment : Assignment or str
+    out_dir : path
+        Where ``glfx-<name>-autograder.zip`` is written (created if needed).
+    sandbox : Sandbox
+        Renders the scene tests' expected images (glfx's own chunks).
+    hidden_root : path, optional
+        Folder of hidden tests, ``<hidden_root>/<name>/tests.toml`` (default: the checkout's).
+
     Raises
     ------
     FileNotFoundError
@@ -129,7 +139,7 @@ def package(assignment, out_dir, sandbox, *, hidden_root=None) -> Path:
         shutil.copy(a.public_tests, g / "public.toml")
         shutil.copy(hidden, g / "hidden.toml")
         src = Sources(g / "public.toml", g / "hidden.toml", g / "data")
-        references.build(a, src.cases(), src.data, sandbox)
+        references.build(a, src.cases(), src.data, sandbox, reuse=references.cache_root() / a.name)
         (g / "assignment.txt").write_text(a.name + "\n")
         _write_script(root / "setup.sh", SETUP_SH)
         _write_script(root / "run_autograder", RUN_AUTOGRADER.format(name=a.name))

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import shutil
 import warnings
 from pathlib import Path
 
@@ -50,7 +51,8 @@ def cache_root() -> Path:
 def expected_key(assignment, test) -> str:
     """Hash of everything an expected result depends on."""
     h = hashlib.sha1()
-    fields = {k: v for k, v in vars(test).items() if k not in ("points", "visibility", "timeout_s", "memory_mb", "name")}
+    scoring_only = ("points", "visibility", "timeout_s", "memory_mb", "name")
+    fields = {k: v for k, v in vars(test).items() if k not in scoring_only}
     h.update(repr(sorted(fields.items())).encode())
     h.update(compose.reference_source(assignment.chunk).encode())
     h.update(__version__.encode())
@@ -89,17 +91,35 @@ def scene_job(test, composition=None) -> dict:
             "options": test.options, "size": test.size}
 
 
-def build(assignment, tests, data_dir, sandbox, *, force=False) -> list:
+def build(assignment, tests, data_dir, sandbox, *, force=False, reuse=None) -> list:
     """Make sure every test in ``tests`` has expected data in ``data_dir``.
 
-    Scene references are rendered with glfx's own chunk in a child process. Returns the
-    paths written. A reference that cannot be made is a lecturer's error: RuntimeError.
+    Scene references are rendered with glfx's own chunk in a child process; with ``reuse`` (a
+    folder such as the cache), an up-to-date file there is copied instead. Returns the paths
+    written. A reference that cannot be made is a lecturer's error: RuntimeError.
+
+    Parameters
+    ----------
+    assignment : Assignment
+    tests : list of Case
+    data_dir : path
+        Folder of ``<test id>.npz`` files (created if needed).
+    sandbox : Sandbox
+        Renders scene references in child processes.
+    force : bool, default False
+        Recompute even up-to-date files.
+    reuse : path, optional
+        A folder whose up-to-date files are copied instead of recomputed.
     """
     data_dir = Path(data_dir)
     data_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for t in tests:
         if not force and load(data_dir, assignment, t) is not None:
+            continue
+        if not force and reuse is not None and load(reuse, assignment, t) is not None:
+            shutil.copy(path_for(reuse, t), path_for(data_dir, t))
+            written.append(path_for(data_dir, t))
             continue
         if STUDENT_EDITION:
             raise RuntimeError("this is a student edition of glfx (its assigned chunks are scaffolds), so it cannot "

@@ -190,7 +190,7 @@ ASSIGNMENTS: dict[str, Assignment] = {a.name: a for a in (
         )),
     Assignment(
         "beer_lambert", "Beer-Lambert absorption from a colour at a depth", "optics/beer_lambert.glsl",
-        "beer_lambert.glsl", ("absorption_sigma", "beer_lambert"), lesson="lessons/04_absorption.ipynb",
+        "beer_lambert.glsl", ("absorption_sigma", "beer_lambert"), lesson="lessons/05_transmittance.ipynb",
         mistakes=(
             _mk("absorption_sigma", _m.absorption_sigma_log10,
                 "Use the natural logarithm: GLSL log() is ln, so sigma = -log(color) / depth "
@@ -211,7 +211,7 @@ ASSIGNMENTS: dict[str, Assignment] = {a.name: a for a in (
         )),
     Assignment(
         "thickness", "Two-pass thickness of a convex object", "thickness/two_pass.glsl", "two_pass.glsl",
-        ("two_pass_thickness",), lesson="lessons/04_absorption.ipynb",
+        ("two_pass_thickness",), lesson="lessons/05_transmittance.ipynb",
         mistakes=(
             _mk("two_pass_thickness", _m.two_pass_thickness_signed,
                 "Front and back silhouettes rasterise slightly differently, so t_back - t_front can come "

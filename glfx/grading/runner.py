@@ -31,7 +31,7 @@ class SignatureError(Exception):
 
 
 def _limit(which, value):
-    soft, hard = resource.getrlimit(which)
+    _, hard = resource.getrlimit(which)
     value = value if hard == resource.RLIM_INFINITY else min(value, hard)
     resource.setrlimit(which, (value, hard))
 
@@ -104,7 +104,11 @@ def run_compile_chunk(job) -> None:
     shaderlib.compile_stages(context.get(), {"vertex": stage})
 
 
-RUNNERS = {"function": run_function, "scene": run_scene, "compile_chunk": run_compile_chunk}
+def run_noop(job) -> None:
+    """Nothing: starting one child warms the fork server up."""
+
+
+RUNNERS = {"function": run_function, "scene": run_scene, "compile_chunk": run_compile_chunk, "noop": run_noop}
 
 
 def run_job(job) -> dict:

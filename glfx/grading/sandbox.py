@@ -60,8 +60,23 @@ class Sandbox:
         self.silence = silence
         self.children_peak_mb = 0.0
 
+    def warm(self) -> float:
+        """Start the fork server now (it imports glfx once); returns the seconds it took."""
+        return self.run({"kind": "noop"}, timeout_s=120.0, memory_mb=2048).wall_s
+
     def run(self, job: dict, timeout_s: float, memory_mb: int) -> Outcome:
-        """Run ``job`` in a fresh child; at most ``timeout_s`` seconds of wall clock."""
+        """Run ``job`` in a fresh child; at most ``timeout_s`` seconds of wall clock.
+
+        Parameters
+        ----------
+        job : dict
+            What :func:`glfx.grading.runner.run_job` runs (``kind`` and its fields).
+        timeout_s : float
+            Wall-clock limit in seconds, > 0; the child is killed when it passes. Its CPU time
+            is limited to one second more.
+        memory_mb : int
+            Address-space limit of the child, MiB (llvmpipe needs about 600).
+        """
         from .runner import child_main
         job = {**job, "memory_mb": memory_mb, "cpu_s": timeout_s + 1, "silence": self.silence}
         recv, send = self.ctx.Pipe(duplex=False)

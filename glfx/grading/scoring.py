@@ -95,6 +95,9 @@ def hint(assignment, case, data, got) -> str:
                 "placeholder?")
     from .references import reference_signature
     inputs = [data[f"in_{p}"] for _, p in reference_signature(assignment, case.function)[1]]
+    wrong = _wrapped_error(np.nan_to_num(got, nan=1e30), exp, case.wrap) > tol    # the rows a hint must explain
+    if not wrong.any():
+        return ""
     for m in assignment.mistakes_of(case.function):
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
@@ -102,13 +105,9 @@ def hint(assignment, case, data, got) -> str:
                 want = np.asarray(m.twin(*inputs), np.float64).reshape(exp.shape)
             except (ValueError, TypeError):
                 continue
-            dist = _wrapped_error(np.nan_to_num(want, nan=1e30), exp, case.wrap) > tol
-            if not dist.any():
-                continue
-            both_nan = ~np.isfinite(want) & ~np.isfinite(got)
+            both_nan = (~np.isfinite(want) & ~np.isfinite(got)).reshape(len(got), -1).all(-1)
             near = _wrapped_error(np.nan_to_num(got, nan=-1e30), np.nan_to_num(want, nan=1e30), case.wrap) <= tol
-            rows = (both_nan.reshape(len(got), -1).all(-1) | near)[dist]
-        if rows.mean() >= 0.9:
+        if (both_nan | near)[wrong].mean() >= 0.9:
             return "Hint: " + m.message
     return ""
 

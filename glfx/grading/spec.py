@@ -148,8 +148,11 @@ def _function_test(where, t, base):
     if not isinstance(t.get("function"), str) or not isinstance(t.get("inputs"), dict):
         raise SpecError(f"{where} ({base['name']}): a function test needs function = \"...\" and inputs")
     wrap = [float(x) for x in t.get("wrap", [])]
+    if not 0 <= int(t.get("samples", 0)) <= 1_000_000:
+        raise SpecError(f"{where} ({base['name']}): samples must be between 1 and 1000000")
     return Case(**base, function=t["function"], inputs=dict(t["inputs"]), samples=int(t.get("samples", 0)),
-                    seed=int(t.get("seed", 0)), bands=_bands(f"{where} ({base['name']})", t.get("bands"), "bands", True),
+                    seed=int(t.get("seed", 0)),
+                    bands=_bands(f"{where} ({base['name']})", t.get("bands"), "bands", True),
                     wrap=wrap)
 
 
@@ -182,7 +185,8 @@ def load(path, *, hidden: bool = False) -> list:
     out = []
     for i, t in enumerate(tests, 1):
         base = _common(str(path), t, defaults, hidden, i)
-        out.append(_function_test(str(path), t, base) if base["kind"] == "function" else _scene_test(str(path), t, base))
+        make = _function_test if base["kind"] == "function" else _scene_test
+        out.append(make(str(path), t, base))
     ids = [t.id for t in out]
     if len(set(ids)) != len(ids):
         raise SpecError(f"{path}: two tests have the same name")

@@ -213,6 +213,35 @@ def coverage(renderer=None) -> np.ndarray:
     return np.ascontiguousarray(a[::-1, :, 3])
 
 
+def read_layer(name: str = "backfaces[0]", renderer=None) -> dict:
+    """A back- or front-face layer of the last render, for looking at.
+
+    Parameters
+    ----------
+    name : str, default "backfaces[0]"
+        ``"backfaces[i]"`` or ``"frontfaces[i]"``; the last render must have planned it.
+    renderer : glfx.renderer.Renderer, optional
+        Defaults to the default context's renderer.
+
+    Returns
+    -------
+    dict
+        ``normal`` (H, W, 3) float32 outward unit normals, ``distance`` (H, W) float32 from the
+        eye along the pixel ray, ``mask`` (H, W) bool where the layer has a face. Row 0 at the top.
+    """
+    r = renderer or default_renderer()
+    frame = r.last_frame
+    if frame is None or name not in frame.res:
+        have = sorted(k for k in (frame.res if frame else {}) if "faces[" in k)
+        raise ValueError(f"the last render has no layer {name!r} (it has {have or 'none'}); render with "
+                         "refraction='wyman', 'two-interface' or 'davis-wyman' first")
+    with context.use(r.ctx):
+        a = np.frombuffer(frame.res[name]["tex"].read(), np.float32).reshape(frame.height, frame.width, 4)[::-1]
+    mask = a[..., 3] > 0
+    return {"normal": np.where(mask[..., None], a[..., :3], 0.0).astype(np.float32),
+            "distance": np.where(mask, a[..., 3], 0.0).astype(np.float32), "mask": mask}
+
+
 def refraction_exits(scene, width: int = 128, height: int = 128, *, ctx=None, **options) -> dict:
     """Where each pixel's refracted light leaves the glass, as a refraction mode computes it.
 

@@ -85,6 +85,8 @@ def _as_seen_from_outside(p):
     defines = {k: v for k, v in p.defines.items() if not k.startswith(_VIEW_DEPENDENT)}
     if defines.get("MATERIAL_GLASS"):
         defines["REFRACTION_SINGLE"] = True
+    if defines.pop("SSS_DEPTH_MAP", None) or defines.pop("SSS_DIPOLE", None):
+        defines["SSS_WRAP"] = True      # the light-space maps are textures of the main frame
     params = {k: v for k, v in p.params.items() if k not in ("textures", "env_resource")}
     return replace(p, defines=defines, params=params)
 

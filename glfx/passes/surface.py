@@ -114,5 +114,11 @@ def run_surface(frame, p):
     uniforms = {k: v for k, v in p.params.items() if k.startswith("u_")}
     frame.set_uniforms(prog, **object_uniforms(frame, p.object), **uniforms)
     gm = frame.mesh(p.object)
-    gm.vao(ctx, prog).render(ctx.TRIANGLES)
-    ctx.disable(ctx.DEPTH_TEST)
+    # a mirroring transform reverses the winding: keep gl_FrontFacing meaning "outside"
+    mirrored = np.linalg.det(frame.scene.objects[p.object].transform[:3, :3]) < 0
+    ctx.front_face = "cw" if mirrored else "ccw"
+    try:
+        gm.vao(ctx, prog).render(ctx.TRIANGLES)
+    finally:
+        ctx.front_face = "ccw"
+        ctx.disable(ctx.DEPTH_TEST)

@@ -2,8 +2,9 @@
 // Caustic mesh, geometry-shader rung (PHYSICS.md section 7): one flat A0/A1 per triangle, the
 // ratio of its source area to its landing area on the floor. A landing triangle smaller than a
 // pixel would be point-sampled (covered with probability A1 / pixel area, then worth A0/A1:
-// unbounded at cusps), so it is splatted instead as a one-pixel square at its centroid worth
-// A0 / pixel area: every triangle then deposits exactly its own flux, like a photon.
+// unbounded at cusps), so it is splatted instead, like a photon: its flux is shared between the
+// 2 x 2 pixel centres nearest its centroid with bilinear (tent) weights that sum to 1, so every
+// triangle deposits exactly its own flux.
 #include "caustics/area_ratio.glsl"
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 4) out;
@@ -14,6 +15,7 @@ in vec2 v_source[];
 in vec2 v_landing[];
 in vec3 v_weight[];
 out vec3 g_weight;
+out vec2 g_tent;                // offset from the splat's centre, pixels (0 for a drawn triangle)
 flat out float g_ratio;
 
 void main() {
@@ -25,6 +27,7 @@ void main() {
         for (int i = 0; i < 3; ++i) {
             gl_Position = gl_in[i].gl_Position;
             g_weight = v_weight[i];
+            g_tent = vec2(0.0);
             g_ratio = r;
             EmitVertex();
         }
@@ -35,9 +38,10 @@ void main() {
         vec3 w = (v_weight[0] + v_weight[1] + v_weight[2]) / 3.0;   // the mean of a linear weight
         float r = min(A0 / u_pixel_area, u_max_ratio);
         for (int i = 0; i < 4; ++i) {
-            vec2 corner = vec2(i & 1, i >> 1) - 0.5;
+            vec2 corner = 2.0 * vec2(i & 1, i >> 1) - 1.0;       // a 2 x 2 pixel square around c
             gl_Position = vec4(c + corner * u_pixel_ndc, 0.0, 1.0);
             g_weight = w;
+            g_tent = corner;
             g_ratio = r;
             EmitVertex();
         }

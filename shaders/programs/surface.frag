@@ -9,6 +9,8 @@ out vec4 frag_color;
 #include "surface/glass.glsl"
 #elif defined(MATERIAL_MIRROR) || defined(MATERIAL_DIFFUSE)
 #include "surface/opaque.glsl"
+#elif defined(MATERIAL_TRANSLUCENT)
+#include "surface/translucent.glsl"
 #else
 #error "no MATERIAL_* defined"
 #endif
@@ -43,6 +45,8 @@ void main() {
     c = shade_glass(v_world, I, N, entering);
 #elif defined(MATERIAL_MIRROR)
     c = shade_mirror(I, N);
+#elif defined(MATERIAL_TRANSLUCENT)
+    c = shade_translucent(v_world, I, N);
 #else
     c = shade_diffuse(entering ? N : -N);
 #endif

@@ -15,12 +15,18 @@ out vec3 v_normal;
 #if defined(REFRACTION_WYMAN)
 #include "refraction/wyman_vertex.glsl"
 #endif
+#if defined(SSS_FROSTBITE)
+#include "sss/local_thickness_vertex.glsl"
+#endif
 void main() {
     vec4 w = u_model * vec4(in_position, 1.0);
     v_world = w.xyz;
     v_normal = u_normal_matrix * in_normal;
 #if defined(REFRACTION_WYMAN)
     wyman_vertex(in_normal);
+#endif
+#if defined(SSS_FROSTBITE)
+    local_thickness_vertex(in_normal);
 #endif
 #if defined(SHADING_VERTEX)
     vertex_shading(v_world, v_normal);

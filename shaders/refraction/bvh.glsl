@@ -10,6 +10,7 @@
 #ifndef TRACE_BVH_STACK
 #define TRACE_BVH_STACK 32
 #endif
+// Bindings 5, 6 (and 7 in traced.glsl) are glfx.passes.trace.BINDINGS.
 layout(std430, binding = 5) readonly buffer TraceNodes { vec4 trace_nodes[]; };
 layout(std430, binding = 6) readonly buffer TraceTriangles { vec4 trace_tris[]; };
 

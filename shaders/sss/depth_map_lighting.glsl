@@ -45,10 +45,15 @@ float light_depth_in(int j, vec2 uv, vec3 direction) {
     return weight > 0.0 ? sum / weight : -1.0;
 }
 
-vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
+// Green's s at P for light j (L toward it): 0 where the map holds no surface around P's texel.
+float light_path(int j, vec3 P, vec3 L) {
     vec3 ls = light_space(P, u_light_origin[j], u_light_right[j], u_light_up[j], -L, u_light_extent);
     float d_in = light_depth_in(j, ls.xy, -L);
-    float s = d_in < 0.0 ? 0.0 : depth_map_path(ls.z, d_in);
+    return d_in < 0.0 ? 0.0 : depth_map_path(ls.z, d_in);
+}
+
+vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
+    float s = light_path(j, P, L);
 #if defined(SSS_ATTENUATION_EXTINCTION)
     vec3 T = u_albedo * beer_lambert(u_sigma_t, s);
 #elif defined(SSS_ATTENUATION_DIPOLE)

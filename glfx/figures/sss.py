@@ -1,0 +1,126 @@
+"""Figures of lesson 08, subsurface scattering: wrap lighting, the dipole profile and the rungs.
+
+Slides "Sub-surface Scattering", "BRDF", "Real-time BSSRDF Approximation", "Approximated Sub
+Surface Scattering in GLSL" (PHYSICS.md section 8). The spheres are the ``sss`` ladder's scene
+(glfx/ladders/sss.py) with a coarser mesh, to keep each figure near a second.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import metrics, optics, render, sss
+from ..ladders.sss import CAMERA, LIGHT, ladder_scene
+from ..passes.translucent import light_path_map
+from ..scene import Light
+from ..sss_reference import dipole_sphere_image, random_walk_slab
+from ..tour import figure
+from ..translucent import Translucent
+
+LESSON = "08_subsurface"
+SIZE = 96
+BACK = Light(direction=(0.0, 0.0, 1.0), color=(4.0, 4.0, 4.0))
+
+
+def _show(ax, img, title):
+    ax.imshow(metrics.tonemap(img))
+    ax.set_title(title, fontsize=8)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+@figure(LESSON, "wrap_lighting", title="Wrap lighting and the scatter band",
+        caption="Green's wrap D = max(0, (N.L + w)/(1 + w)) against N.L for several w (w = 0 is Lambert), "
+                "Hill's energy-conserving (N.L + w)/(1 + w)^2 dashed, and the scatter band "
+                "smoothstep(0, W, D)(1 - smoothstep(W, 2W, D)) near the terminator for w = 0.5, W = 0.3.",
+        order=10)
+def wrap_lighting():
+    import matplotlib.pyplot as plt
+    c = np.linspace(-1.0, 1.0, 401)
+    fig, ax = plt.subplots(figsize=(5.2, 3.2))
+    for w, col in zip((0.0, 0.25, 0.5, 1.0), ("k", "tab:blue", "tab:orange", "tab:red")):
+        ax.plot(c, optics.wrap_diffuse(c, w), color=col, label=f"wrap w = {w}")
+        if w > 0:
+            ax.plot(c, sss.wrap_diffuse_normalised(c, w), color=col, ls="--", lw=1)
+    ax.fill_between(c, 0, sss.scatter_band(optics.wrap_diffuse(c, 0.5), 0.3), color="tab:orange", alpha=0.2,
+                    label="scatter band (w = 0.5, W = 0.3)")
+    ax.set_xlabel("N . L")
+    ax.set_ylabel("diffuse term")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "dipole_profile", title="Jensen's dipole profile",
+        caption="R_d(r) of the default wax per channel (1 / world unit^2, log scale) with a float64 random walk "
+                "in a semi-infinite slab (green channel, dots), and the share of the total within r, P(r)/P(inf), "
+                "from the closed form: red light travels farthest, blue is absorbed soonest.", order=20)
+def dipole_profile():
+    import matplotlib.pyplot as plt
+    m = Translucent()
+    co = m.dipole_coefficients()
+    r = np.geomspace(1e-3, 4.0, 300)
+    rd = sss.dipole_profile(r, co["sigma_tr"], co["z_r"], co["z_v"], co["alpha_prime"])
+    share = sss.dipole_cumulative(r, co["sigma_tr"], co["z_r"], co["z_v"], co["alpha_prime"]) / \
+        optics.dipole_total_reflectance(co["alpha_prime"], m.ior)
+    mc = random_walk_slab(m.sigma_a[1], m.sigma_s[1], m.g, m.ior, n_paths=3000, r_max=2.0, bins=20, seed=2)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.4, 3.0))
+    for k, col in enumerate(("tab:red", "tab:green", "tab:blue")):
+        a.loglog(r, rd[:, k], color=col)
+        b.semilogx(r, share[:, k], color=col)
+    keep = mc["profile"] > 0
+    a.loglog(mc["r"][keep], mc["profile"][keep], "o", color="tab:green", ms=3, label="random walk (green)")
+    a.set_xlabel("r (world units)")
+    a.set_ylabel("R_d(r)")
+    a.legend(fontsize=7)
+    b.set_xlabel("r (world units)")
+    b.set_ylabel("P(r) / P(inf)")
+    for ax in (a, b):
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "ladder", title="The subsurface ladder",
+        caption="A wax sphere lit from behind and to the side: wrap, Frostbite, Green's depth map (with the "
+                "dipole's tail as its lookup) and the dipole summed over a 16 x 16 light map, against the "
+                "dipole integrated exactly over the sphere (float64). Titles give the relative RMSE.", order=30)
+def ladder():
+    import matplotlib.pyplot as plt
+    scene = ladder_scene(subdivisions=3)
+    ref = dipole_sphere_image(CAMERA, SIZE, SIZE, scene.objects[0].material, [LIGHT])
+    rungs = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
+             ("depth map", {"sss": "depth-map", "sss_attenuation": "dipole"}),
+             ("dipole 16", {"sss": "dipole", "sss_map_size": 16})]
+    fig, axes = plt.subplots(1, 5, figsize=(9.0, 2.2))
+    for ax, (name, opts) in zip(axes, rungs):
+        img = render(scene, SIZE, SIZE, **opts)
+        _show(ax, img, f"{name}: {metrics.relative_rmse(img, ref):.2f}")
+    _show(axes[-1], ref, "reference (float64)")
+    fig.tight_layout()
+    return fig
+
+
+@figure(LESSON, "thin_edges", title="Light through the thin edges",
+        caption="The sphere lit from straight behind. Left: the path s = depth - d_in that Green's depth map "
+                "gives each pixel (world units). Middle: sss='depth-map' with exp(-sigma_t s), the unscattered "
+                "beam (exposure +6). Right: sss='dipole' (exposure +3): diffused light glows through the rim.",
+        order=40)
+def thin_edges():
+    import matplotlib.pyplot as plt
+    scene = ladder_scene(lights=(BACK,), subdivisions=3)
+    path = light_path_map(scene, 0, SIZE, SIZE)
+    fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.5))
+    im = axes[0].imshow(np.where(path["mask"], path["path"], np.nan), cmap="magma")
+    fig.colorbar(im, ax=axes[0], shrink=0.8)
+    axes[0].set_title("depth-map path s", fontsize=8)
+    axes[0].set_xticks([])
+    axes[0].set_yticks([])
+    for ax, (opts, ev, title) in zip(axes[1:], (({"sss": "depth-map"}, 6.0, "depth map, exp(-sigma_t s)"),
+                                                ({"sss": "dipole", "sss_map_size": 16}, 3.0, "dipole"))):
+        ax.imshow(metrics.tonemap(render(scene, SIZE, SIZE, **opts), exposure=ev))
+        ax.set_title(title, fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    return fig

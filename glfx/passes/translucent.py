@@ -1,0 +1,312 @@
+"""Subsurface scattering of ``Translucent`` objects: the ``sss`` ladder's defines, uniforms and passes.
+
+Slides "Sub-surface Scattering", "Real-time BSSRDF Approximation", "Approximated Sub Surface
+Scattering in GLSL" (PHYSICS.md section 8). The surface program gets ``MATERIAL_TRANSLUCENT``,
+``NUM_LIGHTS`` and one ``SSS_*`` mode (shaders/surface/translucent.glsl):
+
+=============  ==================================  =============================================
+``sss=``       passes before the surface           reads
+=============  ==================================  =============================================
+``wrap``       none                                the lights
+``frostbite``  ``local-thickness[i]`` (once/mesh)  a per-vertex attribute ``in_local_thickness``
+``depth-map``  ``light-depth[i]``                  an atlas of one light-space map per light
+``dipole``     ``irradiance-map[i]``               the same atlas, every texel of it per pixel
+=============  ==================================  =============================================
+
+A light-space map (RGBA32F, ``sss_map_size`` texels per side and light, side by side) is the
+object alone seen by each directional light through an orthographic projection that encloses its
+bounding sphere: xyz the first surface's world position, w its Fresnel transmittance (-1 where
+empty). The depth map's light pass grows the vertices by one texel along the normal (Green's
+trick); the irradiance map's does not. The local thickness is traced once per mesh on the GPU
+(programs/local_thickness.comp, against the mesh's own BVH from glfx/passes/trace.py); its
+float64 twin is :func:`glfx.sss_reference.local_thickness_raycast` (trimesh, about 1 ms per ray,
+too slow to cast 64 rays from each of thousands of vertices).
+"""
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+
+from .. import optics
+from ..planner import Effect, Pass, register_effect
+from ..renderer import executor
+from ..sss_reference import cosine_directions
+from ..translucent import Translucent
+from .surface import bind_textures, object_uniforms
+
+MAP_MODES = {"depth-map": "light-depth", "dipole": "irradiance-map"}
+LOCAL_THICKNESS_RAYS = 64
+"""Cosine-weighted rays per vertex of the Frostbite precompute."""
+NEAR_TEXELS = 3.0
+"""Radius of the dipole's closed-form disc around the shaded point, in light-map texels."""
+GROW_TEXELS = 0.5
+"""Green's growth of the depth map's vertices along their normals, in light-map texels."""
+_EXTENT_MARGIN = 1.02
+
+
+# ----------------------------------------------------------------------------- light frames (CPU)
+
+def light_frame(obj, light, grow=0.0) -> dict:
+    """The orthographic light space of ``light`` around ``obj``'s bounding sphere.
+
+    Parameters
+    ----------
+    obj : glfx.Object
+    light : glfx.Light
+    grow : float, default 0.0
+        World units the light pass moves vertices along their normal; the map is that much larger.
+
+    Returns
+    -------
+    dict
+        ``origin`` (centre of the light's plane, one extent before the sphere's centre),
+        ``right``, ``up``, ``direction`` (unit, the light's direction of travel) and ``extent``
+        (half-size of the square map and half the depth range, world units).
+    """
+    centre, radius = _bounding_sphere(obj)
+    extent = radius + 2.0 * grow
+    d = np.asarray(light.direction, np.float64)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(d[1]) > 0.9 else np.array([0.0, 1.0, 0.0])
+    right = np.cross(d, helper)
+    right /= np.linalg.norm(right)
+    return {"origin": centre - extent * d, "right": right, "up": np.cross(right, d), "direction": d,
+            "extent": extent}
+
+
+def _frames(scene, obj, grow):
+    return [light_frame(obj, li, grow) for li in scene.lights]
+
+
+def _bounding_sphere(obj):
+    """Centre of ``obj``'s world bounding box and a radius enclosing every vertex (with margin)."""
+    v = obj.world_vertices()
+    centre = (v.min(0) + v.max(0)) / 2
+    return centre, max(float(np.linalg.norm(v - centre, axis=1).max()) * _EXTENT_MARGIN, 1e-6)
+
+
+def _texel(obj, size):
+    """Light-map texel size, world units, for ``size`` texels per side."""
+    return 2.0 * _bounding_sphere(obj)[1] / size
+
+
+def _stack(frames, key):
+    return np.array([f[key] for f in frames], np.float64)
+
+
+# ----------------------------------------------------------------------------- the effect
+
+def _mode_define(mode):
+    return f"SSS_{mode.upper().replace('-', '_')}"
+
+
+@register_effect
+class TranslucentEffect(Effect):
+    """Light scattered below the surface of ``Translucent`` objects, by the rung ``sss`` picks."""
+    name = "translucent"
+    order = 30
+
+    def applies(self, scene, index, obj, opts):
+        return isinstance(obj.material, Translucent)
+
+    def defines(self, scene, index, obj, opts):
+        if not scene.lights:
+            raise ValueError(f"object {index}{' (' + obj.name + ')' if obj.name else ''} is Translucent: subsurface "
+                             "scattering is lit by directional lights, but the scene has none; add "
+                             "glfx.Scene(lights=[glfx.Light(direction=(0, -1, 0))])")
+        mode = opts["sss"]
+        d = {_mode_define(mode): True, "NUM_LIGHTS": len(scene.lights)}
+        if mode in MAP_MODES:
+            d["SSS_MAP_SIZE"] = opts["sss_map_size"]
+        if mode == "depth-map":
+            d[f"SSS_ATTENUATION_{opts['sss_attenuation'].upper()}"] = True
+        return d
+
+    def params(self, scene, index, obj, opts):
+        m, mode = obj.material, opts["sss"]
+        co = m.dipole_coefficients()
+        u = {"u_light_to": np.array([[-x for x in li.direction] for li in scene.lights]),
+             "u_light_color": np.array([li.color for li in scene.lights]),
+             "u_albedo": m.albedo, "u_ior": m.ior, "u_wrap": m.wrap, "u_scatter_color": m.scatter_color,
+             "u_scatter_width": m.scatter_width, "u_distortion": m.distortion, "u_power": m.power,
+             "u_scale": m.scale, "u_ambient": m.ambient, "u_sigma_tr": m.sigma_tr, "u_sigma_t": m.sigma_t,
+             "u_r0": optics.fresnel_r0(1.0, m.ior),
+             "u_dipole_total": optics.dipole_total_reflectance(m.reduced_albedo, m.ior),
+             "u_dipole_sigma_tr": co["sigma_tr"], "u_dipole_z_r": co["z_r"], "u_dipole_z_v": co["z_v"],
+             "u_dipole_alpha": co["alpha_prime"]}
+        if mode in MAP_MODES:
+            size = opts["sss_map_size"]
+            frames = _frames(scene, obj, _grow(obj, mode, size))
+            u.update({"u_light_origin": _stack(frames, "origin"), "u_light_right": _stack(frames, "right"),
+                      "u_light_up": _stack(frames, "up"), "u_light_extent": frames[0]["extent"],
+                      "u_texel_area": (2.0 * frames[0]["extent"] / size) ** 2,
+                      "u_near_radius": NEAR_TEXELS * 2.0 * frames[0]["extent"] / size,
+                      "textures": {"u_light_map": f"{MAP_MODES[mode]}[{index}]"}})
+        return u
+
+    def object_passes(self, scene, index, obj, opts):
+        mode = opts["sss"]
+        if mode == "frostbite":
+            return [Pass(f"local-thickness[{index}]", "local-thickness",
+                         f"Frostbite's local thickness of object {index}'s vertices: {LOCAL_THICKNESS_RAYS} "
+                         "inward rays each, traced once per mesh", object=index)]
+        if mode in MAP_MODES:
+            size, n = opts["sss_map_size"], len(scene.lights)
+            grow = _grow(obj, mode, size)
+            what = ("depth to the first surface (vertices grown half a texel)" if mode == "depth-map"
+                    else "first surface and its Fresnel transmittance, the dipole's sources")
+            name = f"{MAP_MODES[mode]}[{index}]"
+            return [Pass(name, "light-map", f"object {index} seen by {n} light(s), {size}x{size} orthographic: {what}",
+                         object=index, params={"size": size, "grow": grow, "frames": _frames(scene, obj, grow),
+                                               "ior": obj.material.ior},
+                         writes=(name,))]
+        return []
+
+
+def _grow(obj, mode, size):
+    return GROW_TEXELS * _texel(obj, size) if mode == "depth-map" else 0.0
+
+
+# ----------------------------------------------------------------------------- executors
+
+@executor("light-map")
+def run_light_map(frame, p):
+    """Draw object ``p.object`` once per light into its tile of the light-space atlas."""
+    ctx, size, frames = frame.ctx, p.params["size"], p.params["frames"]
+    name = p.writes[0]
+    target = frame.target(name, components=4, dtype="f4", depth=True, size=(size * len(frames), size))
+    target["fbo"].use()
+    target["fbo"].clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
+    ctx.disable(ctx.BLEND | ctx.CULL_FACE)
+    ctx.enable(ctx.DEPTH_TEST)
+    prog = frame.program("programs/light_map.vert", "programs/light_map.frag")
+    vao = frame.mesh(p.object).vao(ctx, prog)
+    try:
+        for j, f in enumerate(frames):
+            ctx.viewport = (j * size, 0, size, size)
+            frame.set_uniforms(prog, **object_uniforms(frame, p.object), u_light_origin=f["origin"],
+                               u_light_right=f["right"], u_light_up=f["up"], u_light_direction=f["direction"],
+                               u_light_extent=f["extent"], u_grow=p.params["grow"], u_ior=p.params["ior"])
+            vao.render(ctx.TRIANGLES)
+    finally:
+        ctx.disable(ctx.DEPTH_TEST)
+        ctx.viewport = (0, 0, frame.width, frame.height)
+    frame.res[name] = target
+
+
+_LOCAL_THICKNESS: dict = {}
+
+
+def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
+    """Frostbite's local thickness per vertex of ``mesh`` (object space), traced on the GPU.
+
+    The mean distance to the far side along ``rays`` cosine-weighted directions about the inward
+    normal (:func:`glfx.sss_reference.cosine_directions`); cached per mesh content and ray count.
+
+    Parameters
+    ----------
+    ctx : moderngl.Context
+    mesh : trimesh.Trimesh
+        As drawn (outward vertex normals), object space.
+    rays : int, default 64
+        Directions per vertex, >= 1.
+
+    Returns
+    -------
+    ndarray (V,) float64, object-space units; 0 where no ray meets the far side (open mesh).
+    """
+    from .. import context, shaderlib
+    from .trace import BVH_STACK, pack_scene
+    v = np.asarray(mesh.vertices, np.float64)
+    n = np.asarray(mesh.vertex_normals, np.float64)
+    f = np.asarray(mesh.faces, np.int64)
+    key = (hashlib.sha1(v.tobytes() + n.tobytes() + f.tobytes()).hexdigest(), int(rays))
+    if key in _LOCAL_THICKNESS:
+        return _LOCAL_THICKNESS[key]
+    nodes, tris, _ = pack_scene(v[f], n[f], np.zeros(len(f), np.int64))
+    verts = np.zeros((len(v), 2, 4), np.float32)
+    verts[:, 0, :3], verts[:, 1, :3] = v, n
+    dirs = np.zeros((int(rays), 4), np.float32)
+    dirs[:, :3] = cosine_directions(rays)
+    scale = float(np.ptp(v, axis=0).max()) or 1.0
+    with context.use(ctx):
+        cs = shaderlib.compute(ctx, "programs/local_thickness.comp", {"TRACE_BVH_STACK": BVH_STACK})
+        bufs = [ctx.buffer(a.tobytes()) for a in (verts, dirs, nodes, tris)]
+        out = ctx.buffer(reserve=4 * len(v))
+        for binding, b in zip((0, 1, 5, 6), bufs):
+            b.bind_to_storage_buffer(binding)
+        out.bind_to_storage_buffer(2)
+        cs["u_count"].value, cs["u_rays"].value, cs["u_epsilon"].value = len(v), int(rays), 1e-5 * scale
+        cs.run((len(v) + 63) // 64)
+        result = np.frombuffer(out.read(), np.float32).astype(np.float64)
+        for b in bufs + [out]:
+            b.release()
+    _LOCAL_THICKNESS[key] = result
+    return result
+
+
+@executor("local-thickness")
+def run_local_thickness(frame, p):
+    frame.mesh(p.object).attribute(frame.ctx, "in_local_thickness", lambda shaded: local_thickness(frame.ctx, shaded))
+
+
+# ----------------------------------------------------------------------------- the depth-map probe
+
+def light_path_map(scene, index=0, width=128, height=128, *, light=0, ctx=None, **options) -> dict:
+    """What Green's depth map gives each pixel of a Translucent object: the path s inside.
+
+    The plan of ``sss="depth-map"`` runs as for :func:`glfx.render` (light pass included), then
+    object ``index`` is drawn with a probe that evaluates the render's own ``light_path``.
+
+    Parameters
+    ----------
+    scene : Scene
+        With a Translucent object ``index`` and at least ``light + 1`` lights.
+    index : int, default 0
+    width, height : int, default 128
+        Pixels, > 0.
+    light : int, default 0
+        Which light's path, in [0, len(scene.lights)).
+    ctx : moderngl.Context, optional
+    **options
+        Other render options (``sss_map_size``, ...); ``sss`` is always ``"depth-map"``.
+
+    Returns
+    -------
+    dict
+        ``path`` (H, W) float32 world units (0 off the object), ``position`` (H, W, 3) float32
+        world position of the visible surface, ``mask`` (H, W) bool. Row 0 is the top.
+    """
+    from .. import context
+    from ..planner import plan as make_plan
+    from ..renderer import EXECUTORS, Frame, default_renderer
+    if not 0 <= index < len(scene.objects) or not isinstance(scene.objects[index].material, Translucent):
+        raise ValueError(f"light_path_map needs object {index} to be a Translucent object of the scene")
+    if not 0 <= light < len(scene.lights):
+        raise ValueError(f"light_path_map: light {light} is not one of the scene's {len(scene.lights)} light(s)")
+    options["sss"] = "depth-map"
+    renderer = default_renderer(ctx)
+    width, height = renderer._check_size(width, height)
+    plan = make_plan(scene, **options)
+    frame = Frame(renderer, scene, plan, width, height)
+    (surf,) = [p for p in plan.find("surface") if p.object == index]
+    c = renderer.ctx
+    with context.use(c):
+        for ps in plan.passes:
+            if ps.kind == "light-map" and ps.object == index:
+                EXECUTORS[ps.kind](frame, ps)
+        target = frame.target("sss-path-probe", components=4, dtype="f4", depth=True)
+        target["fbo"].use()
+        c.viewport = (0, 0, width, height)
+        target["fbo"].clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
+        c.enable(c.DEPTH_TEST)
+        prog = frame.program("programs/surface.vert", "programs/sss_path_probe.frag", defines=surf.defines)
+        bind_textures(frame, prog, surf.params.get("textures", {}))
+        uniforms = {k: v for k, v in surf.params.items() if k.startswith("u_")}
+        frame.set_uniforms(prog, **object_uniforms(frame, index), **uniforms, u_probe_light=int(light))
+        frame.mesh(index).vao(c, prog).render(c.TRIANGLES)
+        c.disable(c.DEPTH_TEST)
+        a = np.frombuffer(target["tex"].read(), np.float32).reshape(height, width, 4)[::-1]
+    mask = a[..., 3] >= 0.0
+    return {"path": np.where(mask, a[..., 3], 0.0).astype(np.float32),
+            "position": np.ascontiguousarray(a[..., :3]), "mask": mask}
