@@ -34,6 +34,12 @@ SUN_35 = (math.sin(math.radians(35)) * math.cos(math.radians(20)), -math.cos(mat
 LIGHTS = {"zenith": glfx.Light(), "sun 35 deg": glfx.Light(direction=SUN_35, color=(1.0, 0.9, 0.8))}
 
 
+def tilted(tilt_deg, azimuth_deg):
+    """Unit vectors tilted from +Y by tilt degrees, toward the azimuth (from +X to +Z)."""
+    t, a = np.radians(tilt_deg), np.radians(azimuth_deg)
+    return np.stack([np.sin(t) * np.cos(a), np.cos(t), np.sin(t) * np.sin(a)], axis=-1)
+
+
 def rel_error(a, b):
     return float(np.abs(np.asarray(a, float) - b).mean() / np.mean(b))
 
@@ -197,8 +203,8 @@ def test_light_entering_water_cannot_undergo_tir(gl):
     """eta = 1/1.333 < 1: k = 1 - eta^2 (1 - cos^2) >= 1 - eta^2 > 0 for every lit facet."""
     rng = np.random.default_rng(7)
     n = 4096
-    N = C._tilted(rng.uniform(0, 89.9, n), rng.uniform(0, 360, n))
-    L = C._downward(rng.uniform(0, 89.9, n), rng.uniform(0, 360, n))
+    N = tilted(rng.uniform(0, 89.9, n), rng.uniform(0, 360, n))
+    L = tilted(rng.uniform(0, 89.9, n), rng.uniform(0, 360, n)) * np.array([1.0, -1.0, 1.0])
     lit = np.sum(N * L, -1) < 0
     T = optics.refract(L[lit], N[lit], np.full(lit.sum(), 1 / C.N_WATER))
     assert np.all(np.linalg.norm(T, axis=-1) > 0.999), "refract returned the TIR zero vector"
@@ -215,7 +221,7 @@ def test_gsc_reverse_ray_can_undergo_tir():
     """Water to air (eta = 1.333) is totally reflected beyond 48.6 degrees of tilt: no sun."""
     crit = math.degrees(optics.critical_angle(C.N_WATER, 1.0))
     assert abs(crit - 48.6) < 0.05
-    angles = C.gsc_angle(C._tilted(np.array([crit - 0.5, crit + 0.5]), np.zeros(2)), C.N_WATER)
+    angles = C.gsc_angle(tilted(np.array([crit - 0.5, crit + 0.5]), np.zeros(2)), C.N_WATER)
     assert angles[0] < math.pi / 2 - 0.1 and angles[1] == C.GSC_NO_SUN
 
 
