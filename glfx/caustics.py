@@ -356,6 +356,7 @@ def gsc_sun(angle, sun_radius, halo_radius):
 # ----------------------------------------------------------------------------- the surface
 
 def _array(name, v, k=None):
+    """(k,) float64 from one value per wave, or from a scalar shared by all k waves."""
     a = _f64(v).reshape(-1) if np.ndim(v) else np.full(k or 1, float(v))
     if k is not None and len(a) != k:
         raise ValueError(f"WaterSurface {name}: expected {k} values (one per wave), got {len(a)}")
@@ -395,10 +396,10 @@ class WaterSurface:
 
     def __init__(self, amplitudes, wavelengths, directions, phases=None, speeds=None):
         A = _array("amplitudes", amplitudes)
-        k = len(A) if np.ndim(amplitudes) else 1
-        A = A[:k]
+        k = len(A)
         if k > MAX_WAVES:
-            raise ValueError(f"WaterSurface: at most {MAX_WAVES} waves (they are unrolled into shaders); got {k}")
+            raise ValueError(f"WaterSurface: at most {MAX_WAVES} waves (they are constant arrays in the shaders); "
+                             f"got {k}")
         if np.any(A < 0):
             raise ValueError(f"WaterSurface amplitudes must be >= 0 (a phase of pi flips a wave); got {A.min()}")
         lam = _array("wavelengths", wavelengths, k)
@@ -794,9 +795,9 @@ class WaterCaustics:
         """The floor as a camera under water sees it: a tiled (or given) albedo lit by the
         caustics and an ambient term, attenuated by the water between floor and camera.
 
-        ``L = albedo / pi (E + ambient E0) exp(-sigma d)`` (2 x 2 samples per pixel), with E the caustic map
-        (:meth:`render` at ``map_size``, sampled bilinearly, wrapped when periodic) and d the
-        distance along the view ray. The view ray is not refracted (the camera is under water);
+        ``L = albedo / pi (E + ambient E0) exp(-sigma d)`` (2 x 2 samples per pixel), with E
+        the caustic map (:meth:`render` at ``map_size``, sampled bilinearly, wrapped when
+        periodic) and d the distance along the view ray. The view ray is not refracted (the camera is under water);
         rays that miss the floor patch see the water's ambient colour.
 
         Parameters
@@ -838,7 +839,7 @@ class WaterCaustics:
         u, v = (p[..., 0] - x0) / L, (p[..., 2] - z0) / L
         hit = np.isfinite(t) & (self.periodic | ((u >= 0) & (u < 1) & (v >= 0) & (v < 1)))
         light = _bilinear(E, u, v) + ambient * np.asarray(self.light.color)
-        base = _bilinear(_f64(albedo), u, v) if albedo is not None else pool_tiles(u, v)
+        base = _bilinear(_albedo(albedo), u, v) if albedo is not None else pool_tiles(u, v)
         radiance = base / np.pi * light * np.exp(-np.minimum(self.sigma * np.where(hit, t, 0.0)[..., None], 80.0))
         water = ambient * np.asarray(self.light.color) * np.array([0.05, 0.16, 0.2]) / np.pi
         img = np.where(hit[..., None], radiance, water)
@@ -924,6 +925,8 @@ class WaterCaustics:
 
 MESH_OFFSET = (0.3819660112501051, 0.6180339887498949)
 """Shift of the mesh's source lattice, in cells (the golden ratio's fractional parts)."""
+
+
 def _bilinear(img, u, v):
     """Bilinear, wrapped sample of an (h, w, 3) image at patch coordinates (u, v) in [0, 1)."""
     h, w = img.shape[:2]
@@ -934,6 +937,15 @@ def _bilinear(img, u, v):
     top = img[i0, j0] * (1 - fx) + img[i0, j1] * fx
     bottom = img[i1, j0] * (1 - fx) + img[i1, j1] * fx
     return top * (1 - fy) + bottom * fy
+
+
+def _albedo(a):
+    a = _f64(a)
+    if a.ndim != 3 or a.shape[2] != 3 or min(a.shape[:2]) < 1:
+        raise ValueError(f"floor_image albedo must be an (h, w, 3) linear RGB image; got shape {a.shape}")
+    if not np.all(np.isfinite(a)) or a.min() < 0 or a.max() > 1:
+        raise ValueError("floor_image albedo must be finite and within [0, 1] (a reflectance)")
+    return a
 
 
 def pool_tiles(u, v, tiles=8):
