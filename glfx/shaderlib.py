@@ -30,7 +30,7 @@ SHADER_ROOT = Path(__file__).resolve().parent / "shaders"
 if not SHADER_ROOT.is_dir():  # running from a checkout where the link was not made
     SHADER_ROOT = Path(__file__).resolve().parent.parent / "shaders"
 
-_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*(?://.*)?$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _IF = re.compile(r"^\s*#\s*if(n?def)?\b")
 _ENDIF = re.compile(r"^\s*#\s*endif\b")

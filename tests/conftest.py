@@ -2,11 +2,15 @@
 FAIL when ``GLFX_REQUIRE_GL=1`` (as in CI), so a missing driver can never pass silently."""
 import os
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+# The tests run from a checkout, whose hidden grading tests live outside the package (so an
+# installed glfx never has them): point the grader at them even when glfx is installed from a wheel.
+os.environ.setdefault("GLFX_HIDDEN_TESTS", str(Path(__file__).resolve().parent.parent / "grading" / "hidden"))
 
 
 @pytest.fixture(scope="session")

@@ -6,6 +6,7 @@ its time limit, with a message that helps: a compile error, an endless loop, NaN
 inverted, the slide's Schlick exponent and the slide's k with the extra factor n.
 results.json must be valid whatever the submission does, and hidden tests must not leak.
 """
+import importlib.util
 import json
 import os
 import shutil
@@ -369,7 +370,10 @@ def test_check_writes_images_and_a_report(box, tmp_path, capsys):
     out = capsys.readouterr().out
     assert code == 0 and "PASS" in out and "Total:" in out
     (sub,) = [p for p in (d / "check").iterdir() if p.is_dir()]
-    assert {"actual.png", "expected.png", "diff.png", "ssim.png", "flip.png"} <= {p.name for p in sub.iterdir()}
+    want = {"actual.png", "expected.png", "diff.png", "ssim.png"}
+    if importlib.util.find_spec("flip_evaluator") is not None:  # FLIP maps where the package is installed
+        want.add("flip.png")
+    assert want <= {p.name for p in sub.iterdir()}
     assert "background" in (d / "check" / "index.html").read_text()
 
 

@@ -51,6 +51,13 @@ def test_diamond_is_included_once(chunks):
     assert "already included: base.glsl" in text
 
 
+def test_include_line_may_end_in_a_comment(chunks):
+    chunks({"a.glsl": "float f_a() { return 1.0; }\n",
+            VERT: '#version 430 core\n#include "a.glsl"   // the helper\nvoid main() {}\n'})
+    text = shaderlib.expand(VERT).text
+    assert "#include" not in text and "float f_a()" in text
+
+
 def test_include_cycle_names_the_chain(chunks):
     chunks({"a.glsl": '#include "b.glsl"\n', "b.glsl": '#include "c.glsl"\n', "c.glsl": '#include "a.glsl"\n',
             VERT: stage(["a.glsl"])})

@@ -86,17 +86,17 @@ def write(path, data: dict) -> Path:
 
 def copy_package(dest) -> Path:
     """Copy glfx's source (links followed, caches dropped) and its pyproject into ``dest``."""
-    import glfx
-    pkg = Path(glfx.__file__).resolve().parent
+    from .registry import source_root
+    root = source_root()
+    if root is None:
+        raise FileNotFoundError("no glfx checkout found to build the bundle from: run from a checkout, "
+                                "or set GLFX_SOURCE_ROOT to one (a folder with pyproject.toml and glfx/)")
     dest = Path(dest)
-    shutil.copytree(pkg, dest / "glfx", symlinks=False,
+    shutil.copytree(root / "glfx", dest / "glfx", symlinks=False,
                     ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "expected", "check"))
-    root = pkg.parent
     for name in ("pyproject.toml", "README.md", "LICENSE"):
         if (root / name).is_file():
             shutil.copy(root / name, dest / name)
-    if not (dest / "pyproject.toml").is_file():
-        raise FileNotFoundError(f"{root / 'pyproject.toml'} is missing: build packages from a glfx checkout")
     return dest
 
 

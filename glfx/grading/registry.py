@@ -106,6 +106,20 @@ def hidden_root_default() -> Path | None:
     return p if p.is_dir() else None
 
 
+def source_root() -> Path | None:
+    """The glfx checkout (a folder with ``pyproject.toml`` and ``glfx/``) that grading bundles are
+    built from: ``$GLFX_SOURCE_ROOT``, the folder above the imported package (an editable install),
+    or the checkout that holds the hidden tests (a lecturer's checkout beside an installed glfx)."""
+    cands = [os.environ.get("GLFX_SOURCE_ROOT"), _HERE.parent.parent]
+    hidden = hidden_root_default()
+    if hidden is not None:
+        cands.append(hidden.resolve().parent.parent)
+    for c in cands:
+        if c and (Path(c) / "pyproject.toml").is_file() and (Path(c) / "glfx" / "__init__.py").is_file():
+            return Path(c)
+    return None
+
+
 TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness")
 
 
