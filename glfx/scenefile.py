@@ -19,6 +19,10 @@
     transform = { translate = [0, 0, 0], rotate = [0, 30, 0], scale = 1.0 }   # or { matrix = [[...], ...] }
     material = { type = "glass", ior = 1.5, absorption_color = "#ffb070", absorption_depth = 0.5 }
 
+    [[lights]]                 # only effects lit by a light read them (caustics, subsurface)
+    direction = [0, -1, 0]     # the way the light travels
+    color = [1, 1, 1]
+
     [options]                  # render options: rungs of the accuracy ladders
     fresnel = "exact"
 
@@ -39,8 +43,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
+TRANSLUCENT_KEYS = ("albedo", "sigma_a", "sigma_s", "g", "ior", "wrap", "scatter_color", "scatter_width",
+                    "distortion", "power", "scale", "ambient")
 MATERIAL_KEYS = {"glass": {"ior", "absorption_color", "absorption_depth", "abbe", "name"},
-                 "mirror": {"color"}, "diffuse": {"color"}}
+                 "mirror": {"color"}, "diffuse": {"color"},
+                 "translucent": set(TRANSLUCENT_KEYS) | {"name"}}
 ENV_KINDS = ("procedural", "latlong", "cube", "sphere")
 
 
@@ -113,7 +120,7 @@ def scene_from_dict(data: dict, base=".", where="<scene>"):
     from .planner import normalise_options
     from .scene import Scene
     w = _Where(where)
-    w.table(data, "top level", {"camera", "environment", "objects", "options"})
+    w.table(data, "top level", {"camera", "environment", "objects", "lights", "options"})
     base = Path(base)
     camera = _camera(w, data.get("camera", {}))
     env = _environment(w, data.get("environment", {"procedural": "studio"}), base)
@@ -121,9 +128,19 @@ def scene_from_dict(data: dict, base=".", where="<scene>"):
     if not isinstance(objs, list):
         w.fail("objects", "must be an array of tables ([[objects]])")
     objects = [_object(w, f"objects[{i}]", o, base) for i, o in enumerate(objs)]
+    lights = data.get("lights", [])
+    if not isinstance(lights, list):
+        w.fail("lights", "must be an array of tables ([[lights]])")
+    lights = [_light(w, f"lights[{i}]", li) for i, li in enumerate(lights)]
     options = w.table(data.get("options", {}), "options", _option_names())
     w.call("options", normalise_options, dict(options))
-    return w.call("scene", Scene, camera=camera, environment=env, objects=objects), dict(options)
+    return w.call("scene", Scene, camera=camera, environment=env, objects=objects, lights=lights), dict(options)
+
+
+def _light(w, key, li):
+    from .scene import Light
+    w.table(li, key, {"direction", "color"})
+    return w.call(key, Light, **{k: tuple(v) if isinstance(v, list) else v for k, v in li.items()})
 
 
 def _option_names():
@@ -192,6 +209,7 @@ def _mesh(w, key, name, params, base):
 
 def _material(w, key, m):
     from .materials import Diffuse, Glass, Mirror
+    from .translucent import Translucent
     if isinstance(m, str):
         m = {"type": m}
     if not isinstance(m, dict) or "type" not in m:
@@ -204,7 +222,7 @@ def _material(w, key, m):
     for k, v in args.items():
         if isinstance(v, list):
             args[k] = tuple(v)
-    cls = {"glass": Glass, "mirror": Mirror, "diffuse": Diffuse}[typ]
+    cls = {"glass": Glass, "mirror": Mirror, "diffuse": Diffuse, "translucent": Translucent}[typ]
     return w.call(key, cls, **args)
 
 
@@ -268,6 +286,8 @@ def save_scene(scene, path, options=None):
     doc = {"camera": {"eye": list(cam.eye), "target": list(cam.target), "up": list(cam.up), "fov_y": cam.fov_y},
            "environment": _env_entry(scene.environment, path),
            "objects": [_object_entry(o, i, path) for i, o in enumerate(scene.objects)]}
+    if scene.lights:
+        doc["lights"] = [{"direction": list(li.direction), "color": list(li.color)} for li in scene.lights]
     if options:
         doc["options"] = dict(options)
     path.write_text(dumps(doc))
@@ -301,6 +321,13 @@ def _object_entry(o, i, path):
 
 def _material_entry(m):
     from .materials import Glass
+    from .translucent import Translucent
+    if isinstance(m, Translucent):
+        d = {"type": "translucent", "name": m.name}
+        for k in TRANSLUCENT_KEYS:
+            v = getattr(m, k)
+            d[k] = [float(x) for x in v] if isinstance(v, (tuple, list, np.ndarray)) else float(v)
+        return d
     if isinstance(m, Glass):
         d = {"type": "glass", "ior": list(m.ior) if isinstance(m.ior, tuple) else m.ior}
         if m.abbe is not None:

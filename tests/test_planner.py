@@ -198,6 +198,22 @@ def test_round_trip_of_arrays_meshes_and_materials(tmp_path):
     assert glfx.plan(again, **opts).explain() == glfx.plan(s, **opts).explain()
 
 
+def test_round_trip_of_lights_and_translucent_materials(tmp_path):
+    from glfx.translucent import Translucent
+    mat = Translucent(sigma_a=(0.1, 0.3, 0.9), sigma_s=6.0, wrap=0.3, name="wax")
+    s = glfx.Scene(objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), mat)],
+                   lights=[glfx.Light((0.3, -1.0, 0.2), (2.0, 1.9, 1.7))])
+    again, opts = scenefile.load_scene(scenefile.save_scene(s, tmp_path / "t.toml", {"sss": "wrap"}))
+    assert opts == {"sss": "wrap"}
+    np.testing.assert_allclose(again.lights[0].direction, s.lights[0].direction)
+    assert again.lights[0].color == (2.0, 1.9, 1.7)
+    m2 = again.objects[0].material
+    assert isinstance(m2, Translucent) and m2.name == "wax"
+    for k in scenefile.TRANSLUCENT_KEYS:
+        np.testing.assert_allclose(getattr(m2, k), getattr(mat, k))
+    assert glfx.plan(again, **opts).explain() == glfx.plan(s, **opts).explain()
+
+
 def test_scene_file_transform_forms(tmp_path):
     f = tmp_path / "t.toml"
     f.write_text('[[objects]]\nmesh = "box"\nmaterial = "diffuse"\n'
