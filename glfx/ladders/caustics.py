@@ -53,6 +53,6 @@ def build(width, height, quick):
     rungs.append(_rung(f"photons M={2 * max(width, height)}",
                        WaterCaustics(surface, DEPTH, method="photons", photons=2 * max(width, height), seed=1),
                        width, height, box, note + "; 4 photons per pixel, another seed"))
-    rungs.append(Rung(f"photons M={m_ref} (reference)", render=lambda: exact.render(width, height, box=box),
+    rungs.append(Rung(f"photons M={m_ref}", render=lambda: exact.render(width, height, box=box),
                       note=note, reference=True))
     return reference, rungs
