@@ -57,6 +57,8 @@ class Glass(Material):
 
     def __init__(self, ior=1.5, absorption_color=None, absorption_depth=1.0, abbe=None, name=None):
         self.glass = None
+        if isinstance(ior, np.ndarray) and ior.ndim == 0:
+            ior = ior.item()      # a 0-d array is a scalar (or a catalogue name)
         if isinstance(ior, str):
             from . import glasses
             glasses.lookup(ior)  # raises ValueError listing the known glasses

@@ -32,6 +32,8 @@ class Option:
                 raise ValueError(f"option {self.name}={value!r} is not one of {', '.join(map(repr, self.choices))}"
                                  f" ({self.doc})")
             return value
+        if isinstance(value, bool):   # int(True) == 1 would slip through the range check
+            raise ValueError(f"option {self.name} must be a {self.kind.__name__}; got {value!r}")
         try:
             v = self.kind(value)
         except (TypeError, ValueError):
@@ -59,7 +61,8 @@ for _o in (
     Option("dynamic_cube", "auto", ("auto", "on", "off"),
            doc="render a cube map from each glass or mirror object's centre "
                "('auto': when the scene has other objects for it to see)"),
-    Option("shading", "fragment", ("fragment", "vertex"), doc="where reflection and refraction are computed"),
+    Option("shading", "fragment", ("fragment", "vertex"),
+           doc="where glass computes reflection and refraction (opaque materials always shade per fragment)"),
     Option("fresnel", "exact", ("exact", "schlick"), doc="Fresnel reflectance formula"),
     Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "traced"),
            doc="how many interfaces the refracted ray crosses and how"),

@@ -144,6 +144,13 @@ def test_ior_must_be_positive_and_finite(ior):
         glfx.Glass(ior=ior)
 
 
+def test_zero_dimensional_array_ior_is_a_scalar():
+    assert glfx.Glass(ior=np.array(1.5)).ior_d == 1.5
+    assert glfx.Glass(ior=np.array("bk7")).glass == "bk7"
+    with pytest.raises(ValueError, match="finite and > 0"):
+        glfx.Glass(ior=np.array(-1.0))
+
+
 def test_ior_triples_and_catalogue_names():
     with pytest.raises(ValueError, match="ior component"):
         glfx.Glass(ior=(1.5, 0.0, 1.5))

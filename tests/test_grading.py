@@ -288,15 +288,19 @@ def test_inputs_are_seeded_unit_and_on_the_float32_grid():
 # ----------------------------------------------------------------------------- security, packaging
 
 def _hidden_markers():
+    """Hidden test names, and their ``seed = N`` lines that no public test file shares."""
     names = []
     for a in registry.ASSIGNMENTS.values():
         names += [c.name for c in spec.load(a.hidden_tests(), hidden=True) if len(c.name) >= 16]
+        public = a.public_tests.read_text()
+        names += [ln.strip() for ln in a.hidden_tests().read_text().splitlines()
+                  if ln.startswith("seed =") and ln.strip() not in public]
     return names
 
 
 def _texts(root):
     for p in Path(root).rglob("*"):
-        if p.is_file() and p.suffix in (".py", ".glsl", ".toml", ".md", ".txt", ".json", ".html", ""):
+        if p.is_file() and p.suffix in (".py", ".glsl", ".toml", ".md", ".txt", ".json", ".html", ".ipynb", ""):
             try:
                 yield p, p.read_text()
             except UnicodeDecodeError:
@@ -312,6 +316,10 @@ def test_hidden_tests_are_not_in_the_package_or_the_student_folder(box, tmp_path
         hit = [m for m in markers if m in text]
         assert not hit, f"hidden test {hit[0]!r} appears in {p}"
     assert not list(pkg.rglob("hidden*")), "no hidden folder may live inside the package"
+    public = [registry.assignments_root(), ROOT / "lessons", ROOT / "README.md"]   # what students read
+    for p, text in [t for root in public for t in (_texts(root) if root.is_dir() else [(root, root.read_text())])]:
+        hit = [m for m in markers if m in text]
+        assert not hit, f"hidden test {hit[0]!r} appears in {p}, which students read"
     out = tmp_path / "student"
     gcli.export("fresnel", out)
     assert (out / "fresnel.glsl").is_file() and list((out / "expected").glob("p*.npz"))

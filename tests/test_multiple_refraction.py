@@ -254,6 +254,29 @@ def test_total_internal_reflection_from_inside_an_object(gl):
                                    single, atol=1e-6)
 
 
+def test_camera_inside_absorbing_glass_absorbs_from_the_eye(gl):
+    """The eye-to-surface segment lies in the glass: it absorbs the reflected and refracted light."""
+    from glfx.passes.thickness import raycast_thickness_map
+    glass = glfx.Glass(N, absorption_color=(0.5, 0.7, 0.9), absorption_depth=1.0)
+    cam = glfx.Camera(eye=(0.3, 0.2, 0.5), target=(1.0, 0.4, -1.0), fov_y=100.0)
+    size = 48
+
+    def scene(env):
+        return glfx.Scene(camera=cam, environment=glfx.Environment.procedural(env),
+                          objects=[glfx.Object(meshes.box((3.0, 3.0, 3.0)), glass)])
+    eye, d = pixel_rays(scene("studio"), size)
+    ref = trace_glass(scene("studio").objects[0].mesh, N, eye, d, envmaps.env_studio, sigma=glass.sigma())
+    img = glfx.render(scene("studio"), size, size, refraction="traced", envmap="procedural")
+    assert metrics.ssim(img, ref) > 0.999 and abs(img.mean() / ref.mean() - 1.0) < 1e-3  # was 1.77x
+    # white furnace: the image-space modes see one interface from inside, so every pixel is
+    # (R + 1 - R) exp(-sigma d) with d the eye-to-wall distance (reflection absorbed too)
+    white = np.exp(-glass.sigma() * raycast_thickness_map(scene("white"), 0, size, size)[..., None])
+    for mode in ("single", "wyman", "two-interface", "davis-wyman"):
+        for shading in ("fragment", "vertex"):
+            got = glfx.render(scene("white"), size, size, refraction=mode, envmap="procedural", shading=shading)
+            assert np.abs(got - white).max() < 1e-5, (mode, shading)      # measured 1.9e-7
+
+
 # ----------------------------------------------------------------------------- energy
 
 @pytest.mark.parametrize("mode", MODES)

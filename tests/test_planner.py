@@ -116,6 +116,8 @@ def test_dispersion_a_glass_does_not_have_costs_nothing():
     ({"refraction": "magic"}, "refraction='magic' is not one of"),
     ({"wavelengths": 0}, "outside"),
     ({"wavelengths": 2.5}, "must be an integer"),
+    ({"wavelengths": True}, "must be a int"),          # a bool is not a sample count
+    ({"cube_size": False}, "must be a int"),
     ({"peel_layers": "many"}, "must be a int"),
     ({"no_such_option": 1}, "unknown render option"),
 ])

@@ -42,7 +42,7 @@ class EnvironmentEffect(Effect):
         passes = []
         if kind != "procedural":
             same = env.kind == kind
-            how = (f"upload the {env.kind} map" if same else
+            how = (f"upload the {env.kind} map at its own resolution (sizes apply to conversions)" if same else
                    f"convert the {env.kind} environment to a {kind} map on the GPU"
                    + (f" ({size}x{size} per face)" if kind == "cube" else
                       f" ({2 * size}x{size})" if kind == "latlong" else f" ({size}x{size}, for this view)"))

@@ -141,19 +141,28 @@ vec3 trace_strongest(TraceRay r, out float inside) {
     return r.d;
 }
 
+// A back face of the shaded object seen first: the camera is inside, and the segment from the
+// eye to P is inside glass too (as glfx.reference.trace_glass counts it).
+float trace_eye_segment(vec3 P) { return gl_FrontFacing ? 0.0 : distance(P, u_eye); }
+vec3 trace_eye_weight(vec3 P) {
+    return exp(-min(trace_objects[2 * u_trace_self + 1].xyz * trace_eye_segment(P), vec3(80.0)));
+}
+
 // Absorption is applied segment by segment above, so glass.glsl gets path_length = 0.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = gl_FrontFacing ? 1.0 / eta : eta;
     path_length = 0.0;
-    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1));
+    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1));
 }
 
 vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
     g_trace_self_ior = trace_objects[2 * u_trace_self].x;
-    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), vec3(1.0), 1));
+    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1));
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = gl_FrontFacing ? 1.0 / eta : eta;
-    return trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1), path_length);
+    vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1), path_length);
+    path_length += trace_eye_segment(P);
+    return e;
 }

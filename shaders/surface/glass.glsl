@@ -24,6 +24,11 @@ uniform vec3 u_sigma;                       // absorption coefficient per channe
 vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
     float ci = clamp(-dot(N, I), 0.0, 1.0);
     vec3 refl = reflected_radiance(P, I, N);      // the environment, or traced
+#if defined(USE_ABSORPTION) && !defined(REFRACTION_TRACED)
+    // camera inside: the eye-to-P segment absorbs the reflection too (the refracted path_length
+    // already counts it); the tracer absorbs its own segments
+    if (!entering) refl *= beer_lambert(u_sigma, distance(P, u_eye));
+#endif
     vec3 color = vec3(0.0);
     for (int k = 0; k < NUM_SAMPLES; ++k) {
         float n1 = entering ? u_ior_outside : u_ior_inside[k];
@@ -32,14 +37,17 @@ vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
         vec3 t = refract_bec97(-I, N, eta);          // the slide's [Bec97] form, = refract(I, N, eta)
         bool total_internal_reflection = dot(t, t) == 0.0;
         float R = total_internal_reflection ? 1.0 : fresnel(ci, n1, n2);
-        vec3 trans = vec3(0.0);
-        if (!total_internal_reflection) {
-            float path_length;
-            trans = refracted_radiance(P, I, N, t, eta, path_length);
+        // The lookup runs in every pixel, TIR or not: its texture derivatives are undefined in
+        // control flow that differs between neighbouring pixels. Under TIR the weight 1 - R is 0,
+        // and the result (and any fallback flag it raised) is discarded by a select, not a branch.
+        float coverage = g_refraction_coverage;
+        float path_length;
+        vec3 trans = refracted_radiance(P, I, N, total_internal_reflection ? reflect(I, N) : t, eta, path_length);
 #ifdef USE_ABSORPTION
-            trans *= beer_lambert(u_sigma, path_length);
+        trans *= beer_lambert(u_sigma, path_length);
 #endif
-        }
+        trans = total_internal_reflection ? vec3(0.0) : trans;
+        g_refraction_coverage = total_internal_reflection ? coverage : g_refraction_coverage;
         color += u_sample_weight[k] * (R * refl + (1.0 - R) * trans);
     }
     return color;

@@ -44,6 +44,9 @@ in float v_R_last;
 
 vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
     vec3 refl = environment(normalize(v_refl_dir));
+#ifdef USE_ABSORPTION
+    if (!entering) refl *= beer_lambert(u_sigma, distance(v_world, u_eye));   // camera inside (glass.glsl)
+#endif
     vec3 color = vec3(0.0);
     float lo = u_ior_inside[0], hi = u_ior_inside[0];
     for (int k = 1; k < NUM_SAMPLES; ++k) {
@@ -55,18 +58,20 @@ vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
         vec3 t = mix(v_t_first, v_t_last, f);
         float R = mix(v_R_first, v_R_last, f);
         bool total_internal_reflection = dot(t, t) < 1e-12;
-        vec3 trans = vec3(0.0);
-        if (total_internal_reflection) {
-            R = 1.0;
-        } else {
-            float path_length;
-            float n1 = entering ? u_ior_outside : u_ior_inside[k];
-            float n2 = entering ? u_ior_inside[k] : u_ior_outside;
-            trans = refracted_radiance(v_world, I, N, normalize(t), n1 / n2, path_length);
+        R = total_internal_reflection ? 1.0 : R;
+        // looked up in every pixel (uniform control flow for the texture derivatives), then
+        // discarded under TIR by a select, as in shade_glass
+        float coverage = g_refraction_coverage;
+        float path_length;
+        float n1 = entering ? u_ior_outside : u_ior_inside[k];
+        float n2 = entering ? u_ior_inside[k] : u_ior_outside;
+        vec3 dir = total_internal_reflection ? normalize(v_refl_dir) : normalize(t);
+        vec3 trans = refracted_radiance(v_world, I, N, dir, n1 / n2, path_length);
 #ifdef USE_ABSORPTION
-            trans *= beer_lambert(u_sigma, path_length);
+        trans *= beer_lambert(u_sigma, path_length);
 #endif
-        }
+        trans = total_internal_reflection ? vec3(0.0) : trans;
+        g_refraction_coverage = total_internal_reflection ? coverage : g_refraction_coverage;
         color += u_sample_weight[k] * (R * refl + (1.0 - R) * trans);
     }
     return color;
