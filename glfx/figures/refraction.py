@@ -144,11 +144,15 @@ def sphere_exact_schlick():
 
 @figure("04_dispersion", "refraction_vs_dispersion", title="Refraction only, then with dispersion",
         caption="Dense flint N-SF11 (V_d 25.7): one index (left), the slide's three lookups (middle), "
-                "16 wavelengths with CIE weights (right).", order=10)
+                "16 wavelengths with CIE weights (right). Bottom row: the rim, 4x: three ghost images with "
+                "gaps for rgb, a continuous fringe for 16 wavelengths.", order=10)
 def refraction_vs_dispersion():
     scene = _sphere(Glass(ior="sf11"))
     opts = {"envmap": "procedural"}
-    return _row(*(render(scene, 128, 128, dispersion=d, wavelengths=16, **opts) for d in ("none", "rgb", "spectral")))
+    imgs = [render(scene, 128, 128, dispersion=d, wavelengths=16, **opts) for d in ("none", "rgb", "spectral")]
+    zoom = [np.repeat(np.repeat(im[40:72, 8:40], 4, 0), 4, 1) for im in imgs]   # the left rim, 4x
+    top, bottom = _row(*imgs), _row(*zoom)
+    return np.concatenate([top, np.ones((4, top.shape[1], 3), np.float32), bottom], axis=0)
 
 
 @figure("04_dispersion", "spectral_weights", title="Spectral weights",
