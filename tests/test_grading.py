@@ -168,6 +168,12 @@ def test_loop_without_exit_is_explained(box, tmp_path):
         submit(tmp_path, a, text))
     (r,) = rep.results
     assert r.score == 0 and "never returns" in r.output and "endless loop" in r.output
+    # with an early return left (here total internal reflection), the compiler keeps only that one
+    text = replaced(a, "    float x = clamp(1.0 - c, 0.0, 1.0);", "    for (;;) { }\n    float x = clamp(1.0 - c, 0.0, 1.0);")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, only="schlick, air to glass").grade(
+        submit(tmp_path, a, text, name="early"))
+    (r,) = rep.results
+    assert r.score == 0 and "never ends" in r.output, r.output
 
 
 def test_nan_output_scores_zero_with_a_message(box, tmp_path):
@@ -242,6 +248,23 @@ def test_missing_file_bad_include_and_garbage_still_give_valid_results(box, tmp_
     (tmp_path / "bin" / "fresnel.glsl").write_bytes(bytes(range(256)) * 4)
     rep = g.grade(tmp_path / "bin")
     assert not rep.compiled and "UTF-8" in rep.compile_output
+    valid_results(gradescope.results(rep))
+
+
+def test_compile_that_runs_out_of_time_scores_zero_without_running_the_tests(box, tmp_path):
+    from glfx.grading.sandbox import Outcome
+
+    class SlowCompiler:                          # a compiler hang (a preprocessor bomb), as the sandbox sees it
+        children_peak_mb, runs = 0.0, []
+
+        def run(self, job, timeout_s, memory_mb):
+            self.runs.append(job["kind"])
+            return Outcome("timeout", message=f"stopped after {timeout_s:g} s (the time limit)", wall_s=timeout_s)
+    a = registry.get("fresnel")
+    slow = SlowCompiler()
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=slow).grade(submit(tmp_path, a, reference_text(a)))
+    assert slow.runs == ["compile_chunk"] and not rep.compiled and rep.score == 0
+    assert all(r.outcome == "not_run" and "time limit" in r.output for r in rep.results)
     valid_results(gradescope.results(rep))
 
 
@@ -338,12 +361,20 @@ def test_package_zip_grades_from_the_bundle(box, tmp_path):
     assert {"setup.sh", "run_autograder", "grading/public.toml", "grading/hidden.toml"} <= names
     assert any(n.startswith("grading/data/h") for n in names) and "glfx-src/pyproject.toml" in names
     assert not any(n.startswith("glfx-src/grading/hidden") or "/hidden/" in n for n in names)
-    results = tmp_path / "results.json"
-    sub = submit(tmp_path, a, reference_text(a))
-    code = gcli.grade_main([str(sub), "--bundle", str(tmp_path / "bundle" / "grading"), "--results", str(results)])
+    from glfx.context import INSTALL_HINT
+    apt = (tmp_path / "bundle" / "setup.sh").read_text().split("apt-get install", 1)[1].split("\npython3")[0].split()
+    needed = INSTALL_HINT.split("apt-get install -y", 1)[1].split("\n")[0].split()
+    assert set(needed) <= set(apt), f"setup.sh lacks {set(needed) - set(apt)} (Mesa's EGL on Gradescope's Ubuntu)"
+    # run_autograder itself, with Gradescope's folders and interpreter mapped into tmp_path
+    gs = tmp_path / "autograder"
+    submit(gs, a, reference_text(a), name="submission")
+    script = (tmp_path / "bundle" / "run_autograder").read_text().replace("/opt/glfx/bin/python", sys.executable)
+    script = script.replace("/autograder/source", str(tmp_path / "bundle")).replace("/autograder", str(gs))
+    proc = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=300)
+    results = gs / "results" / "results.json"
     data = json.loads(results.read_text())
     valid_results(data)
-    assert code == 0 and data["tests"][0]["name"] == "Your file compiles"
+    assert proc.returncode == 0 and data["tests"][0]["name"] == "Your file compiles", proc.stderr[-2000:]
     assert data["score"] == sum(t["max_score"] for t in data["tests"]) > 0
     assert any(t["visibility"] == "after_due_date" for t in data["tests"])
 

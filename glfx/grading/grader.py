@@ -203,7 +203,7 @@ class Grader:
         except compose.SubmissionError as e:
             return self._all_zero(submission_dir, str(e), t0)
         compiled = self._compile(comp)
-        if compiled.status in ("compile_error", "crash", "memory"):
+        if compiled.status in ("compile_error", "crash", "memory", "timeout"):   # no test could run it either
             msg = compiled.message if compiled.status == "compile_error" else f"compiling it failed: {compiled.message}"
             return self._all_zero(submission_dir, msg, t0, notes)
         results = [self._safe_case(c, comp) for c in self.cases]

@@ -29,8 +29,8 @@ SETUP_SH = """#!/usr/bin/env bash
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 apt-get update
-apt-get install -y --no-install-recommends python3 python3-venv python3-pip libegl1 libgl1-mesa-dri libgles2 \\
-    libglx-mesa0
+apt-get install -y --no-install-recommends python3 python3-venv python3-pip libegl1 libgl1 libegl-mesa0 \\
+    libgl1-mesa-dri libglx-mesa0 libgles2
 python3 -m venv /opt/glfx
 /opt/glfx/bin/pip install --upgrade pip
 /opt/glfx/bin/pip install /autograder/source/glfx-src

@@ -92,7 +92,7 @@ def hint(assignment, case, data, got) -> str:
     flat = got.reshape(len(got), -1)
     if len(got) > 1 and np.all(flat == flat[:1]):
         return ("Hint: your function returns the same value for every input: is it still the scaffold's "
-                "placeholder?")
+                "placeholder? A loop that never ends does this too: the compiler drops the code after it.")
     from .references import reference_signature
     inputs = [data[f"in_{p}"] for _, p in reference_signature(assignment, case.function)[1]]
     wrong = _wrapped_error(np.nan_to_num(got, nan=1e30), exp, case.wrap) > tol    # the rows a hint must explain
