@@ -185,6 +185,7 @@ class Plan:
     passes: list
     options: dict
     scene: object = None
+    notes: list = field(default_factory=list)
 
     @property
     def kinds(self) -> list:
@@ -204,7 +205,7 @@ class Plan:
         changed = {k: v for k, v in self.options.items() if v != OPTIONS[k].default}
         head.append("options: " + (", ".join(f"{k}={v!r}" for k, v in changed.items()) or "all defaults"))
         body = [f"{i + 1:>2}. {p.describe()}" for i, p in enumerate(self.passes)]
-        return "\n".join(head + body)
+        return "\n".join(head + body + [f"note: {n}" for n in self.notes])
 
     def __str__(self):
         return self.explain()
@@ -221,7 +222,7 @@ def plan(scene, **options) -> Plan:
     from .scene import Scene
     if not isinstance(scene, Scene):
         raise TypeError(f"plan() needs a glfx.Scene; got {type(scene).__name__}")
-    opts = normalise_options(options)
+    opts = _Tracked(normalise_options(options))
     passes: list[Pass] = []
     for eff in EFFECTS:
         if eff.applies_to_scene(scene, opts):
@@ -248,4 +249,24 @@ def plan(scene, **options) -> Plan:
     dup = {n for n in names if names.count(n) > 1}
     if dup:
         raise RuntimeError(f"plan has duplicate pass names {sorted(dup)}: two effects added the same pass")
-    return Plan(passes, opts, scene)
+    unused = [k for k in options if k not in opts.read]
+    notes = [f"option {k}={options[k]!r} changes nothing here: nothing in this scene calls for it"
+             for k in unused]
+    return Plan(passes, dict(opts), scene, notes)
+
+
+class _Tracked(dict):
+    """Options that remember which of them the effects read, so a plan can say which options
+    the scene gives no work to (``refraction`` for a mirror, ``thickness`` for clear glass)."""
+
+    def __init__(self, *a):
+        super().__init__(*a)
+        self.read = set()
+
+    def __getitem__(self, k):
+        self.read.add(k)
+        return super().__getitem__(k)
+
+    def get(self, k, default=None):
+        self.read.add(k)
+        return super().get(k, default)

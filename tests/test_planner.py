@@ -136,6 +136,18 @@ def test_every_option_has_a_valid_default():
         assert o.check(o.default) == o.default
 
 
+def test_plan_notes_options_the_scene_gives_no_work_to():
+    mirror = glfx.Scene(objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), glfx.Mirror())])
+    p = glfx.plan(mirror, refraction="traced", envmap="cube")
+    assert [n.split("=")[0] for n in p.notes] == ["option refraction"]   # envmap is used
+    assert "note: option refraction='traced' changes nothing here" in p.explain()
+    clear = glfx.Scene(objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), glfx.Glass(1.5))])
+    assert any("thickness" in n for n in glfx.plan(clear, thickness="peel").notes)   # nothing absorbs
+    coloured = glfx.Scene(objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), glfx.Glass(1.5, absorption_color=(0.5, 0.6, 0.7)))])
+    assert glfx.plan(coloured, thickness="peel", peel_layers=3).notes == []
+    assert glfx.plan(coloured).notes == []                                            # defaults are never noted
+
+
 def test_explain_names_each_pass_and_why():
     p = glfx.plan(scenes.builtin("wine_glass"), fresnel="schlick")
     text = p.explain()
