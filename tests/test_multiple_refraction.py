@@ -140,6 +140,28 @@ def test_back_face_layer_holds_normals_and_distances(gl):
         read_layer("frontfaces[0]")                      # two-interface renders no front layer
 
 
+def test_back_face_layer_falls_back_to_outward_face_normals(gl):
+    """A zero-length vertex normal falls back to the screen-space face normal, flipped outward
+    on back faces: forced here on a box, whose face normals are the true ones."""
+    from glfx import shaderlib
+    t = np.eye(4)
+    t[:3, :3] = trimesh.transformations.euler_matrix(0.4, 0.7, 0.0)[:3, :3]
+    scene = glfx.Scene(camera=glfx.Camera(eye=(0, 0, 4)),
+                       objects=[glfx.Object(meshes.box((1.2, 1.2, 1.2)), glfx.Glass(1.5), transform=t)])
+    glfx.render(scene, 64, 64, refraction="two-interface", envmap="procedural")
+    want = read_layer("backfaces[0]")
+    text = (shaderlib.SHADER_ROOT / "programs/heightfield.frag").read_text()
+    forced = text.replace("float len = length(v_normal);", "float len = 0.0;")
+    assert forced != text
+    with shaderlib.overridden({"programs/heightfield.frag": forced}):
+        glfx.render(scene, 64, 64, refraction="two-interface", envmap="procedural")
+        got = read_layer("backfaces[0]")
+    m = want["mask"] & got["mask"]
+    assert m.sum() > 500 and np.all(np.isfinite(got["normal"][m]))
+    agree = angle_deg(got["normal"], want["normal"])[m] < 1.0
+    assert agree.mean() > 0.97     # all but the pixels along the box's edges
+
+
 # ----------------------------------------------------------------------------- exit directions
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,12 @@ in vec3 v_world;
 in vec3 v_normal;
 out vec4 frag_layer;
 void main() {
+    // A degenerate vertex normal falls back to the face normal from screen-space derivatives:
+    // cross(dP/dx, dP/dy) points toward the eye, which is outward for a front face only.
+    vec3 g = cross(dFdx(v_world), dFdy(v_world));
+    g = dot(g, g) > 0.0 ? normalize(g) : normalize(u_eye - v_world);
+    g = gl_FrontFacing ? g : -g;
     float len = length(v_normal);
-    vec3 n = len > 1e-8 ? v_normal / len : normalize(cross(dFdx(v_world), dFdy(v_world)));
+    vec3 n = len > 1e-8 ? v_normal / len : g;
     frag_layer = vec4(n, distance(v_world, u_eye));
 }
