@@ -35,6 +35,42 @@ DISPATCHERS = {
     "fresnel": {"FRESNEL_EXACT": "fresnel_exact", "FRESNEL_SCHLICK": "fresnel_schlick"},
 }
 
+#: GLSL functions that read textures, uniforms or whole-pass state, so ``evaluate`` cannot feed
+#: them from numpy arrays: each is held to a float64 reference at image level instead, in the
+#: named test. tests/test_twins.py requires every chunk function to be in a TWIN_SPECS registry,
+#: in DISPATCHERS, or here.
+CHECKED_BY_IMAGE = {
+    "camera_ray": "tests/test_camera.py: background rays against the CONVENTIONS ray generator",
+    "environment": "tests/test_envmaps.py: direction maps through the background pass",
+    "environment_lod": "tests/test_envmaps.py: evaluate every kind at explicit levels",
+    "latlong_sample": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
+    "latlong_sample_lod": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
+    "sphere_sample": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "sphere_sample_lod": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "view_thickness": "tests/test_thickness.py: every mode against the ray-cast oracle",
+    "shade_glass": "tests/test_refraction.py: single interface against the float64 shader twin",
+    "shade_glass_vertex": "tests/test_refraction.py: per vertex against per fragment",
+    "shade_mirror": "tests/test_envmaps.py: dynamic cube map in a mirror; tests/test_planner.py",
+    "shade_diffuse": "tests/test_envmaps.py: dynamic cube map sees a diffuse box",
+    "shade_translucent": "tests/test_translucent.py: rungs against their float64 twins",
+    "light_depth_in": "tests/test_translucent.py: depth-map path is the sphere chord",
+    "light_path": "tests/test_translucent.py: depth-map path is the sphere chord",
+    "sss_light": "tests/test_translucent.py: lights add up",
+    "heightfield_sample": "tests/test_multiple_refraction.py: back-face layer against the analytic sphere",
+    "heightfield_state": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
+    "heightfield_pixel_size": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
+    "heightfield_view_thickness": "tests/test_multiple_refraction.py: absorption follows the refracted path",
+    "exit_radiance": "tests/test_multiple_refraction.py: modes against traced",
+    "reflected_radiance": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
+    "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
+    "trace_node_span": "tests/test_multiple_refraction.py: BVH partitions; traced vs reference.trace_glass",
+    "trace_max": "tests/test_multiple_refraction.py: traced vs reference.trace_glass",
+    "trace_environment": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
+    "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
+    "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+    "trace_eye_weight": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+}
+
 BATCH = 1 << 20
 
 

@@ -127,6 +127,19 @@ def test_every_optics_chunk_function_has_a_twin():
     assert not missing, "GLSL functions without a float64 twin in TWIN_SPECS: " + ", ".join(missing)
 
 
+def test_every_chunk_function_has_a_twin_or_an_image_level_check():
+    registered = set(glsl.DISPATCHERS)
+    for modname in glsl.TWIN_MODULES:
+        registered |= set(getattr(importlib.import_module(modname), "TWIN_SPECS", {}))
+    funcs = shaderlib.functions()
+    missing = sorted(f"{n} ({f.chunk})" for n, f in funcs.items()
+                     if n not in registered and n not in glsl.CHECKED_BY_IMAGE)
+    assert not missing, ("GLSL functions with neither a float64 twin in TWIN_SPECS nor an entry in "
+                         "glfx.glsl.CHECKED_BY_IMAGE: " + ", ".join(missing))
+    stale = sorted(set(glsl.CHECKED_BY_IMAGE) - set(funcs))
+    assert not stale, "CHECKED_BY_IMAGE names functions no chunk defines: " + ", ".join(stale)
+
+
 @pytest.mark.parametrize("dispatcher", sorted(glsl.DISPATCHERS))
 def test_dispatchers_route_to_their_target(gl, dispatcher):
     specs = {}
