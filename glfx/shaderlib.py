@@ -340,8 +340,31 @@ def _shader_error(text: str, stages) -> ShaderError:
     if first:
         chunk, ln, src, msg = first
         head = f"GLSL {kind} error in {chunk}, line {ln}: {msg}\n    {ln} | {src}"
+        head += _previous_line_hint(stages, chunk, ln, msg)
         return ShaderError(head + "\n\nfull log:\n" + log, chunk=chunk, line=ln, source_line=src, log=log)
     return ShaderError(f"GLSL {kind} error:\n{log}", log=log)
+
+
+def _previous_line_hint(stages, chunk, ln, msg) -> str:
+    """A parser reports a missing ';' on the line AFTER it: quote that line too, with a hint."""
+    if "syntax error" not in msg:
+        return ""
+    for st in stages.values():
+        lines = st.text.splitlines()
+        for i, (c, l) in enumerate(st.origin):
+            if (c, l) != (chunk, ln):
+                continue
+            j = i - 1
+            while j >= 0 and (not lines[j].strip() or lines[j].strip().startswith("//")):
+                j -= 1
+            if j < 0 or st.origin[j][0] != chunk:
+                return ""
+            prev = lines[j].split("//")[0].rstrip()
+            if prev and not prev.endswith((";", "{", "}", ",", "(")) and not prev.lstrip().startswith("#"):
+                return (f"\n    {st.origin[j][1]} | {lines[j].strip()}\n"
+                        f"hint: line {st.origin[j][1]} does not end in ';': the parser only notices on the next line")
+            return ""
+    return ""
 
 
 def forget(ctx) -> None:

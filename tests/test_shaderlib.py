@@ -144,6 +144,16 @@ def test_compile_error_in_an_override_file_names_that_file(gl, chunks, tmp_path)
     assert "return 1.0 }" in ei.value.source_line
 
 
+def test_missing_semicolon_quotes_the_line_before_with_a_hint(gl, chunks):
+    chunks({"optics/semi.glsl": "float f_a() {\n    float k = 2.0\n    float c = k * 0.5;\n    return c;\n}\n",
+            VERT: stage(["optics/semi.glsl"])})
+    with pytest.raises(ShaderError) as ei:
+        shaderlib.program(gl, VERT)
+    msg = str(ei.value)
+    assert ei.value.line == 3                      # where the parser notices
+    assert "2 | float k = 2.0" in msg and "line 2 does not end in ';'" in msg
+
+
 def test_override_from_file_and_from_source(chunks, tmp_path):
     chunks({"a.glsl": "float f_a() { return 1.0; }\n", VERT: stage(["a.glsl"])})
     f = tmp_path / "replacement.glsl"
