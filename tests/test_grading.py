@@ -233,6 +233,30 @@ def test_slides_k_with_the_extra_factor_n_is_recognised(box, tmp_path):
     assert hidden and not any("Worst row" in r.output or "expected (" in r.output for r in hidden)
 
 
+def test_wrap_without_the_one_plus_w_division_is_recognised(box, tmp_path):
+    a = registry.get("subsurface")
+    text = replaced(a, "    return max((n_dot_l + w) / (1.0 + w), 0.0);", "    return max(n_dot_l + w, 0.0);")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
+    res = by_name(rep)
+    for name in ("wrap_diffuse, w = 0.5, all of N.L", "wrap_diffuse, random wrap amounts"):
+        assert res[name].score == 0 and "Divide by (1 + w)" in res[name].output, res[name].output
+    assert res["wrap_diffuse, w = 0 is Lambert"].passed                     # w = 0 cannot tell
+    scene = res["wax sphere lit from behind and to the side (sss = wrap)"]
+    assert scene.score < scene.max_score
+    valid_results(gradescope.results(rep))
+
+
+def test_caustics_eta_inverted_is_recognised(box, tmp_path):
+    a = registry.get("caustics")
+    text = replaced(a, "    vec3 T = refract(light_dir, N, eta);", "    vec3 T = refract(light_dir, N, 1.0 / eta);")
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
+    landing = [r for r in rep.results if r.kind == "function" and "facing away" not in r.name]
+    assert landing and all(r.score == 0 and "eta looks inverted" in r.output for r in landing)
+    (scene,) = [r for r in rep.results if r.kind == "scene"]
+    assert scene.score == 0 and "SSIM" in scene.output
+    valid_results(gradescope.results(rep))
+
+
 def test_missing_file_bad_include_and_garbage_still_give_valid_results(box, tmp_path):
     a = registry.get("fresnel")
     g = Grader(a, sources(a, include_hidden=False), sandbox=box)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmaps, optics
+from .. import caustics, envmaps, optics
 
 
 def _f(x):
@@ -210,3 +210,73 @@ def two_pass_thickness_no_inside(t_front, t_back, start_inside):
     """0 wherever the front face is missing, even with the camera inside the object."""
     tf, tb = _f(t_front), _f(t_back)
     return np.where((tb > 0.0) & (tf > 0.0), np.maximum(tb - tf, 0.0), 0.0)
+
+
+# ----------------------------------------------------------------------------- wrap lighting
+
+def wrap_diffuse_not_normalised(n_dot_l, w):
+    """max(N.L + w, 0): the wrap without dividing by (1 + w)."""
+    return np.maximum(_f(n_dot_l) + _f(w), 0.0)
+
+
+def wrap_diffuse_unclamped(n_dot_l, w):
+    """(N.L + w) / (1 + w) without max(., 0): negative light past the wrapped terminator."""
+    return (_f(n_dot_l) + _f(w)) / (1.0 + _f(w))
+
+
+def wrap_diffuse_clamped_first(n_dot_l, w):
+    """(max(N.L, 0) + w) / (1 + w): N.L clamped before wrapping, so the dark side glows w / (1 + w)."""
+    return (np.maximum(_f(n_dot_l), 0.0) + _f(w)) / (1.0 + _f(w))
+
+
+def wrap_diffuse_hill(n_dot_l, w):
+    """Hill's normalised form (N.L + w) / (1 + w)^2 where Green's is asked for."""
+    return np.maximum(_f(n_dot_l) + _f(w), 0.0) / (1.0 + _f(w)) ** 2
+
+
+def wrap_diffuse_normalised_once(n_dot_l, w):
+    """Green's (N.L + w) / (1 + w): divided by (1 + w) once, not twice."""
+    return optics.wrap_diffuse(n_dot_l, w)
+
+
+# ----------------------------------------------------------------------------- caustics
+
+def _hit(S, T, floor_y, misses):
+    S, T = np.broadcast_arrays(_f(S), _f(T))
+    floor_y = np.broadcast_to(_f(floor_y), S.shape[:-1])
+    with np.errstate(all="ignore"):
+        s = (floor_y - S[..., 1]) / np.where(misses, -1.0, T[..., 1])
+    hit = S + s[..., None] * T
+    below = np.stack([S[..., 0], floor_y, S[..., 2]], axis=-1)
+    return np.where(misses[..., None], below, np.stack([hit[..., 0], floor_y, hit[..., 2]], axis=-1))
+
+
+def _guarded(S, N, light_dir, T, floor_y):
+    N, L = np.broadcast_arrays(_f(N), _f(light_dir))
+    misses = (np.sum(L * N, -1) >= 0.0) | (_f(T)[..., 1] > -1e-6)
+    return _hit(S, T, floor_y, misses)
+
+
+def refract_to_floor_eta_inverted(S, N, light_dir, eta, floor_y):
+    """refract(l, N, 1/eta): water to air where air to water is meant."""
+    return caustics.refract_to_floor(S, N, light_dir, 1.0 / _f(eta), floor_y)
+
+
+def refract_to_floor_normal_flipped(S, N, light_dir, eta, floor_y):
+    """refract(l, -N, eta): the downward normal (GLSL refract wants N against the incident ray)."""
+    N = _f(N)
+    T = optics.refract(np.broadcast_to(_f(light_dir), N.shape), -N, np.broadcast_to(_f(eta), N.shape[:-1]))
+    return _guarded(S, N, light_dir, T, floor_y)
+
+
+def refract_to_floor_unbent(S, N, light_dir, eta, floor_y):
+    """The light direction itself, not refracted: x1 = S + l (y_floor - S_y) / l_y."""
+    N = _f(N)
+    return _guarded(S, N, light_dir, np.broadcast_to(_f(light_dir), N.shape), floor_y)
+
+
+def refract_to_floor_unguarded(S, N, light_dir, eta, floor_y):
+    """S + T (y_floor - S_y) / T_y with no test for a facet facing away or a T that misses the floor."""
+    N = _f(N)
+    T = optics.refract(np.broadcast_to(_f(light_dir), N.shape), N, np.broadcast_to(_f(eta), N.shape[:-1]))
+    return _hit(S, T, floor_y, np.zeros(N.shape[:-1], bool))

@@ -98,12 +98,16 @@ def assignments_root() -> Path:
 
 
 def hidden_root_default() -> Path | None:
-    """Hidden tests: ``$GLFX_HIDDEN_TESTS`` or ``grading/hidden`` beside the package (a checkout)."""
+    """Hidden tests: ``$GLFX_HIDDEN_TESTS``, or ``grading/hidden`` of the checkout beside the package
+    (an editable install) or of the checkout in the current directory (``pip install .`` from it)."""
     env = os.environ.get("GLFX_HIDDEN_TESTS")
     if env:
         return Path(env)
-    p = _HERE.parent.parent / "grading" / "hidden"
-    return p if p.is_dir() else None
+    for root in (_HERE.parent.parent, Path.cwd()):
+        p = root / "grading" / "hidden"
+        if p.is_dir() and (root / "pyproject.toml").is_file() and (root / "glfx" / "__init__.py").is_file():
+            return p
+    return None
 
 
 def source_root() -> Path | None:
@@ -120,7 +124,7 @@ def source_root() -> Path | None:
     return None
 
 
-TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness")
+TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.sss", "glfx.caustics")
 
 
 def twin(function: str):
@@ -242,6 +246,45 @@ ASSIGNMENTS: dict[str, Assignment] = {a.name: a for a in (
             _mk("two_pass_thickness", _m.two_pass_thickness_no_inside,
                 "With the camera inside the object (start_inside = 1) there is no front face in "
                 "front of the eye: the segment starts at the eye, so the thickness is t_back."),
+        )),    Assignment(
+        "subsurface", "Wrap lighting (Green 2004) and its energy-conserving form", "optics/wrap_diffuse.glsl",
+        "wrap_diffuse.glsl", ("wrap_diffuse", "wrap_diffuse_normalised"),
+        lesson="lessons/08_subsurface_scattering.ipynb",
+        mistakes=(
+            _mk("wrap_diffuse", _m.wrap_diffuse_not_normalised,
+                "Divide by (1 + w): D = max(0, (N.L + w) / (1 + w)), so a surface facing the light (N.L = 1) "
+                "still gets exactly 1, as with Lambert; without it the lit side is 1 + w times too bright."),
+            _mk("wrap_diffuse", _m.wrap_diffuse_unclamped,
+                "Clamp at 0: past the wrapped terminator (N.L < -w) (N.L + w) / (1 + w) is negative, and "
+                "negative light darkens what other lights add; use max(..., 0.0)."),
+            _mk("wrap_diffuse", _m.wrap_diffuse_clamped_first,
+                "Wrap the SIGNED N.L: clamping N.L to 0 first makes the whole dark side glow w / (1 + w); "
+                "the clamp belongs on the result, max((N.L + w) / (1 + w), 0)."),
+            _mk("wrap_diffuse", _m.wrap_diffuse_hill,
+                "This is Hill's energy-conserving form, (N.L + w) / (1 + w)^2: wrap_diffuse is Green's, "
+                "divided by (1 + w) once; the second division belongs in wrap_diffuse_normalised."),
+            _mk("wrap_diffuse_normalised", _m.wrap_diffuse_normalised_once,
+                "Green's wrap integrates to pi (1 + w) over the sphere of directions, Lambert's cosine to pi: "
+                "divide by (1 + w) once more, D / (1 + w) = max(0, N.L + w) / (1 + w)^2."),
+        )),
+    Assignment(
+        "caustics", "Water caustics: refract the sunlight and land it on the floor", "caustics/refract_to_floor.glsl",
+        "refract_to_floor.glsl", ("refract_to_floor",), lesson="lessons/07_caustics.ipynb",
+        mistakes=(
+            _mk("refract_to_floor", _m.refract_to_floor_eta_inverted,
+                "eta looks inverted: the caller passes eta = n_air / n_water = 1/1.333 (GLSL refract's "
+                "incident-over-far ratio); use it as it is, refract(light_dir, N, eta), not 1/eta."),
+            _mk("refract_to_floor", _m.refract_to_floor_normal_flipped,
+                "The normal looks flipped, or the light is not refracted at all: N points UP, out of the water, "
+                "toward the incoming light, which is what GLSL refract(I, N, eta) wants (dot(N, I) < 0); pass N, "
+                "not -N, and follow T = refract(light_dir, N, eta) to the floor."),
+            _mk("refract_to_floor", _m.refract_to_floor_unbent,
+                "The light was not refracted: it bends toward the normal entering the water, "
+                "T = refract(light_dir, N, eta), and it is T, not light_dir, that you follow to the floor."),
+            _mk("refract_to_floor", _m.refract_to_floor_unguarded,
+                "A facet facing away from the light (dot(light_dir, N) >= 0), or a T that does not go down "
+                "(T.y > -1e-6), never reaches the floor: return the point straight below S, "
+                "vec3(S.x, floor_y, S.z), instead of dividing by T.y."),
         )),
 )}
 

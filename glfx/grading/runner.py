@@ -93,6 +93,8 @@ def run_scene(job) -> np.ndarray:
     import glfx
     scene = scenes.build(job["scene"], **job["scene_params"])
     w, h = job["size"]
+    if callable(scene):                      # not a Scene: a caustic map (glfx.grading.scenes)
+        return np.asarray(scene(w, h, **job["options"]), np.float32)
     return np.asarray(glfx.render(scene, width=w, height=h, **job["options"]), np.float32)
 
 

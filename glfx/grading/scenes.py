@@ -11,7 +11,14 @@ latlong_view     the background through a lat-long map of a coded test pattern
 mirror_sphere    a mirror sphere reflecting that pattern (the lookup per fragment)
 glass_sphere     a glass sphere (refraction, Fresnel; absorption when coloured)
 glass_box        a rotated glass cube (flat faces, long and short chords)
+translucent_     a back-lit translucent (wax) sphere, ``sss="wrap"``: light wrapping past
+sphere           the terminator into the side facing the camera
+water_caustics   not a Scene: a caustic map of :class:`glfx.caustics.WaterCaustics`
+                 (``method="mesh"``); its ``options`` go to WaterCaustics
 ================ ====================================================================
+
+A builder returns a :class:`glfx.Scene`, rendered by ``glfx.render(scene, **options)``, or a
+callable ``(width, height, **options) -> image`` for what is not a Scene (caustic maps).
 """
 from __future__ import annotations
 
@@ -79,8 +86,38 @@ def glass_box(ior=1.5, absorption_color=(0.3, 0.6, 0.9), absorption_depth=0.5, e
                  objects=[Object(meshes.box((1.4, 1.4, 1.4)), glass)])
 
 
+def translucent_sphere(light_dir=(0.0, 0.0, 1.0), wrap=0.5, scatter_color=None, scatter_width=0.3,
+                       light_color=(4.0, 4.0, 4.0), fill_dir=None, fill_color=(1.0, 1.0, 1.0), subdivisions=3):
+    """The ``sss`` ladder's wax sphere (radius 1, black environment) lit by a directional light and,
+    with ``fill_dir``, a second (fill) light whose sum with the first shows negative light; the
+    default light travels along +Z, away from the camera: straight from behind."""
+    from ..ladders.sss import ladder_scene
+    from ..scene import Light
+    from ..translucent import Translucent
+    m = Translucent(wrap=wrap, scatter_color=None if scatter_color is None else tuple(scatter_color),
+                    scatter_width=scatter_width)
+    lights = [Light(direction=tuple(light_dir), color=tuple(light_color))]
+    if fill_dir is not None:
+        lights.append(Light(direction=tuple(fill_dir), color=tuple(fill_color)))
+    return ladder_scene(m, lights=tuple(lights), subdivisions=subdivisions)
+
+
+def water_caustics(depth=1.0, light_dir=(0.0, -1.0, 0.0), scale=1.0, time=0.0, box=1):
+    """A caustic map of :meth:`glfx.caustics.WaterSurface.pool` on a floor ``depth`` below: a callable
+    ``(width, height, **options)`` whose options (``grid``, ``area``, ``method``, ...) go to
+    :class:`glfx.caustics.WaterCaustics`."""
+    from ..caustics import WaterCaustics, WaterSurface
+    from ..scene import Light
+    surface = WaterSurface.pool(scale=scale)
+    light = Light(direction=tuple(light_dir))
+
+    def render(width, height, **options):
+        return WaterCaustics(surface, depth, light=light, **options).render(width, height, time=time, box=box)
+    return render
+
+
 SCENES = {"latlong_view": latlong_view, "mirror_sphere": mirror_sphere, "glass_sphere": glass_sphere,
-          "glass_box": glass_box}
+          "glass_box": glass_box, "translucent_sphere": translucent_sphere, "water_caustics": water_caustics}
 
 
 def build(name: str, **params) -> Scene:
