@@ -16,6 +16,7 @@ import importlib
 import pkgutil
 import statistics
 import sys
+import textwrap
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -187,6 +188,7 @@ def plot(rows, path, regs=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
     ladders = list(dict.fromkeys(r["ladder"] for r in rows))
     n = max(1, len(ladders))
     cols = min(3, n)
@@ -201,9 +203,12 @@ def plot(rows, path, regs=None):
             ax.annotate(r["rung"], (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(StrMethodFormatter("{x:g}"))
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("frame time, ms (median)")
         ax.set_ylabel("relative RMSE vs reference")
-        ax.set_title(regs[lad].title if regs and lad in regs else lad, fontsize=10)
+        ax.set_title(textwrap.fill(regs[lad].title if regs and lad in regs else lad, 48), fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
     for ax in axes.ravel()[len(ladders):]:
         ax.axis("off")

@@ -99,12 +99,14 @@ def reflectance():
         ax.plot(deg, optics.fresnel_schlick(ci, n1, n2), "tab:orange", ls="--", label="Schlick")
         ax.plot(deg, optics.fresnel_s(ci, n1, n2), "tab:blue", lw=0.8, label="R_s")
         ax.plot(deg, optics.fresnel_p(ci, n1, n2), "tab:green", lw=0.8, label="R_p")
-        ax.axvline(np.degrees(optics.brewster_angle(n1, n2)), color="tab:green", ls=":", lw=0.8)
+        brewster = np.degrees(optics.brewster_angle(n1, n2))
+        ax.axvline(brewster, color="tab:green", ls=":", lw=0.8, label=f"Brewster {brewster:.1f} deg")
         if n1 > n2:
-            ax.axvline(np.degrees(optics.critical_angle(n1, n2)), color="tab:red", ls=":", lw=0.8)
+            critical = np.degrees(optics.critical_angle(n1, n2))
+            ax.axvline(critical, color="tab:red", ls=":", lw=0.8, label=f"critical {critical:.1f} deg")
         ax.set(xlabel="angle of incidence (deg)", title=f"n1 = {n1:g} to n2 = {n2:g}")
+        ax.legend(fontsize=7, loc="center left")
     axes[0].set_ylabel("reflectance R")
-    axes[0].legend(fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -124,14 +126,15 @@ def schlick_error():
             label="glass to air, cos theta_t")
     ax.plot(deg, r0 + (1 - r0) * (1 - ci) ** 5 - optics.fresnel_exact(ci, N_GLASS, 1.0), ls=":",
             label="glass to air, cos theta_i (wrong)")
-    ax.set(xlabel="angle of incidence (deg)", ylabel="Schlick - exact", ylim=(-0.9, 0.1))
+    ax.set(xlabel="angle of incidence (deg)", ylabel="Schlick - exact", ylim=(-1.0, 0.1),
+           title=f"Schlick minus exact Fresnel, n = {N_GLASS:g}")
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
 
 
 @figure("03_fresnel", "sphere_exact_schlick", title="Exact, Schlick and their difference",
-        caption="Same sphere with fresnel='exact' (left) and 'schlick' (middle); right: |difference| x 20, "
+        caption="Same sphere with fresnel='exact' (left) and 'schlick' (middle); right: |exact - schlick| x 20, "
                 "which lives at the rim, where R rises fastest.", order=30)
 def sphere_exact_schlick():
     scene = _sphere(Glass(ior=N_GLASS))
