@@ -16,7 +16,7 @@ from ..sss_reference import dipole_sphere_image, random_walk_slab
 from ..tour import figure
 from ..translucent import Translucent
 
-LESSON = "08_subsurface"
+LESSON = "08_subsurface_scattering"
 SIZE = 96
 BACK = Light(direction=(0.0, 0.0, 1.0), color=(4.0, 4.0, 4.0))
 
