@@ -449,6 +449,16 @@ def test_grade_list_and_usage_errors(capsys):
     assert "no assignment named 'nope'" in capsys.readouterr().err
 
 
+def test_grading_without_hidden_tests_warns(tmp_path, capsys):
+    args = gcli._grade_parser().parse_args(["x", "--assignment", "fresnel", "--hidden-dir", str(tmp_path)])
+    src = gcli._sources(args, registry.get("fresnel"))
+    assert src.hidden is None
+    assert "only the public tests are scored" in capsys.readouterr().err
+    args = gcli._grade_parser().parse_args(["x", "--assignment", "fresnel", "--public-only"])
+    gcli._sources(args, registry.get("fresnel"))
+    assert capsys.readouterr().err == ""                  # asked for: no warning
+
+
 def test_student_edition_renders_with_the_students_files(gl, tmp_path):
     a = registry.get("fresnel")
     d = tmp_path / "students"

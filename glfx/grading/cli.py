@@ -95,7 +95,12 @@ def _grade_parser():
 def _sources(args, a):
     from . import grader as gr
     bundle = args.bundle or os.environ.get(BUNDLE_ENV)
-    return gr.sources(a, bundle=bundle, hidden_root=args.hidden_dir, include_hidden=not args.public_only)
+    src = gr.sources(a, bundle=bundle, hidden_root=args.hidden_dir, include_hidden=not args.public_only)
+    if src.hidden is None and not args.public_only:
+        print(f"glfx grade: warning: no hidden tests found for {a.name}, so only the public tests are scored; "
+              "run from a glfx checkout (grading/hidden/), or pass --bundle, --hidden-dir or --public-only",
+              file=sys.stderr)
+    return src
 
 
 def _list() -> int:
