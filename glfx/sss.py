@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from . import optics
-from .optics import jensen_fdr
+from .optics import _TINY, _f32_grid, _table, _unit, jensen_fdr  # the twins' input helpers
 
 __all__ = ["wrap_diffuse_normalised", "scatter_band", "frostbite_back_light", "light_space",
            "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
@@ -249,26 +249,6 @@ def dipole_cumulative(r, sigma_tr, z_r, z_v, alpha_prime):
 
 
 # ----------------------------------------------------------------------------- registry
-
-_TINY = 1e-40
-
-
-def _f32_grid(arrays):
-    return {k: np.asarray(v, dtype=np.float64).astype(np.float32).astype(np.float64) for k, v in arrays.items()}
-
-
-def _table(rows, names):
-    labels = tuple(r[0] for r in rows)
-
-    def build():
-        return _f32_grid({n: np.array([r[1 + i] for r in rows], dtype=np.float64) for i, n in enumerate(names)})
-    return labels, build
-
-
-def _unit(rng, n):
-    v = rng.normal(size=(n, 3))
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
 
 _WRAP_N_ROWS = [
     ("Lambert (w = 0), lit", 0.5, 0.0),
