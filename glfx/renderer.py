@@ -271,7 +271,17 @@ class Renderer:
             raise RenderError(f"render produced {int(bad.any(-1).sum())} pixels with NaN or inf "
                               f"(first at row/col {tuple(int(x) for x in np.argwhere(bad)[0][:2])}); "
                               "a shader divided by zero or normalised a zero vector")
+        if not img.any():
+            import warnings
+            src = "its environment is black" if _black_environment(frame.scene.environment) else \
+                "the environment is not black, so a pass or shader wrote zeros"
+            warnings.warn(f"render is entirely black ({frame.width}x{frame.height}): {src}", RuntimeWarning,
+                          stacklevel=3)
         return img
+
+
+def _black_environment(env) -> bool:
+    return env.kind != "procedural" and env.data is not None and not np.any(env.data)
 
 
 def _max_size(ctx):

@@ -1,4 +1,4 @@
-"""Object transforms: a mirroring transform (negative determinant) reverses triangle winding,
+"""Render basics. Object transforms: a mirroring transform (negative determinant) reverses triangle winding,
 which must not flip what gl_FrontFacing means to any refraction mode."""
 import numpy as np
 import pytest
@@ -36,3 +36,11 @@ def test_translation_moves_the_object(gl):
 
 def _render_background():
     return glfx.render(glfx.Scene(camera=glfx.Camera(eye=(0, 0, 4))), 64, 64)
+
+
+def test_an_entirely_black_render_is_not_silent(gl):
+    scene = glfx.Scene(camera=glfx.Camera(eye=(0, 0, 4)),
+                       environment=glfx.Environment.latlong(np.zeros((8, 16, 3), np.float32)))
+    with pytest.warns(RuntimeWarning, match="entirely black.*environment is black"):
+        img = glfx.render(scene, 16, 16)
+    assert not img.any()
