@@ -194,10 +194,10 @@ def test_fresnel_continuous_at_critical_angle():
     eps = np.array([1e-2, 1e-4, 1e-6, 1e-8, 1e-10])
     below = o.fresnel_exact(np.cos(theta_c - eps), 1.5, 1.0)
     assert np.all(np.diff(below) > 0.0)  # rises monotonically toward the critical angle
-    assert 1.0 - below[-1] < 1e-3
+    assert below[-1] > 1.0 - 1e-3
     assert np.all(o.fresnel_exact(np.cos(theta_c + eps), 1.5, 1.0) == 1.0)
     schlick = o.fresnel_schlick(np.cos(theta_c - eps), 1.5, 1.0)
-    assert 1.0 - schlick[-1] < 1e-3
+    assert schlick[-1] > 1.0 - 1e-3
     assert np.all(o.fresnel_schlick(np.cos(theta_c + eps), 1.5, 1.0) == 1.0)
 
 
