@@ -120,7 +120,8 @@ def test_compile_error_names_the_students_file_and_line(box, tmp_path):
     rep = Grader(a, sources(a), sandbox=box).grade(submit(tmp_path, a, text))
     assert not rep.compiled and rep.score == 0
     assert f"fresnel.glsl:{line + 1}:" in rep.compile_output          # reported at the next token
-    assert "missing ';'" in rep.compile_output
+    assert f"line {line} does not end in ';'" in rep.compile_output   # the line at fault, quoted
+    assert f"{line} | float ct = sqrt(k)" in rep.compile_output
     assert all(r.score == 0 and "not run" in r.output for r in rep.results)
     data = gradescope.results(rep)
     valid_results(data)

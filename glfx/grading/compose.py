@@ -193,8 +193,14 @@ def explain(err: ShaderError, comp: Composition) -> str:
         if err.source_line is not None:
             lines.append(f"    {ln} | {err.source_line}")
         if "unexpected" in msg or "syntax error" in msg:
-            lines.append("    (a syntax error is reported at the first token that cannot follow; the mistake "
-                         "may be at the end of the line before, such as a missing ';')")
+            prev = _line_before(comp, err.line)
+            if prev is not None and where == comp.display:
+                lines.append(f"    {prev[0]} | {prev[1].strip()}")
+                lines.append(f"    (line {prev[0]} does not end in ';': a syntax error is reported at the first "
+                             "token that cannot follow, here on the next line)")
+            else:
+                lines.append("    (a syntax error is reported at the first token that cannot follow; the mistake "
+                             "may be at the end of the line before, such as a missing ';')")
         if where != comp.display:
             lines.append("    (this line of glfx's chunk calls your functions: check their names and "
                          "signatures against the scaffold)")
@@ -211,6 +217,20 @@ def explain(err: ShaderError, comp: Composition) -> str:
         if len(log) > 24:
             lines.append(f"    ... ({len(log) - 24} more lines)")
     return "\n".join(lines)
+
+
+def _line_before(comp, line):
+    """``(number, text)`` of the last code line before ``line`` if it lacks a ';' (else None)."""
+    text = comp.text.splitlines()
+    j = line - 2
+    while j >= 0 and (not text[j].strip() or text[j].strip().startswith("//")):
+        j -= 1
+    if j < 0:
+        return None
+    code = text[j].split("//")[0].rstrip()
+    if not code or code.endswith((";", "{", "}", ",", "(")) or code.lstrip().startswith("#"):
+        return None
+    return j + 1, text[j]
 
 
 def _relabel(log, comp):
