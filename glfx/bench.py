@@ -168,7 +168,7 @@ def write_reports(rows, out: Path, width, height, frames, regs=None):
 def markdown(rows, width, height, frames, regs=None) -> str:
     from . import context
     info = context.info()
-    lines = [f"# glfx bench: accuracy against time", "",
+    lines = ["# glfx bench: accuracy against time", "",
              f"{width}x{height} pixels, median of {frames} frames after a warm-up, on {info['renderer']} "
              f"({info['version']}). Ratios are to the fastest rung of the same ladder, measured in this run. "
              "Errors are against each ladder's reference: RMSE of linear radiance, and SSIM after tone mapping.", ""]

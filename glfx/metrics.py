@@ -16,8 +16,8 @@ OPERATORS = ("clip", "reinhard")
 
 def srgb_encode(x):
     """Linear [0, 1] to sRGB-encoded [0, 1] (IEC 61966-2-1)."""
-    x = np.clip(np.asarray(x, np.float64), 0.0, 1.0)
-    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+    from .optics import linear_to_srgb
+    return linear_to_srgb(np.clip(np.asarray(x, np.float64), 0.0, 1.0))
 
 
 def tonemap(img, exposure: float = 0.0, operator: str = "clip") -> np.ndarray:

@@ -95,14 +95,10 @@ class Camera:
         return m
 
     def rays(self, width: int, height: int) -> np.ndarray:
-        """(H, W, 3) float64 unit directions of the pixel centres (the reference camera model)."""
-        r, u, f = self.basis()
-        th = math.tan(math.radians(self.fov_y) / 2)
-        j, i = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
-        x = (2 * j / width - 1) * (width / height) * th
-        y = (1 - 2 * i / height) * th
-        d = x[..., None] * r + y[..., None] * u + f
-        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+        """(H, W, 3) float64 unit directions of the pixel centres (the reference camera model,
+        :func:`glfx.reference.camera_rays`)."""
+        from .reference.rays import camera_rays
+        return camera_rays(self.eye, self.target, self.up, self.fov_y, width, height)
 
 
 # ----------------------------------------------------------------------------- environment

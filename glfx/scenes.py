@@ -39,9 +39,26 @@ def translate(x, y, z) -> np.ndarray:
     return m
 
 
+def glass_sphere(material=None, *, subdivisions=4, environment="studio", camera=None) -> Scene:
+    """The lessons' workhorse: a unit sphere at the origin, seen from (0, 0, 4) with a 40 degree view.
+
+    Parameters
+    ----------
+    material : Material, default ``Glass(ior=1.5)``
+    subdivisions : int, default 4
+        Icosphere subdivisions (4: 2562 vertices).
+    environment : str or Environment, default "studio"
+        A procedural environment's name, or an environment.
+    camera : Camera, optional
+    """
+    env = Environment.procedural(environment) if isinstance(environment, str) else environment
+    return Scene(camera=camera or Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0), environment=env,
+                 objects=[Object(mesh("sphere", radius=1.0, subdivisions=subdivisions),
+                                 material or Glass(ior=1.5), name="glass sphere")])
+
+
 def _sphere():
-    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0),
-                 objects=[Object(mesh("sphere", radius=1.0, subdivisions=4), Glass(ior=1.5), name="glass sphere")])
+    return glass_sphere()
 
 
 def _wine_glass():

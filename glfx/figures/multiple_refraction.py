@@ -13,6 +13,7 @@ from ..materials import Glass
 from ..passes.backfaces import coverage, refraction_exits
 from ..renderer import render
 from ..scene import Camera, Environment, Object, Scene
+from ..scenes import glass_sphere
 from ..tour import figure
 
 LESSON = "06_multiple_refractions"
@@ -40,8 +41,7 @@ def cube_scene(glass=None):
 
 
 def sphere_scene(glass=None, env="studio"):
-    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0), environment=Environment.procedural(env),
-                 objects=[Object(meshes.sphere(1.0, 4), glass or Glass(N_GLASS))])
+    return glass_sphere(glass or Glass(N_GLASS), environment=env)
 
 
 def prism_scene():

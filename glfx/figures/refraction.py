@@ -7,10 +7,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import meshes, metrics, optics
+from .. import metrics, optics
 from ..materials import Glass
 from ..renderer import render
-from ..scene import Camera, Environment, Object, Scene
+from ..scene import Camera
+from ..scenes import glass_sphere
 from ..tour import figure
 
 SIZE = 160
@@ -18,8 +19,7 @@ N_GLASS = 1.5
 
 
 def _sphere(material, camera=None, subdivisions=5):
-    return Scene(camera=camera or Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0), environment=Environment.procedural("studio"),
-                 objects=[Object(meshes.sphere(1.0, subdivisions=subdivisions), material, name="glass sphere")])
+    return glass_sphere(material, subdivisions=subdivisions, camera=camera)
 
 
 def _row(*images, gap=4):

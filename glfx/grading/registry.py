@@ -105,9 +105,15 @@ def hidden_root_default() -> Path | None:
         return Path(env)
     for root in (_HERE.parent.parent, Path.cwd()):
         p = root / "grading" / "hidden"
-        if p.is_dir() and (root / "pyproject.toml").is_file() and (root / "glfx" / "__init__.py").is_file():
+        if p.is_dir() and _is_checkout(root):
             return p
     return None
+
+
+def _is_checkout(root) -> bool:
+    """A glfx source checkout: ``pyproject.toml`` beside the ``glfx`` package."""
+    root = Path(root)
+    return (root / "pyproject.toml").is_file() and (root / "glfx" / "__init__.py").is_file()
 
 
 def source_root() -> Path | None:
@@ -119,16 +125,14 @@ def source_root() -> Path | None:
     if hidden is not None:
         cands.append(hidden.resolve().parent.parent)
     for c in cands:
-        if c and (Path(c) / "pyproject.toml").is_file() and (Path(c) / "glfx" / "__init__.py").is_file():
+        if c and _is_checkout(c):
             return Path(c)
     return None
 
 
-TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.sss", "glfx.caustics")
-
-
 def twin(function: str):
     """The float64 twin of GLSL function ``function`` (same name, same arguments)."""
+    from ..glsl import TWIN_MODULES   # the modules the cross-language test walks
     for mod in TWIN_MODULES:
         try:
             m = importlib.import_module(mod)

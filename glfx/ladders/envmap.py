@@ -40,8 +40,8 @@ def supersampled(scene, width, height, k, **options):
 
 def glass_sphere_scene():
     """A glass sphere (n = 1.5) in the studio, seen by the default camera."""
-    from glfx import meshes
-    return glfx.Scene(objects=[glfx.Object(meshes.sphere(), glfx.Glass(ior=1.5))])
+    from glfx.scenes import glass_sphere
+    return glass_sphere()
 
 
 @ladder("envmap", title="Environment-map lookup (glass sphere in the studio)", order=10)

@@ -13,7 +13,6 @@ import numpy as np
 from .. import envmaps, optics
 from ..bench import Rung, ladder
 from ..materials import Glass
-from ..scene import Camera, Environment, Object, Scene
 
 FRESNEL_TWINS = {"exact": optics.fresnel_exact, "schlick": optics.fresnel_schlick}
 
@@ -92,9 +91,8 @@ def sphere_shader_twin(camera, width, height, environment, ior=1.5, weights=None
 
 def sphere_scene(material, subdivisions=6, environment="studio"):
     """The ladders' scene: a unit glass sphere at the origin seen from (0, 0, 4), fov 40 degrees."""
-    from .. import meshes
-    return Scene(camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=40.0), environment=Environment.procedural(environment),
-                 objects=[Object(meshes.sphere(1.0, subdivisions=subdivisions), material, name="glass sphere")])
+    from ..scenes import glass_sphere
+    return glass_sphere(material, subdivisions=subdivisions, environment=environment)
 
 
 @ladder("fresnel", title="Fresnel (Schlick vs exact) and shading rate (per vertex vs per fragment)", order=30)
