@@ -392,12 +392,27 @@ class FunctionSig:
     params: tuple  # ((type, name), ...)
 
 
+_functions_cache: dict = {}
+
+
 def functions() -> dict[str, FunctionSig]:
-    """Every top-level function defined in ``shaders/**/*.glsl`` (overrides applied)."""
+    """Every top-level function defined in ``shaders/**/*.glsl`` (overrides applied).
+
+    Parsed again only when a chunk file changes (modification time or size) or an override does:
+    ``glsl.evaluate`` asks on every call."""
+    files = [p for p in SHADER_ROOT.rglob("*.glsl") if p.is_file()]
+    stats = [(p.as_posix(), p.stat()) for p in files]
+    key = (str(SHADER_ROOT), tuple(sorted((n, st.st_mtime_ns, st.st_size) for n, st in stats)),
+           tuple(sorted((k, hash(v)) for k, v in _overrides.items())))
+    if key not in _functions_cache:
+        _functions_cache.clear()
+        _functions_cache[key] = _parse_functions(sorted(p.relative_to(SHADER_ROOT).as_posix() for p in files))
+    return dict(_functions_cache[key])
+
+
+def _parse_functions(names) -> dict[str, FunctionSig]:
     found: dict[str, FunctionSig] = {}
-    for name in chunk_names():
-        if not name.endswith(".glsl"):
-            continue
+    for name in names:
         _, text = source(name)
         text = re.sub(r"//[^\n]*", "", text)
         text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
