@@ -92,14 +92,42 @@ def _time_rung(rung, width, height, frames, renderer):
     return (out if out is not None else img), walls, gpus
 
 
-def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, progress=True):
+class Rows(list):
+    """The rows of :func:`run`; ``peers`` holds what ``peers=`` measured beside them
+    (:class:`glfx.peers.compare.LadderPeer`, one per ladder)."""
+    peers: list = []
+
+
+def _build(lad, width, height, quick, scene):
+    if scene is None:
+        return lad.build(width, height, quick)
+    import inspect
+    if "scene" not in inspect.signature(lad.build).parameters:
+        raise ValueError(f"ladder {lad.key!r} measures its own scene; a scene can be given to: "
+                         + ", ".join(k for k, v in LADDERS.items() if "scene" in inspect.signature(v.build).parameters))
+    return lad.build(width, height, quick, scene=scene)
+
+
+def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, progress=True,
+        scene=None, peers=None):
     """Measure the ladders ``names`` (all when ``None``).
+
+    Parameters
+    ----------
+    scene : glfx.Scene, optional
+        Measure the ladders on this scene instead of their own (ladders whose ``build`` takes
+        ``scene``, such as ``refraction``).
+    peers : dict, optional
+        Also measure Mitsuba 3 beside each ladder, in the same run
+        (:func:`glfx.peers.compare.peer_for_ladder`'s keywords: ``budget``, ``reference_spp``,
+        ``time_limit_s``); raises :class:`glfx.peers.PeerUnavailable` first when it cannot run.
 
     Returns
     -------
-    list of dict
+    Rows (a list of dict)
         One row per rung: ladder, rung, ms (median wall), gpu_ms (median timer query),
-        ratio (to the ladder's fastest rung), rmse, rel_rmse, max_abs, ssim.
+        ratio (to the ladder's fastest rung), rmse, rel_rmse, max_abs, ssim, and with a Mitsuba
+        reference ``ssim_mitsuba``; ``rows.peers`` lists the peers' measurements.
     """
     from . import metrics
     from .renderer import Renderer
@@ -108,11 +136,15 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
     unknown = [n for n in names if n not in regs]
     if unknown:
         raise ValueError(f"unknown ladder(s) {unknown}; known: {', '.join(regs)}")
+    if peers is not None:
+        from .peers import compare, mitsuba
+        mitsuba.check_available()
     renderer = Renderer()
-    rows = []
+    rows = Rows()
+    rows.peers = []
     for n in names:
         lad = regs[n]
-        ref, rungs = lad.build(width, height, quick)
+        ref, rungs = _build(lad, width, height, quick, scene)
         ref = np.asarray(ref, np.float32)
         lrows = []
         for k, rung in enumerate(rungs):
@@ -131,11 +163,20 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
         fastest = min(r["ms"] for r in lrows) if lrows else 1.0
         for r in lrows:
             r["ratio"] = r["ms"] / fastest
+        if peers is not None:
+            peer = compare.peer_for_ladder(n, ref, rungs, [r["_img"] for r in lrows], width, height,
+                                           progress=compare.log if progress else None, **peers)
+            for r in lrows:
+                if r["rung"] in peer.rung_ssim:
+                    r["ssim_mitsuba"] = peer.rung_ssim[r["rung"]]
+            rows.peers.append(peer)
         rows += lrows
         if out_dir is not None:
             _save_images(Path(out_dir), n, ref, lrows)
     if out_dir is not None:
         write_reports(rows, Path(out_dir), width, height, frames, regs)
+        if rows.peers:
+            compare.write_reports(rows, Path(out_dir), regs)
     for r in rows:
         r.pop("_img", None)
     return rows
@@ -149,7 +190,8 @@ def _save_images(out, name, ref, lrows):
         metrics.save_png(d / f"{i:02d}.png", r["_img"])
 
 
-COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "reference", "note")
+COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "ssim_mitsuba",
+           "reference", "note")
 
 
 def write_reports(rows, out: Path, width, height, frames, regs=None):

@@ -1,4 +1,4 @@
-"""The ``glfx`` command line: tour | render | plan | bench | view | doctor | check | grade | assignment.
+"""The ``glfx`` command line: tour | render | plan | bench | peers | view | doctor | check | grade | assignment.
 
 Every subcommand is headless (EGL, no window). Exit codes: 0 success, 1 failure (a render or a
 capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
@@ -161,17 +161,66 @@ def cmd_plan(a):
 
 def cmd_bench(a):
     from . import bench
+    scene = load_scene(a.scene)[0] if a.scene else None
+    peers = None
+    if a.peers:
+        ref_spp = a.peer_spp if a.peer_spp is not None else (2048 if a.scene else 0)
+        peers = {"budget": a.peer_budget, "reference_spp": ref_spp, "time_limit_s": a.peer_seconds}
     try:
         rows = bench.run(a.ladders or None, width=a.width, height=a.height, frames=a.frames,
-                         quick=a.quick, out_dir=a.out)
+                         quick=a.quick, out_dir=a.out, scene=scene, peers=peers)
     except ValueError as e:
         raise UsageError(str(e)) from None
+    except RuntimeError as e:           # PeerUnavailable says what is missing and how to get it
+        print(f"glfx bench --peers: {e}", file=sys.stderr)
+        return 1
     if not rows:
         print("no ladders are registered (glfx/ladders/)", file=sys.stderr)
         return 1
     print(bench.markdown(rows, a.width, a.height, a.frames, bench.load_ladders()))
     out = Path(a.out)
+    if rows.peers:
+        from .peers import compare
+        print(compare.markdown(rows.peers, rows))
+        print(f"wrote {out / 'bench.csv'}, {out / 'bench.md'}, {out / 'bench.png'}, {out / 'peers.csv'} and "
+              f"{out / 'peers.png'}")
+        return 0
     print(f"wrote {out / 'bench.csv'}, {out / 'bench.md'} and {out / 'bench.png'}")
+    return 0
+
+
+def cmd_peers(a):
+    from . import peers
+    if a.action == "setup":
+        try:
+            p = peers.setup()
+        except peers.PeerUnavailable as e:
+            print(f"glfx peers setup: {e}", file=sys.stderr)
+            return 1
+        return 0 if p["ok"] else 1
+    if a.action == "status":
+        p = peers.probe()
+        print(f"Mitsuba: {p.get('mitsuba', 'not installed')}, drjit: {p.get('drjit', '-')}, "
+              f"libLLVM: {p['libllvm'] or 'none >= 16 found'}")
+        print("ready" if p["ok"] else p["problem"])
+        return 0 if p["ok"] else 1
+    if not a.scene:
+        raise UsageError("glfx peers render needs a SCENE (a .toml file or a built-in scene name)")
+    from .imageio import WRITERS
+    out = Path(a.out or f"{Path(a.scene).stem}-mitsuba.png")
+    if out.suffix.lower() not in WRITERS:
+        raise UsageError(f"cannot write {out}: use one of {', '.join(WRITERS)}")
+    scene, _, label = load_scene(a.scene)
+    try:
+        r = peers.sweep(scene, a.width, a.height, [a.spp], [a.seed], warmup=False, pixel=a.pixel)
+    except peers.PeerUnavailable as e:
+        print(f"glfx peers render: {e}", file=sys.stderr)
+        return 1
+    write_image(out, r.images[0], a.exposure, a.operator)
+    print(f"Mitsuba {r.versions[0]} rendered {label} at {a.width}x{a.height}, {a.spp} spp, in {r.ms[0]:.0f} ms "
+          f"(scene load {r.load_ms:.0f} ms{', 3 renders: one per channel index' if r.channels == 3 else ''})")
+    print(f"image: {stats_line(r.images[0])}")
+    print(f"wrote {out}")
     return 0
 
 
@@ -309,7 +358,31 @@ def build_parser() -> argparse.ArgumentParser:
     _size_args(p, 128)
     p.add_argument("--frames", type=_positive_int, default=5, help="timed frames per rung (default 5)")
     p.add_argument("--out", default="glfx-bench", help="output folder (default glfx-bench)")
+    p.add_argument("--scene", help="measure the ladders on this scene (a built-in name such as knot, or a .toml "
+                                   "file) instead of their own; ladders that take one: refraction")
+    p.add_argument("--peers", action="store_true",
+                   help="also render with Mitsuba 3 (pip install 'glfx[peers]'; glfx peers setup) and plot its "
+                        "time-to-SSIM curve beside the rungs, with pyrender's opaque frame as the raster floor")
+    p.add_argument("--peer-budget", type=_positive_int, default=256, metavar="SPP",
+                   help="largest samples per pixel of Mitsuba's curve (default 256)")
+    p.add_argument("--peer-spp", type=int, default=None, metavar="SPP",
+                   help="samples per pixel of each of Mitsuba's two reference renders (cached; default 2048 with "
+                        "--scene, else 0: the curve is measured against the ladder's reference)")
+    p.add_argument("--peer-seconds", type=float, default=30.0, metavar="S",
+                   help="stop doubling Mitsuba's spp once one render takes longer than this (default 30)")
     p.set_defaults(fn=cmd_bench)
+
+    p = sub.add_parser("peers", help="Mitsuba 3 as a peer renderer: setup (fetch libLLVM >= 16), status, render")
+    p.add_argument("action", choices=("setup", "status", "render"))
+    p.add_argument("scene", nargs="?", help="render: a .toml scene file or a built-in scene name")
+    p.add_argument("--out", help="render: image to write (default SCENE-mitsuba.png)")
+    p.add_argument("--spp", type=_positive_int, default=64, help="render: samples per pixel (default 64)")
+    p.add_argument("--seed", type=int, default=1, help="render: random seed (default 1)")
+    p.add_argument("--pixel", choices=("centre", "box"), default="centre",
+                   help="render: every sample at the pixel centre (glfx's ray; default) or over the pixel's square")
+    _size_args(p, 320)
+    _tone_args(p)
+    p.set_defaults(fn=cmd_peers)
 
     p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats")
     p.add_argument("input", help="an image file, a .toml scene file or a built-in scene name")

@@ -15,7 +15,7 @@ import numpy as np
 import trimesh
 
 __all__ = [
-    "sphere", "box", "torus", "wine_glass", "prism", "plane",
+    "sphere", "box", "torus", "wine_glass", "prism", "plane", "trefoil", "capsule",
     "revolve", "validate_mesh", "load", "BUILTIN_NAMES",
 ]
 
@@ -318,6 +318,137 @@ def plane(size=10.0, y=-1.0):
     return trimesh.Trimesh(vertices, np.array([[0, 2, 1], [0, 3, 2]]), process=False)
 
 
+def _trefoil_curve(t):
+    """Points and unit tangents of the trefoil knot (sin t + 2 sin 2t, cos t - 2 cos 2t, -sin 3t)."""
+    c = np.column_stack([np.sin(t) + 2 * np.sin(2 * t), np.cos(t) - 2 * np.cos(2 * t), -np.sin(3 * t)])
+    dc = np.column_stack([np.cos(t) + 4 * np.cos(2 * t), -np.sin(t) + 4 * np.sin(2 * t), -3 * np.cos(3 * t)])
+    return c, dc / np.linalg.norm(dc, axis=1, keepdims=True)
+
+
+def _rotation_minimising_frames(c, tangent):
+    """Normals along a closed polyline by double reflection (Wang, Juettler, Zheng & Liu 2008,
+    "Computation of rotation minimizing frames"), with the closing twist spread evenly."""
+    n = len(c)
+    a = np.cross(tangent[0], [0.0, 0.0, 1.0] if abs(tangent[0][2]) < 0.9 else [1.0, 0.0, 0.0])
+    r = np.zeros((n + 1, 3))
+    r[0] = a / np.linalg.norm(a)
+    for i in range(n):
+        j = (i + 1) % n
+        v1 = c[j] - c[i]
+        rl = r[i] - 2 * np.dot(v1, r[i]) / np.dot(v1, v1) * v1
+        tl = tangent[i] - 2 * np.dot(v1, tangent[i]) / np.dot(v1, v1) * v1
+        v2 = tangent[j] - tl
+        r[i + 1] = rl - 2 * np.dot(v2, rl) / max(np.dot(v2, v2), 1e-300) * v2
+    # the frame carried once round does not close: rotate each back by its share of the twist
+    b0 = np.cross(tangent[0], r[0])
+    twist = np.arctan2(np.dot(r[n], b0), np.dot(r[n], r[0]))
+    ang = -twist * np.arange(n) / n
+    b = np.cross(tangent, r[:n])
+    return np.cos(ang)[:, None] * r[:n] + np.sin(ang)[:, None] * b
+
+
+def trefoil(size=1.0, tube=0.15, segments=600, sides=32):
+    """A glass tube along a trefoil knot: a non-convex test object whose strands pass in front of,
+    behind and through each other's refractions (light-pipe paths by total internal reflection).
+
+    Parameters
+    ----------
+    size : float, default 1.0
+        Half-width of the knot's centre line, world units, > 0 (the curve
+        ``(sin t + 2 sin 2t, cos t - 2 cos 2t, -sin 3t)`` scaled by ``size / 3``).
+    tube : float, default 0.15
+        Tube radius, world units, > 0 and below half the closest approach of two strands
+        (about ``0.37 size``), so that the tube does not cut itself.
+    segments : int, default 600
+        Rings along the knot, >= 12.
+    sides : int, default 32
+        Vertices around each ring, >= 3. The default gives 38400 triangles.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        Watertight (genus 1), outward normals, vertex normals exact for a tube; centred on its
+        bounding box, the knot lies mostly in the x-y plane (facing a camera on +Z).
+    """
+    if not (size > 0 and tube > 0):
+        raise ValueError(f"trefoil size and tube must be > 0, got size={size}, tube={tube}")
+    if int(segments) < 12 or int(sides) < 3:
+        raise ValueError(f"trefoil needs segments >= 12 and sides >= 3, got {segments}, {sides}")
+    segments, sides = int(segments), int(sides)
+    t = 2 * np.pi * np.arange(segments) / segments
+    c, tan = _trefoil_curve(t)
+    c *= size / 3.0
+    c -= (c.min(0) + c.max(0)) / 2
+    gap = _closest_strands(c, tube)
+    if tube >= gap / 2:
+        raise ValueError(f"trefoil tube {tube} cuts itself: two strands pass {gap:.4g} apart (centre to centre); "
+                         f"use tube < {gap / 2:.4g}")
+    nrm = _rotation_minimising_frames(c, tan)
+    bin_ = np.cross(tan, nrm)
+    a = 2 * np.pi * np.arange(sides) / sides
+    radial = (np.cos(a)[None, :, None] * nrm[:, None, :] + np.sin(a)[None, :, None] * bin_[:, None, :])
+    vertices = (c[:, None, :] + tube * radial).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(segments), np.arange(sides), indexing="ij")
+    i1, j1 = (i + 1) % segments, (j + 1) % sides
+    v00, v01, v10, v11 = i * sides + j, i * sides + j1, i1 * sides + j, i1 * sides + j1
+    faces = np.concatenate([np.stack([v00, v10, v11], -1).reshape(-1, 3), np.stack([v00, v11, v01], -1).reshape(-1, 3)])
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    if mesh.volume < 0:
+        mesh.invert()
+    mesh.vertex_normals = radial.reshape(-1, 3)
+    return mesh
+
+
+def _closest_strands(c, tube):
+    """Closest approach of two points of a closed polyline farther apart along it than pi tube."""
+    n = len(c)
+    seg = np.linalg.norm(np.roll(c, -1, 0) - c, axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+    length = seg.sum()
+    d = np.linalg.norm(c[:, None] - c[None], axis=-1)
+    along = np.abs(s[:, None] - s[None])
+    along = np.minimum(along, length - along)
+    far = along > max(np.pi * tube, 4 * length / n)
+    return float(d[far].min()) if far.any() else float("inf")
+
+
+def capsule(radius=0.35, height=1.0, segments=48, rings=16):
+    """A capsule standing along +Y: a cylinder of ``height`` between two hemispheres.
+
+    Parameters
+    ----------
+    radius : float, default 0.35
+        World units, > 0.
+    height : float, default 1.0
+        Length of the straight part, world units, >= 0 (0 is a sphere); total height
+        ``height + 2 radius``, centred at the origin.
+    segments : int, default 48
+        Vertices around the axis, >= 3.
+    rings : int, default 16
+        Rings per hemisphere, >= 2.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        Watertight, outward; vertex normals exact (from the nearest point of the axis segment).
+    """
+    if not radius > 0 or not height >= 0:
+        raise ValueError(f"capsule needs radius > 0 and height >= 0, got radius={radius}, height={height}")
+    if int(segments) < 3 or int(rings) < 2:
+        raise ValueError(f"capsule needs segments >= 3 and rings >= 2, got {segments}, {rings}")
+    phi = np.linspace(-np.pi / 2, 0.0, int(rings) + 1)
+    bottom = np.column_stack([radius * np.cos(phi), -height / 2 + radius * np.sin(phi)])
+    top = np.column_stack([radius * np.cos(-phi[::-1]), height / 2 + radius * np.sin(-phi[::-1])])
+    rz = np.vstack([bottom, top[1:] if height == 0 else top])
+    rz[0, 0] = rz[-1, 0] = 0.0                      # the poles lie on the axis exactly
+    mesh = revolve(rz, int(segments), closed=False)
+    v = np.asarray(mesh.vertices)
+    axis = np.column_stack([np.zeros(len(v)), np.clip(v[:, 1], -height / 2, height / 2), np.zeros(len(v))])
+    nrm = v - axis
+    mesh.vertex_normals = nrm / np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-300)
+    return mesh
+
+
 def validate_mesh(mesh):
     """Check a mesh before rendering; drop zero-area faces with a warning.
 
@@ -370,7 +501,8 @@ def _drop_zero_area(mesh):
     return cleaned
 
 
-_BUILDERS = {"sphere": sphere, "box": box, "torus": torus, "wine_glass": wine_glass, "prism": prism}
+_BUILDERS = {"sphere": sphere, "box": box, "torus": torus, "wine_glass": wine_glass, "prism": prism,
+             "trefoil": trefoil, "capsule": capsule}
 BUILTIN_NAMES = tuple(_BUILDERS)
 
 

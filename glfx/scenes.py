@@ -13,6 +13,11 @@ wine_glass      a wine glass of absorbing, wine-coloured glass (Beer-Lambert)
 prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection)
 mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
 torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
+knot            a clear glass tube along a trefoil knot (38400 triangles): strands seen through
+                strands, light piped along the tube by total internal reflection
+knot_absorbing  the same knot in blue absorbing glass (Beer-Lambert along every path)
+sphere_capsule  a clear glass sphere in front of an absorbing red glass capsule (glass seen
+                through glass)
 =============== =======================================================================
 """
 from __future__ import annotations
@@ -89,6 +94,28 @@ def _torus():
                  objects=[Object(mesh("torus", major=0.8, minor=0.3), amber, rot, name="amber torus")])
 
 
+KNOT_CAMERA = dict(eye=(0.0, 0.6, 4.0), target=(0.0, 0.0, 0.0), fov_y=36.0)
+
+
+def _knot(material=None):
+    return Scene(camera=Camera(**KNOT_CAMERA),
+                 objects=[Object(mesh("trefoil"), material or Glass(ior=1.5), name="glass knot")])
+
+
+def _knot_absorbing():
+    blue = Glass(ior=1.5, absorption_color=(0.25, 0.55, 0.9), absorption_depth=0.3, name="blue glass")
+    return _knot(blue)
+
+
+def _sphere_capsule():
+    red = Glass(ior=1.5, absorption_color=(0.9, 0.2, 0.15), absorption_depth=0.4, name="red glass")
+    return Scene(camera=Camera(eye=(0.0, 0.3, 4.0), target=(0.0, 0.0, 0.0), fov_y=38.0),
+                 objects=[Object(mesh("sphere", radius=0.55, subdivisions=5), Glass(ior=1.5), translate(-0.2, -0.1, 0.6),
+                                 name="clear sphere"),
+                          Object(mesh("capsule", radius=0.3, height=0.9), red, translate(0.2, 0.0, -0.6),
+                                 name="red capsule")])
+
+
 BUILTINS = {
     "empty": lambda: Scene(camera=Camera(), environment=Environment.procedural("studio"), objects=[]),
     "sphere": _sphere,
@@ -96,6 +123,9 @@ BUILTINS = {
     "prism": _prism,
     "mirror_diffuse": _mirror_diffuse,
     "torus": _torus,
+    "knot": _knot,
+    "knot_absorbing": _knot_absorbing,
+    "sphere_capsule": _sphere_capsule,
 }
 
 
@@ -111,7 +141,7 @@ def builtin(name: str) -> Scene:
     ----------
     name : str
         One of :func:`names` (``"empty"``, ``"sphere"``, ``"wine_glass"``, ``"prism"``,
-        ``"mirror_diffuse"``, ``"torus"``).
+        ``"mirror_diffuse"``, ``"torus"``, ``"knot"``, ``"knot_absorbing"``, ``"sphere_capsule"``).
 
     Returns
     -------

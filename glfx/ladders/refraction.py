@@ -30,9 +30,11 @@ def torus_scene():
 
 @ladder("refraction", title="Multiple refractions (single, Wyman, Oliveira & Brauwers, Davis & Wyman, "
         f"traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
-def build(width, height, quick):
+def build(width, height, quick, scene=None):
+    """Reference: traced to depth 16; rungs: every refraction mode. ``scene``: another scene to
+    measure (default: the glass torus), e.g. ``glfx bench refraction --scene knot``."""
     from ..renderer import render
-    scene = torus_scene()
+    scene = torus_scene() if scene is None else scene
     base = {"envmap": "procedural"}
     reference = render(scene, width, height, refraction="traced", trace_depth=REFERENCE_DEPTH, **base)
     steps = (4, 64) if quick else (4, 8, 16, 32, 64)
@@ -47,4 +49,7 @@ def build(width, height, quick):
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
+    if not quick:       # the reference's own cost, to set beside a peer's
+        rungs.append(Rung(f"traced, depth {REFERENCE_DEPTH}", scene,
+                          {**base, "refraction": "traced", "trace_depth": REFERENCE_DEPTH}, note=note, reference=True))
     return reference, rungs
