@@ -120,7 +120,8 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
     peers : dict, optional
         Also measure Mitsuba 3 beside each ladder, in the same run
         (:func:`glfx.peers.compare.peer_for_ladder`'s keywords: ``budget``, ``reference_spp``,
-        ``time_limit_s``); raises :class:`glfx.peers.PeerUnavailable` first when it cannot run.
+        ``rounds``, ``time_limit_s``); raises :class:`glfx.peers.PeerUnavailable` first when it
+        cannot run.
 
     Returns
     -------
@@ -164,7 +165,7 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
         for r in lrows:
             r["ratio"] = r["ms"] / fastest
         if peers is not None:
-            peer = compare.peer_for_ladder(n, ref, rungs, [r["_img"] for r in lrows], width, height,
+            peer = compare.peer_for_ladder(n, ref, rungs, [r["_img"] for r in lrows], width, height, renderer=renderer,
                                            progress=compare.log if progress else None, **peers)
             for r in lrows:
                 if r["rung"] in peer.rung_ssim:

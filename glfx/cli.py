@@ -165,7 +165,8 @@ def cmd_bench(a):
     peers = None
     if a.peers:
         ref_spp = a.peer_spp if a.peer_spp is not None else (2048 if a.scene else 0)
-        peers = {"budget": a.peer_budget, "reference_spp": ref_spp, "time_limit_s": a.peer_seconds}
+        peers = {"budget": a.peer_budget, "reference_spp": ref_spp, "time_limit_s": a.peer_seconds,
+                 "rounds": a.peer_rounds}
     try:
         rows = bench.run(a.ladders or None, width=a.width, height=a.height, frames=a.frames,
                          quick=a.quick, out_dir=a.out, scene=scene, peers=peers)
@@ -368,6 +369,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--peer-spp", type=int, default=None, metavar="SPP",
                    help="samples per pixel of each of Mitsuba's two reference renders (cached; default 2048 with "
                         "--scene, else 0: the curve is measured against the ladder's reference)")
+    p.add_argument("--peer-rounds", type=_positive_int, default=3, metavar="N",
+                   help="rounds of every rung's frame alternating with every Mitsuba render, for medians "
+                        "measured under the same load (default 3)")
     p.add_argument("--peer-seconds", type=float, default=30.0, metavar="S",
                    help="stop doubling Mitsuba's spp once one render takes longer than this (default 30)")
     p.set_defaults(fn=cmd_bench)

@@ -22,6 +22,8 @@ sphere_capsule  a clear glass sphere in front of an absorbing red glass capsule 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .materials import Diffuse, Glass, Mirror
@@ -97,9 +99,26 @@ def _torus():
 KNOT_CAMERA = dict(eye=(0.0, 0.6, 4.0), target=(0.0, 0.0, 0.0), fov_y=36.0)
 
 
-def _knot(material=None):
+def knot(material=None, triangles: int = 38400) -> Scene:
+    """The trefoil-knot glass tube (:func:`glfx.meshes.trefoil`) seen slightly from above.
+
+    Parameters
+    ----------
+    material : Material, default ``Glass(ior=1.5)``
+    triangles : int, default 38400
+        About how many triangles (>= 300): rings and sides keep the default's proportions
+        (600 x 32), for measuring how a rung's cost grows with the triangle count.
+    """
+    if int(triangles) < 300:
+        raise ValueError(f"knot needs at least 300 triangles; got {triangles}")
+    sides = max(3, round(math.sqrt(int(triangles) / 37.5)))
+    params = {} if int(triangles) == 38400 else {"segments": round(sides * 18.75), "sides": sides}
     return Scene(camera=Camera(**KNOT_CAMERA),
-                 objects=[Object(mesh("trefoil"), material or Glass(ior=1.5), name="glass knot")])
+                 objects=[Object(mesh("trefoil", **params), material or Glass(ior=1.5), name="glass knot")])
+
+
+def _knot(material=None):
+    return knot(material)
 
 
 def _knot_absorbing():

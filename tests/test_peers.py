@@ -89,6 +89,9 @@ def test_materials_map_to_mitsuba_plugins():
     np.testing.assert_allclose(st, [4.1, 5.2, 6.3])
     np.testing.assert_allclose(albedo, np.array([4.0, 5.0, 6.0]) / [4.1, 5.2, 6.3])
     assert g == 0.4 and d[4]["bsdf"]["int_ior"] == 1.3
+    rough = convert.describe(glfx.Scene(objects=objs), roughness=0.02)      # lit by lights only
+    assert rough[4]["bsdf"]["type"] == "roughdielectric" and rough[4]["bsdf"]["alpha"] == 0.02
+    assert rough[0]["bsdf"]["type"] == "dielectric"                         # glass stays smooth
 
 
 def test_nested_object_takes_the_surrounding_index_and_medium():
@@ -264,14 +267,48 @@ def test_bench_peers_measures_curve_and_reference_in_one_run(gl, mitsuba_ready, 
     monkeypatch.setattr(compare, "cache_dir", lambda: tmp_path / "cache")     # references only
     scene = scenes.glass_sphere(subdivisions=2)
     rows = bench.run(["refraction"], width=32, height=24, frames=1, quick=True, out_dir=tmp_path / "out",
-                     progress=False, scene=scene, peers={"budget": 4, "reference_spp": 16})
+                     progress=False, scene=scene, peers={"budget": 4, "reference_spp": 16, "rounds": 1})
     (p,) = rows.peers
     assert p.curve.spp == [1, 2, 4] and all(t > 0 for t in p.curve.ms)
     assert p.curve.ssim[0] < p.curve.ssim[-1] <= 1.0
     assert 0.5 < p.reference.floor_ssim < 1.0 and not p.reference.cached
     assert all(0 < r["ssim_mitsuba"] <= 1 for r in rows)
+    assert set(p.rung_ms) == {r["rung"] for r in rows} and all(t > 0 for t in p.rung_ms.values())
     md = (tmp_path / "out" / "bench.md").read_text()
     assert "Peers: Mitsuba 3" in md and "noise floor" in md
     assert (tmp_path / "out" / "peers.png").read_bytes()[:4] == b"\x89PNG"
     again = compare.reference(scene, 32, 24, 16)
     assert again.cached and np.array_equal(again.image, p.reference.image)
+
+
+@pytest.mark.parametrize("lights", ["directional", "disc"])
+def test_light_gives_lambert_irradiance(mitsuba_ready, lights):
+    """Units: a diffuse sphere lit only by a Light (irradiance = colour), as Mitsuba's
+    directional emitter or as the 2-degree disc glass and media need, is
+    albedo / pi * E * cos(theta) at every pixel-centre hit, and the background is put back."""
+    from glfx import peers
+    from glfx.reference.rays import camera_rays
+    w, h = 40, 30
+    light = glfx.Light(direction=(-0.5, -0.6, -0.62), color=(2.0, 1.5, 1.0))
+    albedo = np.array([0.8, 0.6, 0.4])
+    scene = glfx.Scene(camera=glfx.Camera(eye=(0, 0, 3.5), fov_y=40), lights=[light],
+                       objects=[glfx.Object(meshes.sphere(1.0, 6), glfx.Diffuse(tuple(albedo)))])
+    got = peers.render(scene, w, h, spp=4 if lights == "directional" else 256, lighting="lights", lights=lights)
+    d = camera_rays(scene.camera.eye, scene.camera.target, scene.camera.up, scene.camera.fov_y, w, h)
+    o = np.asarray(scene.camera.eye)
+    b = d @ o
+    disc = b * b - (o @ o - 1.0)
+    t = -b - np.sqrt(np.maximum(disc, 0))
+    n = o + t[..., None] * d
+    cos = np.maximum(0.0, -(n @ np.asarray(light.direction)))
+    want = albedo / np.pi * np.asarray(light.color) * cos[..., None]
+    inner = disc > 0.05                                       # away from the silhouette
+    lit = inner & (cos > 0.05)
+    assert lit.sum() > 100
+    rtol = 0.02 if lights == "directional" else 0.05              # the disc: noise of 256 samples
+    np.testing.assert_allclose(got[lit], want[lit], rtol=rtol, atol=2e-3)
+    assert np.mean(got[lit]) == pytest.approx(np.mean(want[lit]), rel=0.01)
+    dark = inner & (cos == 0) & (-(n @ np.asarray(light.direction)) < -0.1)
+    np.testing.assert_allclose(got[dark], 0.0, atol=1e-6)           # the environment does not light it
+    miss = disc < -0.05
+    np.testing.assert_allclose(got[miss], envmaps.env_studio(d[miss]), rtol=1e-6)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from .convert import bake_environment, describe, to_mitsuba
 from .install import PeerUnavailable, cache_dir, find_libllvm, probe, require, setup
-from .mitsuba import MitsubaRun, check_available, render, sweep
+from .mitsuba import MitsubaRun, Session, check_available, render, sweep
 
-__all__ = ["to_mitsuba", "describe", "bake_environment", "render", "sweep", "MitsubaRun", "probe", "require",
+__all__ = ["to_mitsuba", "describe", "bake_environment", "render", "sweep", "Session", "MitsubaRun", "probe", "require",
            "setup", "check_available", "find_libllvm", "cache_dir", "PeerUnavailable"]

@@ -211,10 +211,35 @@ def time_to_ssim(ms, ssim, target: float):
     return None
 
 
+def frame_timer(renderer, rung, width: int, height: int):
+    """A callable timing one frame of a bench rung as ``glfx bench`` does (render, then
+    ``ctx.finish()``, wall clock), in milliseconds; the rung is rendered once here to warm up."""
+    from .. import context
+    ctx = renderer.ctx
+
+    def once():
+        if rung.render is not None:
+            return rung.render()
+        return renderer.render(rung.scene, width, height, **rung.options)
+    once()
+
+    def timed():
+        with context.use(ctx):
+            t0 = time.perf_counter()
+            once()
+            ctx.finish()
+            return (time.perf_counter() - t0) * 1e3
+    return timed
+
+
 def curve(scene, width: int, height: int, truth, *, truth_label: str = "reference", budget: int = 256,
-          repeats: int = 2, time_limit_s: float = 30.0, pixel: str = "centre", lighting: str = "auto",
-          env_height=None, max_depth=None, progress=None) -> PeerCurve:
-    """Mitsuba's time-to-SSIM curve: spp 1, 2, 4, ... up to ``budget``, ``repeats`` seeds each.
+          rounds: int = 3, time_limit_s: float = 30.0, timers=None, pixel: str = "centre", lighting: str = "auto",
+          env_height=None, max_depth=None, progress=None):
+    """Mitsuba's time-to-SSIM curve, spp 1, 2, 4, ... up to ``budget``, interleaved with glfx's frames.
+
+    Each of ``rounds`` rounds times one frame of every entry of ``timers`` and then renders
+    every spp level once with Mitsuba (a new seed each time), so glfx and Mitsuba are timed
+    under the same load; times are medians over the rounds, SSIM the mean.
 
     Parameters
     ----------
@@ -226,38 +251,53 @@ def curve(scene, width: int, height: int, truth, *, truth_label: str = "referenc
         What ``truth`` is, for the report.
     budget : int, default 256
         Largest samples per pixel.
-    repeats : int, default 2
-        Independent renders per spp (seeds 1000, 1001, ...); time is their median, SSIM their mean.
+    rounds : int, default 3
+        Repetitions of every measurement.
     time_limit_s : float, default 30
-        Stop doubling once one render took longer than this.
+        Levels after the first render that took longer than this are dropped (first round).
+    timers : dict, optional
+        name -> callable returning one frame's milliseconds (:func:`frame_timer`).
     pixel, lighting, env_height, max_depth
         As in :func:`glfx.peers.sweep`.
 
     Returns
     -------
-    PeerCurve
+    (PeerCurve, dict)
+        The curve, and name -> median milliseconds of each timer.
     """
     from .. import metrics
     from .convert import ENV_HEIGHT
-    from .mitsuba import sweep
-    if int(budget) < 1 or int(repeats) < 1:
-        raise ValueError(f"budget and repeats must be >= 1; got {budget}, {repeats}")
+    from .mitsuba import Session
+    if int(budget) < 1 or int(rounds) < 1:
+        raise ValueError(f"budget and rounds must be >= 1; got {budget}, {rounds}")
     levels = [1 << k for k in range(int(math.log2(int(budget))) + 1)]
-    spp = [s for s in levels for _ in range(int(repeats))]
-    seeds = [1000 + k for k in range(len(spp))]
-    r = sweep(scene, width, height, spp, seeds, pixel=pixel, lighting=lighting, env_height=env_height or ENV_HEIGHT,
-              max_depth=max_depth, progress=progress, time_limit_s=time_limit_s)
+    timers = timers or {}
     truth = np.asarray(truth, np.float32)
-    out = PeerCurve([], [], [], [], truth_label, compile_ms=r.compile_ms, load_ms=r.load_ms, versions=r.versions)
-    for s in dict.fromkeys(r.spp):
-        idx = [k for k, x in enumerate(r.spp) if x == s]
-        out.spp.append(s)
-        out.ms.append(statistics.median(float(r.ms[k]) for k in idx))
-        out.ssim.append(float(np.mean([metrics.ssim(r.images[k], truth) for k in idx])))
-        out.rel_rmse.append(float(np.mean([metrics.relative_rmse(r.images[k], truth) for k in idx])))
-        out.images[s] = r.images[idx[0]]
+    ms = {s: [] for s in levels}
+    ssim = {s: [] for s in levels}
+    rel = {s: [] for s in levels}
+    images, rung_ms = {}, {k: [] for k in timers}
+    seed = 1000
+    with Session(scene, width, height, pixel=pixel, lighting=lighting, env_height=env_height or ENV_HEIGHT,
+                 max_depth=max_depth, progress=progress) as sess:
+        for r in range(int(rounds)):
+            for name, fn in timers.items():
+                rung_ms[name].append(fn())
+            for s in list(levels):
+                img, t = sess.render(s, seed)
+                seed += 1
+                ms[s].append(t)
+                ssim[s].append(metrics.ssim(img, truth))
+                rel[s].append(metrics.relative_rmse(img, truth))
+                images.setdefault(s, img)
+                if r == 0 and t > 1e3 * time_limit_s:
+                    levels = levels[:levels.index(s) + 1]
+                    break
+        out = PeerCurve(levels, [statistics.median(ms[s]) for s in levels], [float(np.mean(ssim[s])) for s in levels],
+                        [float(np.mean(rel[s])) for s in levels], truth_label, compile_ms=sess.compile_ms,
+                        load_ms=sess.load_ms, images={s: images[s] for s in levels}, versions=sess.versions)
     out.to_target = {t: time_to_ssim(out.ms, out.ssim, t) for t in TARGETS}
-    return out
+    return out, {k: statistics.median(v) for k, v in rung_ms.items()}
 
 
 # ----------------------------------------------------------------------------- raster floor
@@ -312,14 +352,21 @@ NOTES = {
 
 @dataclass
 class LadderPeer:
-    """What ``glfx bench --peers`` measured for one ladder beside its rungs."""
+    """What ``glfx bench --peers`` measured for one ladder beside its rungs.
+
+    ``rung_ms`` holds each rung's median frame time re-measured in rounds interleaved with
+    Mitsuba's renders (same load for both); ``rung_ssim`` each rung's SSIM against Mitsuba's
+    reference when one was made; ``load`` the 1-minute load average before and after.
+    """
     ladder: str
     curve: PeerCurve = None
     reference: PeerReference = None
     pyrender_ms: float = None
     note: str = ""
     skipped: str = ""
-    rung_ssim: dict = field(default_factory=dict)      # rung name -> SSIM against Mitsuba's reference
+    rung_ssim: dict = field(default_factory=dict)
+    rung_ms: dict = field(default_factory=dict)
+    load: tuple = ()
 
 
 def ladder_scene(rungs):
@@ -330,10 +377,19 @@ def ladder_scene(rungs):
     return scenes[0]
 
 
-def peer_for_ladder(key, reference_image, rungs, rung_images, width, height, *, budget=256, reference_spp=0,
-                    time_limit_s=30.0, progress=None) -> LadderPeer:
-    """Mitsuba beside one ladder: its curve against the truth, its reference (when
-    ``reference_spp`` > 0, also each rung's SSIM against it) and pyrender's opaque frame.
+def _load():
+    try:
+        import os
+        return os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return float("nan")
+
+
+def peer_for_ladder(key, reference_image, rungs, rung_images, width, height, *, renderer=None, budget=256,
+                    reference_spp=0, rounds=3, time_limit_s=30.0, progress=None) -> LadderPeer:
+    """Mitsuba beside one ladder: its curve against the truth (interleaved with the rungs' frames),
+    its reference when ``reference_spp`` > 0 (and each rung's SSIM against it), pyrender's
+    opaque frame.
 
     Parameters
     ----------
@@ -345,10 +401,14 @@ def peer_for_ladder(key, reference_image, rungs, rung_images, width, height, *, 
     rung_images : list of (H, W, 3) arrays
         Each rung's image, in order.
     width, height : int
+    renderer : glfx.renderer.Renderer, optional
+        The bench's renderer: the rungs are timed again, interleaved with Mitsuba.
     budget : int, default 256
         Largest spp of the curve.
     reference_spp : int, default 0
         Samples per pixel of each of Mitsuba's two reference renders (0: no Mitsuba reference).
+    rounds : int, default 3
+        Interleaved rounds (:func:`curve`).
     time_limit_s : float
         See :func:`curve`.
     progress : callable, optional
@@ -368,15 +428,21 @@ def peer_for_ladder(key, reference_image, rungs, rung_images, width, height, *, 
         out.reference = reference(scene, width, height, reference_spp, pixel=pixel, progress=progress)
         truth, label = out.reference.image, f"Mitsuba, 2 x {reference_spp} spp"
         out.rung_ssim = {r.name: metrics.ssim(img, truth) for r, img in zip(rungs, rung_images)}
-        out.rung_ssim["(the ladder's reference)"] = metrics.ssim(reference_image, truth)
-    out.curve = curve(scene, width, height, truth, truth_label=label, budget=budget, pixel=pixel,
-                      time_limit_s=time_limit_s, progress=progress)
+        out.rung_ssim[LADDER_REFERENCE] = metrics.ssim(reference_image, truth)
+    timers = {} if renderer is None else {r.name: frame_timer(renderer, r, width, height) for r in rungs}
+    before = _load()
+    out.curve, out.rung_ms = curve(scene, width, height, truth, truth_label=label, budget=budget, rounds=rounds,
+                                   time_limit_s=time_limit_s, timers=timers, pixel=pixel, progress=progress)
     out.pyrender_ms = pyrender_frame_ms(scene, width, height)
+    out.load = (before, _load())
     return out
 
 
+LADDER_REFERENCE = "(the ladder's reference)"
+
+
 def markdown(peers: list, rows: list) -> str:
-    """The peers' section of ``bench.md``."""
+    """The peers' section of ``bench.md``: per ladder, Mitsuba's curve and the rungs beside it."""
     lines = ["## Peers: Mitsuba 3 beside the rungs", ""]
     for p in peers:
         lines += [f"### {p.ladder}", ""]
@@ -387,29 +453,40 @@ def markdown(peers: list, rows: list) -> str:
         if p.note:
             lines += [p.note + ".", ""]
         ver = f"{c.versions[0]}, drjit {c.versions[1]}" if len(c.versions) > 1 else "?"
-        lines += [f"Mitsuba {ver} (llvm_ad_rgb), warm-up {c.compile_ms:.0f} ms, scene load {c.load_ms:.0f} ms; "
-                  f"errors against {c.truth}."]
+        lines += [f"Mitsuba {ver} (llvm_ad_rgb, one sample per pixel centre per spp), warm-up {c.compile_ms:.0f} ms, "
+                  f"scene load {c.load_ms:.0f} ms. Errors against {c.truth}. Times are medians of rounds in which "
+                  "every rung's frame and every Mitsuba render alternate (same load for both)"
+                  + (f"; load average {p.load[0]:.1f} before, {p.load[1]:.1f} after." if p.load else ".")]
         if p.reference is not None:
             r = p.reference
             lines += [f"Reference: 2 x {r.spp} spp ({'cached' if r.cached else 'rendered in this run'}, "
                       f"{r.path.name}); seed-to-seed noise floor SSIM {r.floor_ssim:.4f}."]
         if p.pyrender_ms is not None:
-            lines += [f"Raster floor: pyrender's opaque frame {p.pyrender_ms:.2f} ms."]
+            lines += [f"Raster floor: pyrender's opaque frame of the same meshes {p.pyrender_ms:.2f} ms."]
         lines += ["", "| Mitsuba spp | ms | SSIM | rel. RMSE |", "|---:|---:|---:|---:|"]
         lines += [f"| {s} | {t:.1f} | {q:.4f} | {e:.3g} |" for s, t, q, e in zip(c.spp, c.ms, c.ssim, c.rel_rmse)]
         reach = ", ".join(f"SSIM {t}: " + (f"{v:.0f} ms" if v is not None else f"not within {c.spp[-1]} spp")
                           for t, v in c.to_target.items())
         lines += ["", f"Time for Mitsuba to reach {reach}.", ""]
-        if p.rung_ssim:
-            t98 = c.to_target.get(0.98)
-            lines += ["| rung | ms | SSIM vs Mitsuba | ms / Mitsuba's time to 0.98 |", "|---|---:|---:|---:|"]
-            for r in rows:
-                if r["ladder"] == p.ladder and r["rung"] in p.rung_ssim:
-                    ratio = f"{r['ms'] / t98:.3g}" if t98 else "-"
-                    lines.append(f"| {r['rung']} | {r['ms']:.2f} | {p.rung_ssim[r['rung']]:.4f} | {ratio} |")
-            lines += [f"| (the ladder's reference) | - | {p.rung_ssim['(the ladder' + chr(39) + 's reference)']:.4f} | - |",
-                      ""]
+        lines += rung_table(p, rows) + [""]
     return "\n".join(lines)
+
+
+def rung_table(p, rows) -> list:
+    """Markdown rows: each rung's frame time, SSIM and time relative to Mitsuba's time to 0.98."""
+    t98 = p.curve.to_target.get(0.98)
+    vs = "SSIM vs Mitsuba" if p.rung_ssim else "SSIM vs the ladder's reference"
+    out = [f"| rung | ms (interleaved) | {vs} | ms / Mitsuba's time to SSIM 0.98 |", "|---|---:|---:|---:|"]
+    for r in rows:
+        if r["ladder"] != p.ladder:
+            continue
+        ms = p.rung_ms.get(r["rung"], r["ms"])
+        q = p.rung_ssim.get(r["rung"], r["ssim"]) if p.rung_ssim else r["ssim"]
+        ratio = f"{ms / t98:.3g}" if t98 else "-"
+        out.append(f"| {r['rung']} | {ms:.1f} | {q:.4f} | {ratio} |")
+    if LADDER_REFERENCE in p.rung_ssim:
+        out.append(f"| {LADDER_REFERENCE} | - | {p.rung_ssim[LADDER_REFERENCE]:.4f} | - |")
+    return out
 
 
 def csv_rows(peers: list) -> list:
@@ -469,7 +546,7 @@ def plot(rows, path, regs=None):
     for ax, p in zip(axes.ravel(), peers):
         rs = [r for r in rows if r["ladder"] == p.ladder]
         key = "ssim_mitsuba" if p.rung_ssim else "ssim"
-        x = [r["ms"] for r in rs]
+        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
         y = [max(1.0 - r[key], 1e-5) for r in rs]
         ax.plot(x, y, "o", color="tab:blue", label="glfx rungs")
         front = pareto_front(x, y)

@@ -26,6 +26,12 @@ Conventions matched (CONVENTIONS.md on the glfx side, Mitsuba 3's plugin sources
   ``sigma_t = sigma_a + sigma_s``, ``albedo = sigma_s/sigma_t`` and an ``hg`` phase function of
   mean cosine g. ``Mirror``: ``conductor`` of material ``none`` (reflectance 1) times the colour.
   ``Diffuse``: a two-sided ``diffuse``. ``Light``: ``directional`` with ``irradiance = color``.
+* **Lights.** A ``Light`` is Mitsuba's ``directional`` emitter with ``irradiance = color``. A
+  path tracer cannot connect a delta light through a smooth (delta) refraction, so with the
+  environment left out (``lighting="lights"``, glfx's translucent shading) a ``Translucent``
+  boundary becomes a ``roughdielectric`` of GGX alpha 0.02 (next-event estimation then connects
+  at every boundary vertex; it still converges slowly), and where glass is lit the lights become
+  discs of 2 degrees of the same irradiance (:func:`sun_discs`).
 * **Dispersion.** A Mitsuba RGB render has one index per interface. A dispersive glass is
   rendered once per colour channel with that channel's index (``Glass.ior_channels()``, glfx's
   ``dispersion="rgb"``) and each render gives its own channel (``channel=`` here;
@@ -46,6 +52,14 @@ ENV_TO_WORLD_DEG = 180.0
 """Rotation about +Y (degrees) taking a map in glfx's column order to Mitsuba's envmap frame."""
 ENV_HEIGHT = 3072
 """Default rows of the lat-long map baked for Mitsuba's envmap (twice as many columns)."""
+SUN_HALF_ANGLE_DEG = 2.0
+"""Half-angle of the disc a ``Light`` becomes when it must reach a medium through a smooth
+dielectric (:func:`sun_discs`): a delta light cannot be reached there by a path tracer."""
+TRANSLUCENT_ROUGHNESS = 0.02
+"""GGX alpha of a ``Translucent`` boundary lit by lights only: a rough boundary lets Mitsuba's
+next-event estimation reach a directional light from inside the medium (a smooth one cannot)."""
+SUN_MAP_HEIGHT = 1024
+"""Rows of the lat-long map holding the sun discs (0.18 degrees per texel)."""
 CREASE_DEG = 30.0
 """glfx's renderer splits vertex normals at creases sharper than this (``renderer.GpuMesh``)."""
 
@@ -109,6 +123,48 @@ def bake_environment(env, height: int = ENV_HEIGHT, camera=None, evaluate=None) 
     return out
 
 
+def sun_discs(lights, height: int = SUN_MAP_HEIGHT, half_angle_deg: float = SUN_HALF_ANGLE_DEG) -> np.ndarray:
+    """Each directional light as a small uniform disc in a map for Mitsuba's envmap.
+
+    A path tracer cannot reach a delta (directional) light from inside a medium through a
+    smooth dielectric: the refraction would have to hit one exact direction. A disc of
+    half-angle ``alpha`` centred on ``-direction`` can be hit; its radiance is normalised
+    with the map's own texel solid angles so that the irradiance on a surface facing it is
+    exactly the light's ``color`` (about ``color / (pi sin^2 alpha)``). Its edge is smoothed
+    over the outer tenth of ``alpha`` so the map's bilinear lookup does not alias.
+
+    Parameters
+    ----------
+    lights : sequence of glfx.Light
+    height : int, default :data:`SUN_MAP_HEIGHT`
+    half_angle_deg : float, default :data:`SUN_HALF_ANGLE_DEG`
+        In (0, 30].
+
+    Returns
+    -------
+    (height, 2 height, 3) float32
+    """
+    if not 0.0 < float(half_angle_deg) <= 30.0:
+        raise ValueError(f"half_angle_deg must be in (0, 30]; got {half_angle_deg}")
+    d = texel_directions(height)
+    h = d.shape[0]
+    theta = np.pi * np.arange(h) / (h - 1)
+    solid = (2 * np.pi / d.shape[1]) * (np.pi / (h - 1)) * np.maximum(np.sin(theta), 0.0)
+    solid[[0, -1]] = (2 * np.pi / d.shape[1]) * (1 - np.cos(np.pi / (2 * (h - 1))))   # the pole caps
+    a = math.radians(half_angle_deg)
+    out = np.zeros(d.shape, np.float64)
+    for li in lights:
+        c = -np.asarray(li.direction, np.float64)
+        ang = np.arccos(np.clip(d @ c, -1.0, 1.0))
+        t = np.clip((a - ang) / (0.1 * a), 0.0, 1.0)
+        w = t * t * (3 - 2 * t)
+        e = float(np.sum(w * np.maximum(d @ c, 0.0) * solid[:, None]))       # irradiance of radiance 1
+        if e <= 0:
+            raise ValueError(f"sun disc of {half_angle_deg} degrees is smaller than the map's texels at {height} rows")
+        out += w[..., None] * np.asarray(li.color, np.float64) / e
+    return out.astype(np.float32)
+
+
 # ----------------------------------------------------------------------------- description
 
 def _shaded(mesh):
@@ -168,7 +224,7 @@ def _medium(material):
     return None
 
 
-def describe(scene, channel=None) -> list:
+def describe(scene, channel=None, roughness: float = 0.0) -> list:
     """Per object: what it becomes in Mitsuba (plain data, no Mitsuba needed).
 
     Parameters
@@ -176,6 +232,8 @@ def describe(scene, channel=None) -> list:
     scene : glfx.Scene
     channel : {None, 0, 1, 2}
         Colour channel whose index a dispersive glass takes (None: n_d).
+    roughness : float, default 0
+        GGX alpha of ``Translucent`` boundaries (``roughdielectric``); 0 is smooth.
 
     Returns
     -------
@@ -199,7 +257,10 @@ def describe(scene, channel=None) -> list:
             raise ValueError(f"object {k} ({o.name or 'unnamed'}) is inside an object that is not in the scene")
         outside = None if around is None else index[id(around)]
         ext = 1.0 if around is None else _ior(around.material, channel)
-        if isinstance(m, (Glass, Translucent)):
+        if isinstance(m, Translucent) and roughness > 0:
+            bsdf = {"type": "roughdielectric", "distribution": "ggx", "alpha": float(roughness),
+                    "int_ior": _ior(m, channel), "ext_ior": ext}
+        elif isinstance(m, (Glass, Translucent)):
             bsdf = {"type": "dielectric", "int_ior": _ior(m, channel), "ext_ior": ext}
         elif isinstance(m, Mirror):
             bsdf = {"type": "conductor", "material": "none", "specular_reflectance": _rgb(m.color)}
@@ -234,9 +295,21 @@ def dispersive(scene) -> bool:
 # ----------------------------------------------------------------------------- Mitsuba objects
 
 def _mi():
-    import mitsuba as mi
+    """Mitsuba with the peer's variant set; in a process that has not loaded drjit yet, the
+    libLLVM :func:`glfx.peers.find_libllvm` finds is named to it first (``DRJIT_LIBLLVM_PATH``)."""
+    import os
+    import sys
+
+    from .install import PIP_HINT, VARIANT, PeerUnavailable, find_libllvm
+    if "drjit" not in sys.modules and not os.environ.get("DRJIT_LIBLLVM_PATH"):
+        lib, _ = find_libllvm()
+        if lib:
+            os.environ["DRJIT_LIBLLVM_PATH"] = lib
+    try:
+        import mitsuba as mi
+    except ImportError as e:
+        raise PeerUnavailable(f"converting a scene to Mitsuba needs Mitsuba 3 ({e}): {PIP_HINT}") from None
     if mi.variant() is None:
-        from .install import VARIANT
         mi.set_variant(VARIANT)
     return mi
 
@@ -287,8 +360,18 @@ def mesh_object(name, vertices, normals, faces, bsdf, interior=None, exterior=No
     return mesh
 
 
+def light_model(scene, lighting: str) -> str:
+    """``"disc"`` when, with the environment left out (``lighting="lights"``), the lights must
+    light glass (a smooth boundary, which no path can connect through to a delta light), else
+    ``"directional"`` (translucent boundaries are then made rough: :data:`TRANSLUCENT_ROUGHNESS`)."""
+    from ..materials import Glass
+    glass = any(isinstance(o.material, Glass) for o in scene.objects)
+    return "disc" if lighting == "lights" and glass and scene.lights else "directional"
+
+
 def to_mitsuba(scene, width: int, height: int, *, env_map=None, env_height: int = ENV_HEIGHT,
-               channel=None, lighting: str = "all", max_depth=None) -> dict:
+               channel=None, lighting: str = "all", max_depth=None, lights: str = "auto",
+               sun_half_angle: float = SUN_HALF_ANGLE_DEG, roughness=None, environment=None) -> dict:
     """The Mitsuba 3 scene dict of a glfx scene (``mi.load_dict(to_mitsuba(...))``).
 
     Parameters
@@ -310,13 +393,25 @@ def to_mitsuba(scene, width: int, height: int, *, env_map=None, env_height: int 
     max_depth : int, optional
         Longest path (Mitsuba counts every surface and medium event). Default: 64, or
         unlimited (``-1``, Russian roulette after 5) when a translucent medium scatters.
+    lights : {"auto", "directional", "disc"}, default "auto"
+        Each ``Light`` as Mitsuba's ``directional`` emitter (irradiance = colour), or as a
+        small disc of the same irradiance (:func:`sun_discs`), which paths leaving a medium
+        through a smooth dielectric can reach; ``"auto"``: :func:`light_model`.
+    sun_half_angle : float, default :data:`SUN_HALF_ANGLE_DEG`
+        Degrees, for ``lights="disc"``.
+    roughness : float, optional
+        GGX alpha of ``Translucent`` boundaries; default :data:`TRANSLUCENT_ROUGHNESS` with
+        ``lighting="lights"`` (so the lights reach the medium), else 0 (smooth, as glfx).
+    environment : mitsuba Emitter, optional
+        An envmap already loaded (shared between the per-channel scenes of a dispersive glass);
+        replaces ``env_map`` and the sun discs.
 
     Returns
     -------
     dict
         Mitsuba's dict API: ``integrator`` (``path``, or ``volpath`` when an object holds a
         medium), ``sensor``, ``environment`` (an ``envmap``), one in-memory mesh per object,
-        one ``directional`` emitter per light.
+        one ``directional`` emitter per light (or the lights as discs in the envmap).
     """
     if channel not in (None, 0, 1, 2):
         raise ValueError(f"channel must be None, 0, 1 or 2; got {channel!r}")
@@ -334,17 +429,28 @@ def to_mitsuba(scene, width: int, height: int, *, env_map=None, env_height: int 
     d = {"type": "scene",
          "integrator": {"type": "volpath" if media else "path", "max_depth": int(max_depth), "rr_depth": 5},
          "sensor": camera_dict(scene.camera, width, height)}
-    if lighting == "all":
+    model = light_model(scene, lighting) if lights == "auto" else lights
+    if model not in ("directional", "disc"):
+        raise ValueError(f"lights must be 'auto', 'directional' or 'disc'; got {lights!r}")
+    if model == "disc" and lighting == "all":
+        raise ValueError("lights='disc' puts the lights in the envmap, which lighting='all' holds the environment in")
+    if environment is not None:
+        d["environment"] = environment
+    elif lighting == "all":
         if env_map is None:
             env_map = bake_environment(scene.environment, env_height, scene.camera)
         d["environment"] = environment_dict(env_map)
-    info = describe(scene, channel)
+    elif model == "disc":
+        d["environment"] = environment_dict(sun_discs(scene.lights, half_angle_deg=sun_half_angle))
+    if roughness is None:
+        roughness = TRANSLUCENT_ROUGHNESS if lighting == "lights" else 0.0
+    info = describe(scene, channel, roughness)
     mediums = [None if i["medium"] is None else mi.load_dict(medium_dict(*i["medium"])) for i in info]
     for k, (o, i) in enumerate(zip(scene.objects, info)):
         v, n, f = world_mesh(o)
         ext = None if i["outside"] is None else mediums[i["outside"]]
         d[f"object_{k}"] = mesh_object(i["name"], v, n, f, i["bsdf"], interior=mediums[k], exterior=ext)
-    for k, li in enumerate(scene.lights):
+    for k, li in enumerate(scene.lights if model == "directional" else ()):
         d[f"light_{k}"] = {"type": "directional", "direction": [float(x) for x in li.direction],
                            "irradiance": _rgb(li.color)}
     if not scene.lights and lighting == "lights":

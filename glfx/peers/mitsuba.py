@@ -1,4 +1,4 @@
-"""Render a glfx scene with Mitsuba 3, in a child process: :func:`render` and :func:`sweep`.
+"""Render a glfx scene with Mitsuba 3, in a child process: :class:`Session`, :func:`sweep`, :func:`render`.
 
 The scene goes to :mod:`glfx.peers.worker` as a pickle, with the environment baked here once
 (Mitsuba's texel directions, :func:`glfx.peers.convert.bake_environment`) and cached on disk,
@@ -129,9 +129,119 @@ def _lighting(scene, lighting):
     return "lights" if objs and scene.lights and all(isinstance(o.material, Translucent) for o in objs) else "all"
 
 
+class Session:
+    """A Mitsuba worker process holding one scene, rendering on request.
+
+    ``with Session(scene, 320, 240) as s: img, ms = s.render(64, seed=1)``. The scene is
+    converted and loaded once (``load_ms``) and the kernels compiled by a 1-spp warm-up
+    (``compile_ms``); each :meth:`render` is then timed by the worker around the sampling and
+    the read-back only. Between renders the parent may time other work (glfx's frames), so
+    both are measured under the same load. Parameters as in :func:`sweep`.
+    """
+
+    def __init__(self, scene, width: int, height: int, *, pixel: str = "centre", lighting: str = "auto",
+                 lights: str = "auto", env_height: int = ENV_HEIGHT, max_depth=None, warmup: bool = True,
+                 progress=None):
+        if pixel not in PIXEL_MODES:
+            raise ValueError(f"pixel must be one of {PIXEL_MODES}; got {pixel!r}")
+        self.light = _lighting(scene, lighting)
+        if self.light == "lights" and pixel != "centre":
+            raise ValueError("lighting='lights' puts the background back at pixel centres: use pixel='centre'")
+        self.lib = check_available()
+        self.scene, self.width, self.height = scene, int(width), int(height)
+        self.progress = progress
+        env_path = environment_file(scene.environment, scene.camera, env_height, progress) if self.light == "all" else None
+        self._tmp = tempfile.TemporaryDirectory(prefix="glfx-peers-")
+        self.folder = Path(self._tmp.name)
+        job = {"scene": scene, "width": self.width, "height": self.height,
+               "env_map": str(env_path) if env_path else None, "lighting": self.light, "lights": lights,
+               "max_depth": max_depth,
+               "pixel": pixel, "warmup": warmup}
+        with open(self.folder / "job.pkl", "wb") as f:
+            pickle.dump(job, f)
+        self._err = open(self.folder / "stderr.txt", "w+")
+        self._count = 0
+        self.proc = subprocess.Popen([sys.executable, "-m", "glfx.peers.worker", str(self.folder / "job.pkl"),
+                                      str(self.folder)], env=child_env(self.lib), stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=self._err, text=True, bufsize=1)
+        self._answer()                                      # {"ready": true}
+        info = dict(np.load(self.folder / "info.npz", allow_pickle=False))
+        self.coverage = info["coverage"]
+        self.load_ms, self.compile_ms = float(info["load_ms"]), float(info["compile_ms"])
+        self.channels = int(info["channels"])
+        self.versions = [str(v) for v in info["versions"]]
+        self._background = None
+        if self.light == "lights":
+            from ..envmaps import evaluate
+            bg = evaluate(scene.environment, scene.camera.rays(self.width, self.height),
+                          view=scene.camera.view_matrix()).astype(np.float32)
+            self._background = (1.0 - self.coverage)[..., None] * bg    # the environment, where no object is
+
+    def _answer(self) -> dict:
+        import json
+        while True:
+            line = self.proc.stdout.readline()
+            if not line:
+                self._failed()
+            if line.startswith("GLFX "):
+                return json.loads(line[5:])
+
+    def _failed(self):
+        rc = self.proc.wait()
+        self._err.seek(0)
+        tail = "\n".join(self._err.read().strip().splitlines()[-8:])
+        why = (f" (killed by signal {-rc}: drjit aborts this way with libLLVM < {MIN_LLVM}, "
+               "or the machine ran out of memory)" if rc < 0 else "")
+        self.close()
+        raise RuntimeError(f"the Mitsuba worker failed with exit status {rc}{why}; libLLVM {self.lib}\n{tail}")
+
+    def render(self, spp: int, seed: int = 1):
+        """``(image, ms)``: ``spp`` samples per pixel with random sequence ``seed``; (H, W, 3)
+        float32 linear radiance and the worker's wall time in milliseconds."""
+        import json
+        if int(spp) < 1:
+            raise ValueError(f"spp must be >= 1; got {spp}")
+        out = self.folder / f"{self._count}.npy"
+        self._count += 1
+        try:
+            self.proc.stdin.write(json.dumps({"spp": int(spp), "seed": int(seed), "out": str(out)}) + "\n")
+            self.proc.stdin.flush()
+        except (BrokenPipeError, OSError):
+            self._failed()
+        ms = float(self._answer()["ms"])
+        img = np.load(out)
+        out.unlink()
+        if self._background is not None:
+            img = img * self.coverage[..., None] + self._background
+        if self.progress:
+            self.progress(f"[peers] Mitsuba {spp} spp (seed {seed}): {ms:.0f} ms")
+        return img, ms
+
+    def close(self):
+        if getattr(self, "proc", None) is not None and self.proc.poll() is None:
+            try:
+                self.proc.stdin.write('{"quit": true}\n')
+                self.proc.stdin.close()
+                self.proc.wait(timeout=30)
+            except (BrokenPipeError, OSError, subprocess.TimeoutExpired):
+                self.proc.kill()
+                self.proc.wait()
+        if getattr(self, "_err", None) is not None and not self._err.closed:
+            self._err.close()
+        if getattr(self, "_tmp", None) is not None:
+            self._tmp.cleanup()
+            self._tmp = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
 def sweep(scene, width: int, height: int, spp, seeds=None, *, pixel: str = "centre", lighting: str = "auto",
-          env_height: int = ENV_HEIGHT, max_depth=None, warmup: bool = True, progress=None,
-          timeout: float | None = None, time_limit_s: float | None = None) -> MitsubaRun:
+          lights: str = "auto", env_height: int = ENV_HEIGHT, max_depth=None, warmup: bool = True, progress=None,
+          time_limit_s: float | None = None) -> MitsubaRun:
     """Render ``scene`` with Mitsuba once per entry of ``spp`` in one child process.
 
     Parameters
@@ -150,6 +260,8 @@ def sweep(scene, width: int, height: int, spp, seeds=None, *, pixel: str = "cent
         ``"lights"``: only the scene's lights illuminate the objects and the environment is
         seen as the background only (glfx's ``Translucent`` shading); ``"auto"`` chooses it for
         scenes of translucent objects with lights.
+    lights : {"auto", "directional", "disc"}, default "auto"
+        How a ``Light`` becomes a Mitsuba emitter (:func:`glfx.peers.convert.to_mitsuba`).
     env_height : int, default 3072
         Rows of the environment map baked for Mitsuba.
     max_depth : int, optional
@@ -157,9 +269,7 @@ def sweep(scene, width: int, height: int, spp, seeds=None, *, pixel: str = "cent
     warmup : bool, default True
         Render 1 spp first (kernel compilation), untimed.
     progress : callable, optional
-        Called with progress lines (e.g. ``print``); the worker's lines go to stderr.
-    timeout : float, optional
-        Seconds before the child process is stopped.
+        Called with progress lines (e.g. ``print``).
     time_limit_s : float, optional
         Once a render took longer than this, the later ones are skipped (``spp`` should then
         increase): fewer images come back than were asked for.
@@ -174,44 +284,18 @@ def sweep(scene, width: int, height: int, spp, seeds=None, *, pixel: str = "cent
     seeds = list(range(1, len(spp) + 1)) if seeds is None else [int(s) for s in seeds]
     if len(seeds) != len(spp):
         raise ValueError(f"need one seed per render: {len(spp)} spp values, {len(seeds)} seeds")
-    if pixel not in PIXEL_MODES:
-        raise ValueError(f"pixel must be one of {PIXEL_MODES}; got {pixel!r}")
-    light = _lighting(scene, lighting)
-    if light == "lights" and pixel != "centre":
-        raise ValueError("lighting='lights' puts the background back at pixel centres: use pixel='centre'")
-    lib = check_available()
-    env_path = environment_file(scene.environment, scene.camera, env_height, progress) if light == "all" else None
-    job = {"scene": scene, "width": int(width), "height": int(height), "env_map": str(env_path) if env_path else None,
-           "lighting": light, "max_depth": max_depth, "pixel": pixel, "warmup": warmup,
-           "renders": [{"spp": s, "seed": k} for s, k in zip(spp, seeds)], "progress": progress is not None,
-           "time_limit_ms": None if time_limit_s is None else 1e3 * float(time_limit_s)}
-    with tempfile.TemporaryDirectory(prefix="glfx-peers-") as tmp:
-        jp, op = Path(tmp) / "job.pkl", Path(tmp) / "out.npz"
-        with open(jp, "wb") as f:
-            pickle.dump(job, f)
-        try:
-            r = subprocess.run([sys.executable, "-m", "glfx.peers.worker", str(jp), str(op)], env=child_env(lib),
-                               stdout=subprocess.PIPE, stderr=None if progress else subprocess.PIPE, text=True,
-                               timeout=timeout)
-        except subprocess.TimeoutExpired:
-            raise RuntimeError(f"Mitsuba did not finish {spp} spp at {width}x{height} in {timeout} s") from None
-        if r.returncode != 0 or not op.exists():
-            tail = "\n".join((r.stderr or "").strip().splitlines()[-8:])
-            why = (f" (killed by signal {-r.returncode}: drjit aborts this way with libLLVM < {MIN_LLVM}, "
-                   f"or the machine ran out of memory)" if r.returncode < 0 else "")
-            raise RuntimeError(f"the Mitsuba worker failed with exit status {r.returncode}{why}; libLLVM {lib}\n{tail}")
-        out = dict(np.load(op, allow_pickle=False))
-    images = out["images"].astype(np.float32)
-    cov = out["coverage"]
-    spp, seeds = spp[:len(images)], seeds[:len(images)]
-    if light == "lights":
-        from ..envmaps import evaluate
-        bg = evaluate(scene.environment, scene.camera.rays(width, height),
-                      view=scene.camera.view_matrix()).astype(np.float32)
-        images = images + (1.0 - cov)[None, ..., None] * bg[None]
-    return MitsubaRun(images=images, ms=out["ms"], spp=spp, seeds=seeds, load_ms=float(out["load_ms"]),
-                      compile_ms=float(out["compile_ms"]), coverage=cov, channels=int(out["channels"]),
-                      versions=[str(v) for v in out["versions"]])
+    images, ms = [], []
+    with Session(scene, width, height, pixel=pixel, lighting=lighting, lights=lights, env_height=env_height,
+                 max_depth=max_depth, warmup=warmup, progress=progress) as s:
+        for n, k in zip(spp, seeds):
+            if time_limit_s is not None and ms and max(ms) > 1e3 * time_limit_s:
+                break                                   # spp increase: the rest would cost more
+            img, t = s.render(n, k)
+            images.append(img)
+            ms.append(t)
+        return MitsubaRun(images=np.stack(images), ms=np.asarray(ms), spp=spp[:len(images)], seeds=seeds[:len(images)],
+                          load_ms=s.load_ms, compile_ms=s.compile_ms, coverage=s.coverage, channels=s.channels,
+                          versions=s.versions)
 
 
 def render(scene, width: int = 320, height: int = 240, spp: int = 64, seed: int = 1, **kwargs) -> np.ndarray:

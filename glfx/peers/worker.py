@@ -1,12 +1,12 @@
-"""The Mitsuba side, run as ``python -m glfx.peers.worker JOB OUT`` in its own process.
+"""The Mitsuba side, run as ``python -m glfx.peers.worker JOB FOLDER`` in its own process.
 
 Mitsuba (drjit's LLVM backend, its thread pool, its kernel cache) never enters glfx's process,
-and so never meets glfx's EGL context. The parent (:mod:`glfx.peers.mitsuba`) writes ``JOB``, a
-pickle of ``{"scene", "width", "height", "env_map" (path of a baked .npy or None), "lighting",
-"max_depth", "pixel", "renders": [{"spp", "seed"}, ...], "warmup", "time_limit_ms"}``; this process converts the
-scene once (:func:`glfx.peers.convert.to_mitsuba`, once per colour channel for dispersive glass),
-renders each entry (stopping once one took longer than ``time_limit_ms``) and writes ``OUT`` (``.npz``: ``images`` (N, H, W, 3) float32, ``ms`` (N,),
-``load_ms``, ``compile_ms``, ``coverage`` (H, W), ``versions``).
+and so never meets glfx's EGL context. The parent (:class:`glfx.peers.mitsuba.Session`) writes
+``JOB``, a pickle of ``{"scene", "width", "height", "env_map" (path of a baked .npy or None),
+"lighting", "lights", "max_depth", "pixel", "warmup"}``; this process converts the scene once
+(:func:`glfx.peers.convert.to_mitsuba`, once per colour channel for dispersive glass), then
+renders on request (:func:`serve`), so the parent can interleave Mitsuba's renders with glfx's
+frames and both are timed under the same load.
 
 Pixel sampling (``pixel``):
 
@@ -87,26 +87,43 @@ def coverage(mi, dr, scene, width, height):
     return np.array(hit, np.float32).reshape(height, width)
 
 
-def run(job: dict) -> dict:
+def serve(job: dict, folder: str, stdin=sys.stdin, stdout=sys.stdout) -> int:
+    """Load the job's scene, warm up, then render on request until told to stop.
+
+    Protocol (one JSON object per line, answers prefixed ``GLFX ``): after loading this
+    process writes ``folder/info.npz`` and answers ``{"ready": ...}``; then each request
+    ``{"spp": n, "seed": s, "out": path}`` is rendered into ``path`` (``.npy``) and answered
+    ``{"ms": wall time}``; ``{"quit": true}`` or the end of the input stops it.
+    """
+    import json
+
     import drjit as dr
     import mitsuba as mi
 
-    from .convert import dispersive, to_mitsuba
+    from .convert import dispersive, environment_dict, light_model, sun_discs, to_mitsuba
     from .install import VARIANT
     mi.set_variant(VARIANT)
     scene, w, h = job["scene"], int(job["width"]), int(job["height"])
-    env = np.load(job["env_map"], mmap_mode="r") if job.get("env_map") else None
+    lighting = job.get("lighting", "all")
     channels = (0, 1, 2) if dispersive(scene) else (None,)
     t0 = time.perf_counter()
-    scenes = [mi.load_dict(to_mitsuba(scene, w, h, env_map=env, channel=c, lighting=job.get("lighting", "all"),
+    env = None                                  # one envmap, shared by the per-channel scenes
+    if job.get("env_map"):
+        env = mi.load_dict(environment_dict(np.load(job["env_map"], mmap_mode="r")))
+    lights = job.get("lights", "auto")
+    if lights == "auto":
+        lights = light_model(scene, lighting)
+    if env is None and lights == "disc":
+        env = mi.load_dict(environment_dict(sun_discs(scene.lights)))
+    scenes = [mi.load_dict(to_mitsuba(scene, w, h, environment=env, channel=c, lighting=lighting, lights=lights,
                                       max_depth=job.get("max_depth"))) for c in channels]
     load_ms = (time.perf_counter() - t0) * 1e3
     pixel = job.get("pixel", "centre")
 
     def render(spp, seed):
         parts = []
-        for c, s in zip(channels, scenes):
-            img = render_centres(mi, dr, s, w, h, spp, seed) if pixel == "centre" else render_box(mi, s, spp, seed)
+        for c, sc in zip(channels, scenes):
+            img = render_centres(mi, dr, sc, w, h, spp, seed) if pixel == "centre" else render_box(mi, sc, spp, seed)
             parts.append(img if c is None else img[..., c])
         return parts[0] if channels == (None,) else np.stack(parts, -1)
 
@@ -115,34 +132,34 @@ def run(job: dict) -> dict:
         t0 = time.perf_counter()
         render(1, 0xFFFF)
         compile_ms = (time.perf_counter() - t0) * 1e3
-    images, ms = [], []
-    limit = job.get("time_limit_ms")
-    for r in job["renders"]:
-        if limit is not None and ms and max(ms) > limit:
-            break                                   # renders come in increasing spp: the rest cost more
+    np.savez(os.path.join(folder, "info.npz"), coverage=coverage(mi, dr, scenes[0], w, h), load_ms=load_ms,
+             compile_ms=compile_ms, channels=len(channels),
+             versions=np.asarray([mi.__version__, dr.__version__, os.environ.get("DRJIT_LIBLLVM_PATH", "")]))
+
+    def answer(obj):
+        stdout.write("GLFX " + json.dumps(obj) + "\n")
+        stdout.flush()
+    answer({"ready": True})
+    for line in stdin:
+        req = json.loads(line)
+        if req.get("quit"):
+            break
         t0 = time.perf_counter()
-        img = render(int(r["spp"]), int(r["seed"]))
-        ms.append((time.perf_counter() - t0) * 1e3)
-        images.append(img)
-        if job.get("progress"):
-            print(f"[peers] mitsuba {r['spp']} spp (seed {r['seed']}): {ms[-1]:.0f} ms", file=sys.stderr, flush=True)
-    cov = coverage(mi, dr, scenes[0], w, h)
-    return {"images": np.stack(images) if images else np.zeros((0, h, w, 3), np.float32),
-            "ms": np.asarray(ms), "load_ms": load_ms, "compile_ms": compile_ms, "coverage": cov,
-            "channels": len(channels),
-            "versions": np.asarray([mi.__version__, dr.__version__, os.environ.get("DRJIT_LIBLLVM_PATH", "")])}
+        img = render(int(req["spp"]), int(req["seed"]))
+        ms = (time.perf_counter() - t0) * 1e3
+        np.save(req["out"], img)
+        answer({"ms": ms})
+    return 0
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 2:
-        print("usage: python -m glfx.peers.worker JOB.pkl OUT.npz", file=sys.stderr)
+        print("usage: python -m glfx.peers.worker JOB.pkl FOLDER   (requests on stdin)", file=sys.stderr)
         return 2
     with open(argv[0], "rb") as f:
         job = pickle.load(f)     # written by glfx.peers.mitsuba in the parent process, never by a user
-    out = run(job)
-    np.savez(argv[1], **out)
-    return 0
+    return serve(job, argv[1])
 
 
 if __name__ == "__main__":
