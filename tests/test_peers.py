@@ -265,6 +265,7 @@ def test_glass_sphere_matches_traced_within_mitsubas_noise(gl, mitsuba_ready):
 def test_bench_peers_measures_curve_and_reference_in_one_run(gl, mitsuba_ready, tmp_path, monkeypatch):
     from glfx import bench
     monkeypatch.setattr(compare, "cache_dir", lambda: tmp_path / "cache")     # references only
+    monkeypatch.setattr(compare, "cache_dirs", lambda: [tmp_path / "cache"])
     scene = scenes.glass_sphere(subdivisions=2)
     rows = bench.run(["refraction"], width=32, height=24, frames=1, quick=True, out_dir=tmp_path / "out",
                      progress=False, scene=scene, peers={"budget": 4, "reference_spp": 16, "rounds": 1})
@@ -312,3 +313,31 @@ def test_light_gives_lambert_irradiance(mitsuba_ready, lights):
     np.testing.assert_allclose(got[dark], 0.0, atol=1e-6)           # the environment does not light it
     miss = disc < -0.05
     np.testing.assert_allclose(got[miss], envmaps.env_studio(d[miss]), rtol=1e-6)
+
+
+def test_cli_peers_status_and_render(mitsuba_ready, tmp_path, capsys):
+    from glfx import cli
+    assert cli.main(["peers", "status"]) == 0
+    assert "ready" in capsys.readouterr().out
+    out = tmp_path / "s.npy"
+    assert cli.main(["peers", "render", "sphere", "--width", "16", "--height", "12", "--spp", "2",
+                     "--out", str(out)]) == 0
+    img = np.load(out)
+    assert img.shape == (12, 16, 3) and np.isfinite(img).all() and img.max() > 0.1
+    assert cli.main(["peers", "render"]) == 2                      # no scene: a usage error
+
+
+def test_direction_map_background_gives_each_pixels_ray(mitsuba_ready):
+    """conformance.py's check, on Mitsuba's side: a lat-long map whose texels store their own
+    direction, seen by Mitsuba's camera, decodes at every pixel to glfx's pixel-centre ray."""
+    from glfx import peers
+    w, h = 60, 36
+    uv = np.stack(np.meshgrid((np.arange(256) + 0.5) / 256, (np.arange(128) + 0.5) / 128), -1)
+    env = glfx.Environment.latlong(((envmaps.latlong_dir(uv) + 1) / 2).astype(np.float32))
+    for cam in (glfx.Camera(eye=(0.3, 0.2, 0.1), target=(1.0, 0.6, 0.4), fov_y=75.0),
+                glfx.Camera(eye=(0, 0, 0), target=(0.2, -1.0, 0.1), fov_y=90.0)):
+        img = peers.render(glfx.Scene(camera=cam, environment=env, objects=[]), w, h, spp=1, env_height=1024)
+        got = img.astype(np.float64) * 2 - 1
+        got /= np.linalg.norm(got, axis=-1, keepdims=True)
+        ang = np.degrees(np.arccos(np.clip(np.sum(got * cam.rays(w, h), -1), -1, 1)))
+        assert np.percentile(ang, 99) < 1.0 and ang.max() < 3.0, (np.percentile(ang, 99), ang.max())

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .install import cache_dir
+from .install import cache_dir, cache_dirs
 
 CONVERSION_VERSION = 1
 """Bumped whenever the conversion or the sampling changes what a cached reference holds."""
@@ -130,7 +130,8 @@ def reference(scene, width: int, height: int, spp: int = 2048, *, pixel: str = "
     env_height = env_height or ENV_HEIGHT
     key = fingerprint(scene, width, height, spp=int(spp), pixel=pixel, lighting=lighting, env_height=int(env_height),
                       max_depth=max_depth, seeds=REFERENCE_SEEDS)
-    path = cache_dir() / "peers" / "refs" / f"{key}.npz"
+    path = next((d / "peers" / "refs" / f"{key}.npz" for d in cache_dirs() if (d / "peers" / "refs" / f"{key}.npz").exists()),
+                cache_dir() / "peers" / "refs" / f"{key}.npz")
     if path.exists() and not refresh:
         z = np.load(path, allow_pickle=False)
         return PeerReference(image=z["image"], a=z["a"], b=z["b"], floor_ssim=float(z["floor_ssim"]), spp=int(z["spp"]),

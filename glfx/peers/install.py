@@ -36,12 +36,23 @@ class PeerUnavailable(RuntimeError):
     """A peer renderer cannot run here; the message says what is missing and how to get it."""
 
 
-def cache_dir() -> Path:
-    """glfx's cache folder: ``$GLFX_CACHE``, else ``$XDG_CACHE_HOME/glfx``, else ``~/.cache/glfx``."""
-    if os.environ.get("GLFX_CACHE"):
-        return Path(os.environ["GLFX_CACHE"]).expanduser()
+def default_cache_dir() -> Path:
+    """``$XDG_CACHE_HOME/glfx``, else ``~/.cache/glfx``."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "glfx"
+
+
+def cache_dir() -> Path:
+    """glfx's cache folder (written to): ``$GLFX_CACHE``, else :func:`default_cache_dir`."""
+    if os.environ.get("GLFX_CACHE"):
+        return Path(os.environ["GLFX_CACHE"]).expanduser()
+    return default_cache_dir()
+
+
+def cache_dirs() -> list:
+    """Folders searched for cached files: :func:`cache_dir`, then the default one (a libLLVM
+    fetched there serves a process whose ``$GLFX_CACHE`` points elsewhere)."""
+    return list(dict.fromkeys([cache_dir(), default_cache_dir()]))
 
 
 def _llvm_major(path: str):
@@ -57,8 +68,9 @@ def _candidates():
     env = os.environ.get("DRJIT_LIBLLVM_PATH")
     if env:
         out.append((env, "DRJIT_LIBLLVM_PATH"))
-    for p in sorted(glob.glob(str(cache_dir() / "llvm" / "**" / "libLLVM*.so*"), recursive=True), reverse=True):
-        out.append((p, "glfx cache"))
+    for d in cache_dirs():
+        for p in sorted(glob.glob(str(d / "llvm" / "**" / "libLLVM*.so*"), recursive=True), reverse=True):
+            out.append((p, "glfx cache"))
     for p in sorted(glob.glob("/usr/lib/llvm-*/lib/libLLVM*.so*") + glob.glob("/usr/lib/*/libLLVM*.so*") +
                     glob.glob("/usr/lib64/libLLVM*.so*") + glob.glob("/usr/local/lib/libLLVM*.so*"), reverse=True):
         out.append((p, "system"))

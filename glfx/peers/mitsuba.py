@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .convert import ENV_HEIGHT, bake_environment, texel_directions
-from .install import PIP_HINT, PeerUnavailable, cache_dir, child_env, find_libllvm, MIN_LLVM, VARIANT
+from .install import MIN_LLVM, PIP_HINT, VARIANT, PeerUnavailable, cache_dir, cache_dirs, child_env, find_libllvm
 
 PIXEL_MODES = ("centre", "box")
 LIGHTING = ("auto", "all", "lights")
@@ -96,9 +96,11 @@ def _gl_evaluate(name):
 
 def environment_file(env, camera, height: int = ENV_HEIGHT, progress=None) -> Path:
     """Path of the environment baked for Mitsuba (``.npy``, cached in ``<cache>/peers/env``)."""
-    path = cache_dir() / "peers" / "env" / f"{_env_key(env, camera)}-{int(height)}.npy"
-    if path.exists():
-        return path
+    name = f"{_env_key(env, camera)}-{int(height)}.npy"
+    for d in cache_dirs():
+        if (d / "peers" / "env" / name).exists():
+            return d / "peers" / "env" / name
+    path = cache_dir() / "peers" / "env" / name
     t0 = time.perf_counter()
     fn = None
     if env.kind == "procedural":
