@@ -148,8 +148,8 @@ def timed(fn, frames):
 
 def sphere_scene():
     import glfx
-    from glfx import envmaps, meshes
-    env = envmaps.env_studio(envmaps.latlong_texel_dirs(512)).astype(np.float32)
+    from glfx import envmap, meshes
+    env = envmap.env_studio(envmap.latlong_texel_dirs(512)).astype(np.float32)
     return glfx.Scene(camera=glfx.Camera(eye=(0, 0, 4), fov_y=40.0), environment=glfx.Environment.latlong(env),
                       objects=[glfx.Object(meshes.sphere(1.0, 4), glfx.Glass(ior=1.5))])
 

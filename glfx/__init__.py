@@ -24,9 +24,9 @@ _LAZY = {
     "GlfxError": ("glfx.errors", "GlfxError"),
     "ContextError": ("glfx.errors", "ContextError"),
 }
-_SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmaps", "planner",
+_SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmap", "planner",
                "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
-               "scenes", "scenefile", "tour", "thickness", "refraction", "caustics", "sss", "translucent"}
+               "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss", "translucent"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 

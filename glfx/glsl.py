@@ -26,7 +26,7 @@ BUILTINS = {
 
 #: Modules whose ``TWIN_SPECS`` registries tests/test_twins.py walks: each maps a GLSL function
 #: name to how it is compared with the module's float64 twin of the same name.
-TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.refraction", "glfx.sss", "glfx.caustics")
+TWIN_MODULES = ("glfx.optics", "glfx.envmap", "glfx.thickness", "glfx.multiple_refraction", "glfx.sss", "glfx.caustics")
 
 #: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
 #: define (``{dispatcher: {define: target}}``). They have no twin of their own; the
@@ -41,21 +41,21 @@ DISPATCHERS = {
 #: in DISPATCHERS, or here.
 CHECKED_BY_IMAGE = {
     "camera_ray": "tests/test_camera.py: background rays against the CONVENTIONS ray generator",
-    "environment": "tests/test_envmaps.py: direction maps through the background pass",
-    "environment_lod": "tests/test_envmaps.py: evaluate every kind at explicit levels",
-    "latlong_sample": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
-    "latlong_sample_lod": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
-    "sphere_sample": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
-    "sphere_sample_lod": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "environment": "tests/test_envmap.py: direction maps through the background pass",
+    "environment_lod": "tests/test_envmap.py: evaluate every kind at explicit levels",
+    "latlong_sample": "tests/test_envmap.py: latlong twin (latlong_bilinear) against the GPU",
+    "latlong_sample_lod": "tests/test_envmap.py: latlong twin (latlong_bilinear) against the GPU",
+    "sphere_sample": "tests/test_envmap.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "sphere_sample_lod": "tests/test_envmap.py: sphere twin (sphere_sample_bilinear) against the GPU",
     "view_thickness": "tests/test_thickness.py: every mode against the ray-cast oracle",
     "shade_glass": "tests/test_refraction.py: single interface against the float64 shader twin",
     "shade_glass_vertex": "tests/test_refraction.py: per vertex against per fragment",
-    "shade_mirror": "tests/test_envmaps.py: dynamic cube map in a mirror; tests/test_planner.py",
-    "shade_diffuse": "tests/test_envmaps.py: dynamic cube map sees a diffuse box",
-    "shade_translucent": "tests/test_translucent.py: rungs against their float64 twins",
-    "light_depth_in": "tests/test_translucent.py: depth-map path is the sphere chord",
-    "light_path": "tests/test_translucent.py: depth-map path is the sphere chord",
-    "sss_light": "tests/test_translucent.py: lights add up",
+    "shade_mirror": "tests/test_envmap.py: dynamic cube map in a mirror; tests/test_planner.py",
+    "shade_diffuse": "tests/test_envmap.py: dynamic cube map sees a diffuse box",
+    "shade_translucent": "tests/test_sss.py: rungs against their float64 twins",
+    "light_depth_in": "tests/test_sss.py: depth-map path is the sphere chord",
+    "light_path": "tests/test_sss.py: depth-map path is the sphere chord",
+    "sss_light": "tests/test_sss.py: lights add up",
     "heightfield_sample": "tests/test_multiple_refraction.py: back-face layer against the analytic sphere",
     "heightfield_state": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
     "heightfield_pixel_size": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",

@@ -113,7 +113,7 @@ def _check_image(name, a, *, square=False, cube=False):
         raise ValueError(f"{name}: expected a numeric image array, got dtype {a.dtype}")
     if a.dtype.kind in "ui":
         raise ValueError(f"{name}: got integer dtype {a.dtype}; environment maps hold linear float radiance. "
-                         "Load 8-bit pictures with glfx.envmaps.load (it decodes sRGB) or divide by 255 and "
+                         "Load 8-bit pictures with glfx.envmap.load (it decodes sRGB) or divide by 255 and "
                          "linearise yourself")
     want = "(6, N, N, 3)" if cube else "(N, N, 3)" if square else "(H, W, 3)"
     nd = 4 if cube else 3
@@ -184,8 +184,8 @@ class Environment:
     def evaluate(self, dirs) -> np.ndarray:
         """Float64 radiance along unit world directions ``(..., 3)``: exact for procedural maps,
         the bilinear lat-long twin for lat-long maps."""
-        from . import envmaps
-        return envmaps.evaluate(self, np.asarray(dirs, np.float64))
+        from . import envmap
+        return envmap.evaluate(self, np.asarray(dirs, np.float64))
 
 
 # ----------------------------------------------------------------------------- objects

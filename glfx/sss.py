@@ -7,7 +7,7 @@ tells the cross-language test (tests/test_twins.py) how to compare them through
 ``scattering_albedo``, ``reduced_albedo``) are used, not repeated; ``jensen_fdr`` is registered
 here because its GLSL lives beside ``dipole_rd`` in ``optics/dipole.glsl``.
 
-The rungs of ``sss=`` (glfx/passes/translucent.py) are built from these pieces:
+The rungs of ``sss=`` (glfx/passes/sss.py) are built from these pieces:
 
 - ``wrap``: :func:`glfx.optics.wrap_diffuse` plus Green's :func:`scatter_band`;
   :func:`wrap_diffuse_normalised` is Hill's energy-conserving variant (shown, not a rung);

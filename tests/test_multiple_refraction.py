@@ -2,7 +2,7 @@
 
 Wyman 2005, Oliveira & Brauwers 2007 (``two-interface``), Davis & Wyman 2007 and the traced
 reference, held to float64 oracles: the analytic glass sphere, ``glfx.reference.trace_glass`` and
-``glfx.refraction.strongest_exit``. Every tolerance and SSIM floor below was measured on llvmpipe
+``glfx.multiple_refraction.strongest_exit``. Every tolerance and SSIM floor below was measured on llvmpipe
 (Mesa, 2 cores) and is written next to the value it was measured at.
 """
 import numpy as np
@@ -10,13 +10,13 @@ import pytest
 import trimesh
 
 import glfx
-from glfx import envmaps, meshes, metrics
-from glfx.passes.backfaces import (coverage, gpu_normal_distances, normal_distances, read_layer,
+from glfx import envmap, meshes, metrics
+from glfx.passes.multiple_refraction import (coverage, gpu_normal_distances, normal_distances, read_layer,
                                    refraction_exits)
-from glfx.passes.trace import build_bvh
+from glfx.passes.multiple_refraction_traced import build_bvh
 from glfx.reference import (camera_rays, descartes_deviation, glass_sphere, sphere_exit_direction,
                             trace_glass, wyman_distance_error)
-from glfx.refraction import strongest_exit
+from glfx.multiple_refraction import strongest_exit
 
 MODES = ("single", "wyman", "two-interface", "davis-wyman", "traced")
 N = 1.5
@@ -263,7 +263,7 @@ def test_total_internal_reflection_from_inside_an_object(gl):
                        objects=[glfx.Object(mesh, glfx.Glass(N))])
     size = 64
     eye, d = pixel_rays(scene, size)
-    ref = trace_glass(mesh, N, eye, d, envmaps.env_studio, max_depth=8)
+    ref = trace_glass(mesh, N, eye, d, envmap.env_studio, max_depth=8)
     img = glfx.render(scene, size, size, refraction="traced", envmap="procedural")
     err = np.abs(img - ref).max(-1)
     assert metrics.ssim(img, ref) > 0.999                 # measured 1.0000
@@ -287,7 +287,7 @@ def test_camera_inside_absorbing_glass_absorbs_from_the_eye(gl):
         return glfx.Scene(camera=cam, environment=glfx.Environment.procedural(env),
                           objects=[glfx.Object(meshes.box((3.0, 3.0, 3.0)), glass)])
     eye, d = pixel_rays(scene("studio"), size)
-    ref = trace_glass(scene("studio").objects[0].mesh, N, eye, d, envmaps.env_studio, sigma=glass.sigma())
+    ref = trace_glass(scene("studio").objects[0].mesh, N, eye, d, envmap.env_studio, sigma=glass.sigma())
     img = glfx.render(scene("studio"), size, size, refraction="traced", envmap="procedural")
     assert metrics.ssim(img, ref) > 0.999 and abs(img.mean() / ref.mean() - 1.0) < 1e-3  # was 1.77x
     # white furnace: the image-space modes see one interface from inside, so every pixel is
@@ -315,7 +315,7 @@ def test_traced_matches_the_analytic_sphere(gl):
     scene = sphere_scene(glass=glass)
     size = 64
     eye, d = pixel_rays(scene, size)
-    ref = glass_sphere(eye, d, envmaps.env_sky, radius=1.0, ior=N, sigma=glass.sigma())
+    ref = glass_sphere(eye, d, envmap.env_sky, radius=1.0, ior=N, sigma=glass.sigma())
     img = glfx.render(scene, size, size, refraction="traced", envmap="procedural")
     err = np.abs(img - ref).max(-1)
     assert metrics.ssim(img, ref) > 0.999                 # measured 0.99982

@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import glfx
-from glfx import envmaps, glsl, meshes, metrics, optics
+from glfx import envmap, glsl, meshes, metrics, optics
 from glfx.ladders.fresnel import sphere_shader_twin
-from glfx.reference.trace import first_hits
+from glfx.reference.multiple_refraction import first_hits
 
 SEED = 7
 
@@ -42,7 +42,7 @@ def random_rays(n=20000, seed=SEED):
 
 def direction_env(height=256):
     """Lat-long map storing each texel's own direction as 0.5 + 0.5 d (linear RGB)."""
-    tex = (0.5 + 0.5 * envmaps.latlong_texel_dirs(height, 2 * height)).astype(np.float32)
+    tex = (0.5 + 0.5 * envmap.latlong_texel_dirs(height, 2 * height)).astype(np.float32)
     return glfx.Environment.latlong(tex, name="directions")
 
 
@@ -127,7 +127,7 @@ def test_camera_inside_sphere_sees_tir_ring(gl):
     err = np.abs(img - expected).max(-1)
     assert err[clear].max() < 6e-3
     assert np.median(err) < 5e-4
-    mirror = envmaps.latlong_bilinear(env.data, optics.reflect(d, -P))
+    mirror = envmap.latlong_bilinear(env.data, optics.reflect(d, -P))
     assert np.abs(img - mirror).max(-1)[tir & clear].max() < 6e-3, "inside the ring R = 1: the mirror image"
 
 
@@ -148,8 +148,8 @@ def test_prism_tir_from_inside_is_exact_mirror_and_finite(gl):
     R = optics.fresnel_exact(ci, 1.5, 1.0)
     t = optics.refract(d, N, 1.5)
     tir = ~np.any(t != 0, -1)
-    refl = envmaps.latlong_bilinear(env.data, optics.reflect(d, N))
-    trans = envmaps.latlong_bilinear(env.data, np.where(tir[:, None], d, t))
+    refl = envmap.latlong_bilinear(env.data, optics.reflect(d, N))
+    trans = envmap.latlong_bilinear(env.data, np.where(tir[:, None], d, t))
     expected = (R[:, None] * refl + (1 - R[:, None]) * trans).reshape(H, W, 3)
     k = (1.0 - 1.5 ** 2 * (1.0 - ci ** 2)).reshape(H, W)
     clear = np.abs(k) > 0.04                                    # mip blur where t turns grazing

@@ -1,7 +1,7 @@
 """Tour figures of lesson 06 (multiple refractions): image-space second interfaces and the tracer.
 
 Renders use the procedural studio environment (evaluated exactly), at most 128 x 128 pixels per
-panel; the exit-direction maps come from :func:`glfx.passes.backfaces.refraction_exits` and the
+panel; the exit-direction maps come from :func:`glfx.passes.multiple_refraction.refraction_exits` and the
 float64 oracles of :mod:`glfx.reference`.
 """
 from __future__ import annotations
@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import meshes, metrics, reference
 from ..materials import Glass
-from ..passes.backfaces import coverage, refraction_exits
+from ..passes.multiple_refraction import coverage, refraction_exits
 from ..renderer import render
 from ..scene import Camera, Environment, Object, Scene
 from ..scenes import glass_sphere

@@ -10,9 +10,9 @@ import numpy as np
 
 from .. import metrics, optics, render, sss
 from ..ladders.sss import CAMERA, LIGHT, ladder_scene
-from ..passes.translucent import light_path_map
+from ..passes.sss import light_path_map
 from ..scene import Light
-from ..sss_reference import dipole_sphere_image, random_walk_slab
+from ..reference.sss import dipole_sphere_image, random_walk_slab
 from ..tour import figure
 from ..translucent import Translucent
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import caustics, envmaps, optics
+from .. import caustics, envmap, optics
 
 
 def _f(x):
@@ -20,26 +20,26 @@ def _f(x):
 
 def latlong_uv_v_flipped(d):
     """v measured from the bottom pole."""
-    uv = envmaps.latlong_uv(d)
+    uv = envmap.latlong_uv(d)
     return np.stack([uv[..., 0], 1.0 - uv[..., 1]], -1)
 
 
 def latlong_uv_no_offset(d):
     """u without the + 0.5 (the seam in the middle of the image)."""
-    uv = envmaps.latlong_uv(d)
+    uv = envmap.latlong_uv(d)
     return np.stack([uv[..., 0] - 0.5, uv[..., 1]], -1)
 
 
 def latlong_uv_mirrored(d):
     """u running the other way round (atan(-d.x, -d.z))."""
     d = _f(d)
-    return envmaps.latlong_uv(d * np.array([-1.0, 1.0, 1.0]))
+    return envmap.latlong_uv(d * np.array([-1.0, 1.0, 1.0]))
 
 
 def latlong_uv_atan_swapped(d):
     """atan(-d.z, d.x) instead of atan(d.x, -d.z)."""
     d = _f(d)
-    uv = envmaps.latlong_uv(d)
+    uv = envmap.latlong_uv(d)
     u = 0.5 + np.arctan2(-d[..., 2], d[..., 0]) / (2 * np.pi)
     return np.stack([u, uv[..., 1]], -1)
 
@@ -47,13 +47,13 @@ def latlong_uv_atan_swapped(d):
 def latlong_dir_theta_from_bottom(uv):
     """theta = pi (1 - v): the image upside down."""
     uv = _f(uv)
-    return envmaps.latlong_dir(np.stack([uv[..., 0], 1.0 - uv[..., 1]], -1))
+    return envmap.latlong_dir(np.stack([uv[..., 0], 1.0 - uv[..., 1]], -1))
 
 
 def latlong_dir_no_offset(uv):
     """phi = 2 pi u (half a turn off)."""
     uv = _f(uv)
-    return envmaps.latlong_dir(np.stack([uv[..., 0] + 0.5, uv[..., 1]], -1))
+    return envmap.latlong_dir(np.stack([uv[..., 0] + 0.5, uv[..., 1]], -1))
 
 
 # ----------------------------------------------------------------------------- refraction

@@ -1,7 +1,7 @@
 """The environment-map ladder: how much each map kind and resolution costs in error and time.
 
 The procedural studio environment is exact per direction (``envmap="procedural"`` evaluates
-the GLSL twin of :func:`glfx.envmaps.env_studio` for every ray), so a glass sphere in front of
+the GLSL twin of :func:`glfx.envmap.env_studio` for every ray), so a glass sphere in front of
 the background rendered that way is the reference, with 4 x 4 rays per pixel averaged (the
 pixel's mean radiance: a single ray per pixel aliases the sun's glint on the glass, and that
 point-sampled render is a rung of its own). Every map rung's error is the map's: its

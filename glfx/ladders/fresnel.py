@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmaps, optics
+from .. import envmap, optics
 from ..bench import Rung, ladder
 from ..materials import Glass
 
@@ -74,7 +74,7 @@ def sphere_shader_twin(camera, width, height, environment, ior=1.5, weights=None
     d, hit, n_out, inside = _sphere_hits(camera, width, height, centre, radius)
     I, N = d[hit], (-n_out if inside else n_out)[hit]
     ci = np.clip(-np.sum(N * I, -1), 0.0, 1.0)
-    env = envmaps.evaluate
+    env = envmap.evaluate
     refl = env(environment, optics.reflect(I, N))
     color = np.zeros_like(I)
     for n_k, w_k in zip(iors, w):

@@ -5,11 +5,11 @@ is a wax-like ``Translucent`` sphere of radius 1 in a black environment, lit fro
 side, so that both the lit crescent and the light coming through the object show.
 
 Reference: Jensen et al. 2001's dipole BSSRDF integrated over the EXACT sphere by float64
-quadrature (:func:`glfx.sss_reference.dipole_sphere_image`: multiple scattering only, Fresnel
+quadrature (:func:`glfx.reference.sss.dipole_sphere_image`: multiple scattering only, Fresnel
 transmittance at entry and exit, r the straight distance between entry and exit). It is the
 dipole model computed exactly, not a light-transport ground truth: on flat slabs the random walk
-(:func:`glfx.sss_reference.random_walk_slab`) agrees with the dipole's total reflectance to a
-few per cent (tests/test_translucent.py). Rungs, cheapest first: ``wrap`` (no thickness),
+(:func:`glfx.reference.sss.random_walk_slab`) agrees with the dipole's total reflectance to a
+few per cent (tests/test_sss.py). Rungs, cheapest first: ``wrap`` (no thickness),
 ``frostbite`` (a static local thickness), ``depth-map`` with Green's ``exp(-sigma_t s)`` and with
 the dipole's tail as its lookup, and the dipole summed over light-space maps of 8, 16 and 32
 texels per side (the cost grows with the square of the map size).
@@ -21,7 +21,7 @@ import numpy as np
 from ..bench import Rung, ladder
 from ..meshes import sphere
 from ..scene import Camera, Environment, Light, Object, Scene
-from ..sss_reference import dipole_sphere_image
+from ..reference.sss import dipole_sphere_image
 from ..translucent import Translucent
 
 LIGHT = Light(direction=(-0.8, -0.25, 0.55), color=(4.0, 4.0, 4.0))

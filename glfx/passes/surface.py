@@ -11,7 +11,7 @@ import numpy as np
 from ..materials import Diffuse, Glass, Mirror
 from ..planner import Effect, register_effect
 from ..renderer import executor
-from .environment import bind_env
+from .envmap import bind_env
 
 
 def dispersion_samples(material, opts):

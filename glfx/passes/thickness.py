@@ -39,7 +39,7 @@ import numpy as np
 from ..materials import Glass
 from ..planner import Effect, Pass, Plan, normalise_options, register_effect
 from ..renderer import executor
-from .environment import fullscreen
+from .envmap import fullscreen
 from .surface import object_uniforms
 
 MODES = ("two-pass", "peel", "additive", "kbuffer")

@@ -8,7 +8,7 @@ from .rays import camera_basis, camera_rays, fresnel_exact, reflect, refract
 from .sphere import (descartes_deviation, glass_sphere, sphere_exit_direction, sphere_image,
                      wyman_distance_error)
 from .thickness import raycast_layers, raycast_thickness, ray_hits, sphere_chord, thickness_image
-from .trace import first_hits, trace_glass
+from .multiple_refraction import first_hits, trace_glass
 
 __all__ = [
     "camera_basis", "camera_rays", "fresnel_exact", "reflect", "refract",

@@ -3,7 +3,7 @@
 //   s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2 with (sc, tc) from PHYSICS.md section 9.
 // Ties on edges and corners go to Z before Y before X, as Mesa's samplers break them.
 // The hardware lookup is texture(samplerCube, d); these functions spell it out for teaching
-// and for the float64 twins (glfx.envmaps.cube_face_uv, cube_dir).
+// and for the float64 twins (glfx.envmap.cube_face_uv, cube_dir).
 
 // (face, s, t) of direction d (need not be unit length; the zero vector gives face 4, (0.5, 0.5)).
 vec3 cube_face_uv(vec3 d) {

@@ -1,4 +1,4 @@
-// Analytic HDR environments, evaluated exactly per direction (twins in glfx/envmaps.py).
+// Analytic HDR environments, evaluated exactly per direction (twins in glfx/envmap.py).
 // They need no download and serve as the exact reference of the environment-map ladder.
 //   studio: sky gradient, a sun (50x the sky), a checkered ground, four coloured HDR panels
 //           (painted over the sky, so they stay saturated after tone mapping, legible through glass).

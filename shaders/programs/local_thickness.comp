@@ -2,10 +2,10 @@
 // Barre-Brisebois & Bouchard 2011's local-thickness map, per vertex: ambient occlusion of the
 // inverted normals, i.e. rays cast INTO the object along cosine-weighted directions about -N, and
 // the mean distance to the far side they meet (object space; misses, on an open mesh, are left
-// out; a vertex with no hit gets 0). Traced against the mesh's own BVH (refraction/bvh.glsl).
-// Float64 twin: glfx.sss_reference.local_thickness_raycast (trimesh).
+// out; a vertex with no hit gets 0). Traced against the mesh's own BVH (multiple_refraction/bvh.glsl).
+// Float64 twin: glfx.reference.sss.local_thickness_raycast (trimesh).
 layout(local_size_x = 64) in;
-#include "refraction/bvh.glsl"
+#include "multiple_refraction/bvh.glsl"
 layout(std430, binding = 0) readonly buffer LocalThicknessVertices { vec4 lt_vertices[]; };  // p, n per vertex
 layout(std430, binding = 1) readonly buffer LocalThicknessDirections { vec4 lt_directions[]; };  // about +z
 layout(std430, binding = 2) writeonly buffer LocalThicknessOut { float lt_out[]; };

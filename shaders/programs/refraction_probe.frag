@@ -5,7 +5,7 @@
 //   layer 1: coverage (1, or 0 where an image-space exit fell back), glass (1), TIR at entry (1)
 #include "common/camera.glsl"
 #include "optics/fresnel.glsl"
-#include "refraction/transmission.glsl"
+#include "multiple_refraction/transmission.glsl"
 in vec3 v_world;
 in vec3 v_normal;
 uniform float u_ior_inside[NUM_SAMPLES];

@@ -1,5 +1,5 @@
 #version 430 core
-// Probe of Green's depth map (glfx.passes.translucent.light_path_map): each pixel of a Translucent object
+// Probe of Green's depth map (glfx.passes.sss.light_path_map): each pixel of a Translucent object
 // gets its world position (xyz) and the path s = max(0, depth - d_in) that light u_probe_light travelled
 // inside to reach it (w), computed by the same chunk as the sss="depth-map" render. Clear value w = -1.
 #include "common/camera.glsl"

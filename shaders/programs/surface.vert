@@ -13,7 +13,7 @@ out vec3 v_normal;
 #include "surface/vertex_shading.glsl"
 #endif
 #if defined(REFRACTION_WYMAN)
-#include "refraction/wyman_vertex.glsl"
+#include "multiple_refraction/wyman_vertex.glsl"
 #endif
 #if defined(SSS_FROSTBITE)
 #include "sss/local_thickness_vertex.glsl"

@@ -10,7 +10,7 @@
 #include "optics/fresnel.glsl"
 #include "optics/refract_bec97.glsl"
 #include "optics/beer_lambert.glsl"
-#include "refraction/transmission.glsl"
+#include "multiple_refraction/transmission.glsl"
 
 #ifndef NUM_SAMPLES
 #error "NUM_SAMPLES (dispersion samples) must be defined by the planner"

@@ -9,7 +9,7 @@
 - :func:`wrap_sphere_image`, :func:`frostbite_sphere_image`: the cheap rungs' formulas on the
   exact sphere, float64 twins of the GPU rungs at the image level.
 - :func:`local_thickness_raycast`: the Frostbite precompute by trimesh ray casting (the GPU
-  computes the same rays in glfx/passes/translucent.py).
+  computes the same rays in glfx/passes/sss.py).
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from . import optics, sss
+from .. import optics, sss
 
 __all__ = ["random_walk_slab", "sphere_dipole_exitance", "dipole_sphere_image", "sphere_pixels",
            "wrap_sphere_image", "frostbite_sphere_image", "local_thickness_raycast", "cosine_directions",
@@ -353,7 +353,7 @@ def local_thickness_raycast(mesh, vertices, directions, epsilon=None):
     -------
     ndarray (len(vertices),) float64, world units; 0 where no ray hits (an open mesh).
     """
-    from .reference.trace import first_hits
+    from .multiple_refraction import first_hits
     idx = np.asarray(vertices, np.int64)
     p = np.asarray(mesh.vertices, np.float64)[idx]
     n = -np.asarray(mesh.vertex_normals, np.float64)[idx]

@@ -9,7 +9,7 @@
 // Inside or outside is decided by the geometric normal (dot(d, Ng) > 0 leaves the object hit);
 // objects must not nest or overlap, and the space between them is air (n = 1). Mirrors reflect
 // with their colour; diffuse objects end a path with the surface pass's diffuse shading.
-#include "refraction/bvh.glsl"
+#include "multiple_refraction/bvh.glsl"
 #ifndef TRACE_DEPTH
 #define TRACE_DEPTH 8
 #endif
@@ -50,7 +50,7 @@ void trace_scatter(vec3 d, vec3 N, float n1, float n2, out float R, out vec3 r, 
     t = total_internal_reflection ? r : normalize(t);
 }
 
-// As glfx.reference.trace: the shading normal, unless it sends a direction to the wrong side of
+// As glfx.reference.multiple_refraction: the shading normal, unless it sends a direction to the wrong side of
 // the geometric surface, where the geometric normal is used instead.
 void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float R, out vec3 r, out vec3 t) {
     trace_scatter(d, Ns_inc, n1, n2, R, r, t);

@@ -1,16 +1,16 @@
 // Closest hit in a bounding-volume hierarchy of the scene's world-space triangles (boxes by the
-// Kay & Kajiya 1986 slab test; median splits built in numpy by glfx/passes/trace.py), read from
+// Kay & Kajiya 1986 slab test; median splits built in numpy by glfx/passes/multiple_refraction_traced.py), read from
 // storage buffers:
 //   node i:     trace_nodes[2i] = (lo, first), trace_nodes[2i+1] = (hi, count); count > 0 is a leaf
 //               of triangles first .. first+count-1, count = 0 an inner node with children first, first+1;
 //   triangle j: trace_tris[6j .. 6j+5] = p0 (w: its object's row), e1, e2, n0, n1, n2 (vertex normals).
 // The integers are stored as float bits. Traversal keeps a stack of (node, entry distance), the
 // nearer child on top, and skips nodes entered beyond the closest hit so far.
-#include "refraction/ray_triangle.glsl"
+#include "multiple_refraction/ray_triangle.glsl"
 #ifndef TRACE_BVH_STACK
 #define TRACE_BVH_STACK 32
 #endif
-// Bindings 5, 6 (and 7 in traced.glsl) are glfx.passes.trace.BINDINGS.
+// Bindings 5, 6 (and 7 in traced.glsl) are glfx.passes.multiple_refraction_traced.BINDINGS.
 layout(std430, binding = 5) readonly buffer TraceNodes { vec4 trace_nodes[]; };
 layout(std430, binding = 6) readonly buffer TraceTriangles { vec4 trace_tris[]; };
 

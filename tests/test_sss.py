@@ -9,8 +9,8 @@ import trimesh
 
 import glfx
 from glfx import glsl, meshes, metrics, optics, sss
-from glfx import sss_reference as ref
-from glfx.passes.translucent import light_path_map, local_thickness
+from glfx.reference import sss as ref
+from glfx.passes.sss import light_path_map, local_thickness
 
 W = 64
 SPHERE = meshes.sphere(1.0, 4)
@@ -184,7 +184,7 @@ def test_no_nan_without_absorption_and_at_r_zero(gl):
 # ----------------------------------------------------------------------------- thickness
 
 def test_depth_map_path_is_the_sphere_chord(gl):
-    from glfx.passes.translucent import _texel
+    from glfx.passes.sss import _texel
     s = scene(lights=(glfx.Light(direction=(-1.0, 0.0, 0.0)),))          # lit from +x
     r = light_path_map(s, 0, W, W, sss_map_size=64)
     P, path = r["position"][r["mask"]], r["path"][r["mask"]]
@@ -270,7 +270,7 @@ def test_lights_add_up(gl, mode):
     np.testing.assert_allclose(both, a + b, atol=2e-5 * max(1.0, float(both.max())))
 
 
-def test_translucent_beside_glass_renders_in_its_cube_map(gl):
+def test_sss_beside_glass_renders_in_its_cube_map(gl):
     s = glfx.Scene(camera=CAMERA, environment=BLACK, lights=[SIDE_BACK],
                    objects=[glfx.Object(meshes.sphere(0.5, 3), glfx.Glass(), glfx.scenes.translate(-0.7, 0, 0)),
                             glfx.Object(meshes.sphere(0.5, 3), glfx.Translucent(), glfx.scenes.translate(0.7, 0, 0))])

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmaps, meshes, metrics, shaderlib
+from .. import envmap, meshes, metrics, shaderlib
 from ..materials import Diffuse, Glass, Mirror
 from ..renderer import render
 from ..scene import Camera, Environment, Object, Scene
@@ -74,7 +74,7 @@ def dynamic_cube_scene():
 
 def seam_views(size=64):
     """(fixed, naive) renders of a smooth lat-long map looking across the u seam (+Z)."""
-    smooth = envmaps.make_latlong(STUDIO, 64)
+    smooth = envmap.make_latlong(STUDIO, 64)
     scene = Scene(camera=Camera(eye=(0, 0, 0), target=(0.02, -0.05, 1.0), fov_y=60.0),
                   environment=Environment.latlong(smooth))
     fixed = render(scene, size, size)
@@ -90,7 +90,7 @@ def seam_views(size=64):
                 "column looks down -Z, the left and right edges meet at the seam (+Z, the yellow panel). Each "
                 "pole is one point stretched over a whole row.", order=10)
 def latlong_map():
-    return envmaps.make_latlong(STUDIO, 112)
+    return envmap.make_latlong(STUDIO, 112)
 
 
 @figure(LESSON, "sphere_map", title="The studio as a sphere map (Miller & Hoffman)",
@@ -98,14 +98,14 @@ def latlong_map():
                 "viewer's own direction (+Z), the whole rim is the one direction straight behind the ball (-Z).",
         order=20)
 def sphere_map():
-    return envmaps.make_sphere_map(STUDIO, 160)
+    return envmap.make_sphere_map(STUDIO, 160)
 
 
 @figure(LESSON, "cube_cross", title="The studio as a cube map (Greene), unfolded",
         caption="Six 90-degree faces in OpenGL's table, stored as seen from outside the cube: -X, +Z, +X, -Z "
                 "across, +Y above and -Y below +Z. The faces meet without seams (seamless filtering).", order=30)
 def cube_cross_figure():
-    return cube_cross(envmaps.latlong_to_cube(STUDIO, 48))
+    return cube_cross(envmap.latlong_to_cube(STUDIO, 48))
 
 
 @figure(LESSON, "mirror_each_kind", title="A mirror sphere reflecting each map kind",
@@ -175,8 +175,8 @@ def texel_profile(kind, size):
     """Texel solid angle (relative to 4 pi / number of texels) and anisotropy along a profile:
     lat-long from the equator to a pole, cube from a face centre to a corner, sphere map from the
     centre to the rim (the angle of the reflected direction from +Z). Returns (degrees, rel, aniso)."""
-    sa = envmaps.texel_solid_angles(kind, size)
-    longest, shortest = envmaps.texel_extent(kind, size)
+    sa = envmap.texel_solid_angles(kind, size)
+    longest, shortest = envmap.texel_extent(kind, size)
     aniso = longest / np.maximum(shortest, 1e-12)
     if kind == "latlong":
         rows = np.arange(size // 2, size)
@@ -184,10 +184,10 @@ def texel_profile(kind, size):
         return x, sa[rows, 0] / (4 * np.pi / sa.size), aniso[rows, 0]
     if kind == "cube":
         k = np.arange(size // 2, size)
-        d = envmaps.cube_texel_dirs(size)[4, k, k]
+        d = envmap.cube_texel_dirs(size)[4, k, k]
         return np.degrees(np.arccos(d[:, 2])), sa[4, k, k] / (4 * np.pi / sa.size), aniso[4, k, k]
     k = np.arange(size // 2, size)
-    d = envmaps.sphere_texel_dirs(size)[size // 2, k]
+    d = envmap.sphere_texel_dirs(size)[size // 2, k]
     inside = np.count_nonzero(sa)
     return np.degrees(np.arccos(np.clip(d[:, 2], -1, 1))), sa[size // 2, k] / (4 * np.pi / inside), aniso[size // 2, k]
 

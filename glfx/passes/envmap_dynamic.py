@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmaps
+from .. import envmap
 from ..materials import Glass, Mirror
 from ..planner import Effect, Pass, register_effect
 from ..renderer import EXECUTORS, Frame, executor
@@ -69,7 +69,7 @@ class FaceFrame(Frame):
     face's major axis, with its own render targets and the parent's environment map."""
 
     def __init__(self, parent, eye, face, size):
-        major, up = np.asarray(envmaps.CUBE_FACES[face][0], float), envmaps.CUBE_UP[face]
+        major, up = np.asarray(envmap.CUBE_FACES[face][0], float), envmap.CUBE_UP[face]
         cam = Camera(eye=tuple(eye), target=tuple(eye + major), up=up, fov_y=90.0)
         scene = Scene(camera=cam, environment=parent.scene.environment, objects=parent.scene.objects)
         super().__init__(parent.renderer, scene, parent.plan, size, size)
@@ -111,7 +111,7 @@ def run_dynamic_cube(frame, p):
         EXECUTORS["background"](sub, bg)
         for q in others:
             EXECUTORS["surface"](sub, q)
-        envmaps.copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
+        envmap.copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
     cube.build_mipmaps()
     cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     frame.res[f"env_dynamic[{i}]"] = {"tex": cube, "view": None, "kind": "cube"}

@@ -1,4 +1,4 @@
-"""Float64 twins of the multiple-refraction chunks (``shaders/refraction/*.glsl``), PHYSICS.md section 6.
+"""Float64 twins of the multiple-refraction chunks (``shaders/multiple_refraction/*.glsl``), PHYSICS.md section 6.
 
 Each function here has a GLSL function of the same name and argument order; ``TWIN_SPECS`` tells
 the cross-language test (tests/test_twins.py) how to compare them through
@@ -9,12 +9,12 @@ march, the BVH traversal, the tracer) cannot run in ``evaluate``; their float64 
 =================  =============================  ===========================================
 twin               chunk                          what
 =================  =============================  ===========================================
-exit_normal        refraction/exit_interface      the inward normal on T's side at an exit
-exit_direction     refraction/exit_interface      refract out, or reflect under TIR
-exit_reflectance   refraction/exit_interface      Fresnel at the exit, 1 under TIR
-wyman_distance     refraction/wyman_distance      Wyman 2005's d~
-ray_triangle       refraction/ray_triangle        Moller & Trumbore 1997, widened edges
-ray_box            refraction/ray_triangle        Kay & Kajiya 1986 slab test
+exit_normal        multiple_refraction/exit_interface      the inward normal on T's side at an exit
+exit_direction     multiple_refraction/exit_interface      refract out, or reflect under TIR
+exit_reflectance   multiple_refraction/exit_interface      Fresnel at the exit, 1 under TIR
+wyman_distance     multiple_refraction/wyman_distance      Wyman 2005's d~
+ray_triangle       multiple_refraction/ray_triangle        Moller & Trumbore 1997, widened edges
+ray_box            multiple_refraction/ray_triangle        Kay & Kajiya 1986 slab test
 =================  =============================  ===========================================
 """
 from __future__ import annotations
@@ -188,7 +188,7 @@ def ray_box(o, inv_d, lo, hi):
 def strongest_exit(mesh, ior, origins, dirs, max_depth=8):
     """Follow each ray's stronger Fresnel branch through a glass mesh in air (float64).
 
-    The counterpart of the GLSL ``trace_strongest`` (what :func:`glfx.passes.backfaces.refraction_exits`
+    The counterpart of the GLSL ``trace_strongest`` (what :func:`glfx.passes.multiple_refraction.refraction_exits`
     reports for ``refraction="traced"``), and the reference direction for the image-space modes.
 
     Parameters
@@ -359,16 +359,16 @@ def _box_hard():
 TWIN_SPECS = {
     "exit_normal": dict(sample=lambda rng, n: _without_eta(_exit_sample(rng, n)),
                         hard=lambda: _without_eta(_exit_hard()), hard_labels=_EXIT_LABELS, atol=1e-6,
-                        chunk="refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
+                        chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
     "exit_direction": dict(sample=_exit_sample, hard=_exit_hard, hard_labels=_EXIT_LABELS, atol=2e-5,
-                           chunk="refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
+                           chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
     "exit_reflectance": dict(sample=_exit_sample, hard=_exit_hard, hard_labels=_EXIT_LABELS, atol=2e-5,
-                             chunk="refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
+                             chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
     "wyman_distance": dict(sample=_wyman_sample, hard=_wyman_hard, hard_labels=_WYMAN_LABELS, atol=2e-6,
-                           rtol=2e-6, chunk="refraction/wyman_distance.glsl"),
+                           rtol=2e-6, chunk="multiple_refraction/wyman_distance.glsl"),
     "ray_triangle": dict(sample=_triangle_sample, hard=_triangle_hard, hard_labels=_TRIANGLE_LABELS,
-                         atol=1e-4, rtol=1e-4, chunk="refraction/ray_triangle.glsl"),
+                         atol=1e-4, rtol=1e-4, chunk="multiple_refraction/ray_triangle.glsl"),
     "ray_box": dict(sample=_box_sample, hard=_box_hard, hard_labels=("through", "beside", "from inside",
                                                                      "pointing away"),
-                    atol=1e-4, rtol=1e-5, chunk="refraction/ray_triangle.glsl"),
+                    atol=1e-4, rtol=1e-5, chunk="multiple_refraction/ray_triangle.glsl"),
 }

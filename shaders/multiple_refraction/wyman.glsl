@@ -4,7 +4,7 @@
 // d_V comes from the back-face layer at this pixel; d_N, the distance to the far side along -N,
 // is precomputed per vertex by ray casting (a static mesh) and interpolated (v_normal_distance).
 // Absorption uses d~, Wyman's estimate of the refracted path (too short at grazing incidence).
-#include "refraction/wyman_distance.glsl"
+#include "multiple_refraction/wyman_distance.glsl"
 in float v_normal_distance;
 
 RefractionExit wyman_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta) {

@@ -6,7 +6,7 @@
 // Fragment shaders only (gl_FragCoord); every pass that reads them also gets the camera block.
 #include "common/camera.glsl"
 #include "envmap/environment.glsl"
-#include "refraction/exit_interface.glsl"
+#include "multiple_refraction/exit_interface.glsl"
 
 #ifndef MARCH_STEPS
 #define MARCH_STEPS 32

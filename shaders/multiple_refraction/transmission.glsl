@@ -15,7 +15,7 @@ float g_refraction_coverage = 1.0;
 float refraction_coverage() { return g_refraction_coverage; }
 // Chunks shared by several modes are included here, outside the #if chain: a chunk is included
 // once per stage, so one first met inside a disabled branch would be missing from the enabled one.
-#include "refraction/heightfield.glsl"
+#include "multiple_refraction/heightfield.glsl"
 
 #if defined(REFRACTION_SINGLE)
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
@@ -23,13 +23,13 @@ vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float pat
     return environment(t);
 }
 #elif defined(REFRACTION_WYMAN)
-#include "refraction/wyman.glsl"
+#include "multiple_refraction/wyman.glsl"
 #elif defined(REFRACTION_TWO_INTERFACE)
-#include "refraction/oliveira_brauwers.glsl"
+#include "multiple_refraction/oliveira_brauwers.glsl"
 #elif defined(REFRACTION_DAVIS_WYMAN)
-#include "refraction/davis_wyman.glsl"
+#include "multiple_refraction/davis_wyman.glsl"
 #elif defined(REFRACTION_TRACED)
-#include "refraction/traced.glsl"
+#include "multiple_refraction/traced.glsl"
 #else
 #error "unknown or missing REFRACTION_* mode"
 #endif

@@ -4,7 +4,7 @@ Every object's triangles (world space, with the vertex normals the rasteriser dr
 storage buffers with a bounding-volume hierarchy built here in numpy (median splits along the
 longest axis, leaves of at most :data:`LEAF_SIZE` triangles, so a small mesh is one leaf: brute
 force). The surface pass of each glass object then traces, per pixel, the refracted and the
-reflected ray through the whole scene (``shaders/refraction/traced.glsl``): exact Fresnel
+reflected ray through the whole scene (``shaders/multiple_refraction/traced.glsl``): exact Fresnel
 branching to ``trace_depth`` interfaces, absorption along every inside segment, the environment
 at the end. At the depth limit the remaining weight goes on to the environment, so the white
 furnace holds. Its float64 twin is :func:`glfx.reference.trace_glass`.
@@ -24,7 +24,7 @@ from ..renderer import executor
 LEAF_SIZE = 4
 """Most triangles per BVH leaf."""
 BVH_STACK = 32
-"""Traversal stack of ``shaders/refraction/bvh.glsl``: the tree must be shallower."""
+"""Traversal stack of ``shaders/multiple_refraction/bvh.glsl``: the tree must be shallower."""
 TRACE_STACK = 8
 """Rays waiting on the tracer's branch stack."""
 MIN_WEIGHT = 1e-4
@@ -142,7 +142,7 @@ def scene_triangles(scene, meshes):
 
 
 def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
-    """The node and triangle buffers of ``shaders/refraction/bvh.glsl`` (float32, integers as bits).
+    """The node and triangle buffers of ``shaders/multiple_refraction/bvh.glsl`` (float32, integers as bits).
 
     Returns
     -------

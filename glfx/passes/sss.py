@@ -18,8 +18,8 @@ object alone seen by each directional light through an orthographic projection t
 bounding sphere: xyz the first surface's world position, w its Fresnel transmittance (-1 where
 empty). The depth map's light pass grows the vertices by one texel along the normal (Green's
 trick); the irradiance map's does not. The local thickness is traced once per mesh on the GPU
-(programs/local_thickness.comp, against the mesh's own BVH from glfx/passes/trace.py); its
-float64 twin is :func:`glfx.sss_reference.local_thickness_raycast` (trimesh, about 1 ms per ray,
+(programs/local_thickness.comp, against the mesh's own BVH from glfx/passes/multiple_refraction_traced.py); its
+float64 twin is :func:`glfx.reference.sss.local_thickness_raycast` (trimesh, about 1 ms per ray,
 too slow to cast 64 rays from each of thousands of vertices).
 """
 from __future__ import annotations
@@ -31,7 +31,7 @@ import numpy as np
 from .. import optics
 from ..planner import Effect, Pass, register_effect
 from ..renderer import executor
-from ..sss_reference import cosine_directions
+from ..reference.sss import cosine_directions
 from ..translucent import Translucent
 from .surface import bind_textures, object_uniforms
 
@@ -201,7 +201,7 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     """Frostbite's local thickness per vertex of ``mesh`` (object space), traced on the GPU.
 
     The mean distance to the far side along ``rays`` cosine-weighted directions about the inward
-    normal (:func:`glfx.sss_reference.cosine_directions`); cached per mesh content and ray count.
+    normal (:func:`glfx.reference.sss.cosine_directions`); cached per mesh content and ray count.
 
     Parameters
     ----------
@@ -216,7 +216,7 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     ndarray (V,) float64, object-space units; 0 where no ray meets the far side (open mesh).
     """
     from .. import context, shaderlib
-    from .trace import BVH_STACK, pack_scene
+    from .multiple_refraction_traced import BVH_STACK, pack_scene
     v = np.asarray(mesh.vertices, np.float64)
     n = np.asarray(mesh.vertex_normals, np.float64)
     f = np.asarray(mesh.faces, np.int64)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import glfx
-from glfx import envmaps as E
+from glfx import envmap as E
 from glfx import meshes, shaderlib
 
 

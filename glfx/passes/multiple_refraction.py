@@ -31,7 +31,7 @@ from ..materials import Glass
 from ..planner import Effect, Pass, register_effect
 from ..planner import plan as make_plan
 from ..renderer import EXECUTORS, Frame, default_renderer, executor
-from .environment import bind_env
+from .envmap import bind_env
 from .surface import bind_textures, object_uniforms
 
 IMAGE_SPACE_MODES = ("wyman", "two-interface", "davis-wyman")
@@ -54,7 +54,7 @@ def normal_distances(mesh) -> np.ndarray:
     ndarray, shape (V,), float64
         World units of ``mesh``; 0 where the ray along ``-N`` meets nothing (an open mesh).
     """
-    from ..reference.trace import first_hits
+    from ..reference.multiple_refraction import first_hits
     v = np.asarray(mesh.vertices, np.float64)
     n = np.asarray(mesh.vertex_normals, np.float64)
     n = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
@@ -81,7 +81,7 @@ def gpu_normal_distances(ctx, gpu_mesh) -> np.ndarray:
     import moderngl
 
     from .. import shaderlib
-    from .trace import BINDINGS, pack_scene
+    from .multiple_refraction_traced import BINDINGS, pack_scene
     m = gpu_mesh.shaded
     tri = np.asarray(m.triangles, np.float64)
     nodes, tris, _ = pack_scene(tri, np.zeros_like(tri), np.zeros(len(tri), np.int64))
