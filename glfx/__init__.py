@@ -26,7 +26,8 @@ _LAZY = {
 }
 _SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmap", "planner",
                "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
-               "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss", "translucent"}
+               "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss", "translucent",
+               "refraction", "fresnel", "dispersion", "absorption", "colour", "twin_specs"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 

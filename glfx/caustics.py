@@ -42,7 +42,7 @@ is ``E0 A mean(1 - F)`` for a sun at the zenith. Light entering water cannot und
 internal reflection (eta = 1/1.333 < 1); GSC's reverse ray (water to air, eta = 1.333) can.
 
 Each GLSL function under ``shaders/caustics/`` has a float64 twin here of the same name and
-argument order, registered in :data:`TWIN_SPECS`. The wave parameters are compile-time
+argument order, tested through :mod:`glfx.twin_specs.caustics`. The wave parameters are compile-time
 constants of the programs (:meth:`WaterSurface.defines`); time is a uniform.
 """
 from __future__ import annotations
@@ -53,11 +53,12 @@ import numbers
 import numpy as np
 
 from . import optics
+from .numerics import dot as _dot, f64 as _f64
 
 __all__ = ["WaterSurface", "WaterCaustics", "water_height", "water_gradient", "water_normal",
            "refract_to_floor", "caustic_weight", "area_ratio", "triangle_area_ratio", "gsc_angle",
            "gsc_sun", "box_filter", "pool_tiles", "floor_flux", "etendue_limit", "N_WATER", "SUN_RADIUS_DEG",
-           "HALO_RADIUS_DEG", "HALO_LEVEL", "WATER_SIGMA", "GSC_NO_SUN", "METHODS", "TWIN_SPECS"]
+           "HALO_RADIUS_DEG", "HALO_LEVEL", "WATER_SIGMA", "GSC_NO_SUN", "METHODS", "TWIN_SURFACE"]
 
 N_WATER = 1.333
 """Refractive index of water (PHYSICS.md section 4: a constant is adequate for teaching)."""
@@ -77,14 +78,6 @@ GSC_NO_SUN = math.pi / 2
 METHODS = ("gsc", "mesh", "photons")
 AREAS = ("derivatives", "geometry")
 MAX_WAVES = 32
-
-
-def _f64(x):
-    return np.asarray(x, dtype=np.float64)
-
-
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
 
 
 def etendue_limit(n_water=N_WATER, sun_radius_deg=SUN_RADIUS_DEG):
@@ -1019,187 +1012,3 @@ def _gpu_cache(ctx):
     if id(ctx) not in _caches:
         _caches[id(ctx)] = GpuCache(ctx, limit=24)
     return _caches[id(ctx)]
-
-
-# ----------------------------------------------------------------------------- twin specs
-
-def _f32(a):
-    return np.asarray(a, dtype=np.float32).astype(np.float64)
-
-
-def _unit(v):
-    v = _f64(v)
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-def _tilted(tilt_deg, azimuth_deg):
-    """Upward unit normals tilted ``tilt`` degrees from +Y toward azimuth (from +X to +Z)."""
-    t, a = np.radians(tilt_deg), np.radians(azimuth_deg)
-    return np.stack([np.sin(t) * np.cos(a), np.cos(t), np.sin(t) * np.sin(a)], axis=-1)
-
-
-def _downward(angle_deg, azimuth_deg):
-    """Light directions ``angle`` degrees from straight down."""
-    n = _tilted(angle_deg, azimuth_deg)
-    return n * np.array([1.0, -1.0, 1.0])
-
-
-def _rows(rows, names, labels_at=0):
-    labels = [r[labels_at] for r in rows]
-
-    def hard():
-        return {n: _f32([r[i + 1] for r in rows]) for i, n in enumerate(names)}
-    return labels, hard
-
-
-def _surface_sample(rng, n):
-    return {"x": _f32(rng.uniform(-2.0, 2.0, n)), "z": _f32(rng.uniform(-2.0, 2.0, n)),
-            "t": _f32(rng.uniform(0.0, 10.0, n))}
-
-
-_SURFACE_LABELS, _surface_hard = _rows([
-    ("origin, t = 0", 0.0, 0.0, 0.0),
-    ("patch corner", 0.5, 0.5, 0.0),
-    ("far from the origin", 20.0, -20.0, 0.0),
-    ("late time", 0.25, -0.75, 60.0),
-], ("x", "z", "t"))
-
-
-def _floor_sample(rng, n):
-    xz = rng.uniform(-1.0, 1.0, (n, 2))
-    S = np.stack([xz[:, 0], rng.uniform(-0.02, 0.02, n), xz[:, 1]], axis=-1)
-    N = _tilted(rng.uniform(0.0, 40.0, n), rng.uniform(0.0, 360.0, n))
-    L = _downward(rng.uniform(0.0, 40.0, n), rng.uniform(0.0, 360.0, n))
-    return {"S": _f32(S), "N": _f32(N), "light_dir": _f32(L), "eta": _f32(np.full(n, 1 / N_WATER)),
-            "floor_y": _f32(rng.uniform(-3.0, -0.5, n))}
-
-
-_FLOOR_ROWS = [
-    ("sun at the zenith, flat water: straight down", (0.1, 0.0, 0.2), (0, 1, 0), (0, -1, 0), 1 / N_WATER, -1.0),
-    ("oblique sun, flat water: Snell", (0.0, 0.0, 0.0), (0, 1, 0), tuple(_downward(40.0, 0.0)), 1 / N_WATER, -1.0),
-    ("steep facet (70 deg)", (0.0, 0.01, 0.0), tuple(_tilted(70.0, 30.0)), (0, -1, 0), 1 / N_WATER, -2.0),
-    ("grazing sun (85 deg) on flat water", (0.0, 0.0, 0.0), (0, 1, 0), tuple(_downward(85.0, 90.0)), 1 / N_WATER,
-     -1.0),
-    ("facet facing away from the light", (0.3, 0.0, -0.3), tuple(_tilted(60.0, 0.0)), tuple(_downward(70.0, 0.0)),
-     1 / N_WATER, -1.0),
-    ("eta > 1: total internal reflection", (0.0, 0.0, 0.0), tuple(_tilted(60.0, 0.0)), (0, -1, 0), 1.5, -1.0),
-    ("index matched (eta = 1)", (0.2, 0.0, 0.2), tuple(_tilted(20.0, 45.0)), tuple(_downward(30.0, 10.0)), 1.0, -1.0),
-]
-_FLOOR_LABELS, _floor_hard = _rows(_FLOOR_ROWS, ("S", "N", "light_dir", "eta", "floor_y"))
-
-
-def _weight_sample(rng, n):
-    N = _tilted(rng.uniform(0.0, 60.0, n), rng.uniform(0.0, 360.0, n))
-    L = _downward(rng.uniform(0.0, 70.0, n), rng.uniform(0.0, 360.0, n))
-    return {"light_dir": _f32(L), "N": _f32(N), "n_water": _f32(rng.uniform(1.0, 1.8, n)),
-            "sigma": _f32(rng.uniform(0.0, 2.0, (n, 3))), "path": _f32(rng.uniform(0.0, 5.0, n))}
-
-
-_WEIGHT_LABELS, _weight_hard = _rows([
-    ("normal incidence: 1 - R0 = 0.980", (0, -1, 0), (0, 1, 0), N_WATER, (0, 0, 0), 1.0),
-    ("pure water over 1 m", (0, -1, 0), (0, 1, 0), N_WATER, WATER_SIGMA, 1.0),
-    ("grazing 89 deg", tuple(_downward(89.0, 0.0)), (0, 1, 0), N_WATER, (0, 0, 0), 1.0),
-    ("facet facing away: 0", tuple(_downward(70.0, 0.0)), tuple(_tilted(60.0, 0.0)), N_WATER, (0, 0, 0), 1.0),
-    ("tilted facet toward the light: beam > 1", tuple(_downward(40.0, 180.0)), tuple(_tilted(30.0, 0.0)), N_WATER,
-     (0, 0, 0), 1.0),
-    ("sigma d capped at 80", (0, -1, 0), (0, 1, 0), N_WATER, (1e3, 50.0, 0.0), 10.0),
-    ("index matched: no reflection", (0, -1, 0), tuple(_tilted(10.0, 0.0)), 1.0, (0, 0, 0), 0.0),
-], ("light_dir", "N", "n_water", "sigma", "path"))
-
-
-def _ratio_sample(rng, n):
-    return {"dsdx": _f32(rng.normal(0.0, 0.01, (n, 2))), "dsdy": _f32(rng.normal(0.0, 0.01, (n, 2))),
-            "pixel_area": _f32(rng.uniform(1e-5, 2e-4, n)), "max_ratio": _f32(np.full(n, 1e3))}
-
-
-_RATIO_LABELS, _ratio_hard = _rows([
-    ("flat: one source pixel per pixel", (0.01, 0.0), (0.0, 0.01), 1e-4, 8e4),
-    ("folded sheet (mirrored): |det|", (0.0, 0.01), (0.01, 0.0), 1e-4, 8e4),
-    ("stretched to nothing: 0", (0.0, 0.0), (0.0, 0.01), 1e-4, 8e4),
-    ("cusp: clamped", (1.0, 0.0), (0.0, 1.0), 1e-4, 8e4),
-    ("inf derivatives: clamped", (np.inf, 0.0), (0.0, 1.0), 1e-4, 8e4),
-], ("dsdx", "dsdy", "pixel_area", "max_ratio"))
-
-
-def _triangle_sample(rng, n):
-    a0 = rng.uniform(0.0, 1.0, (n, 2))
-    b0, c0 = a0 + rng.uniform(-0.01, 0.01, (n, 2)), a0 + rng.uniform(-0.01, 0.01, (n, 2))
-    off = rng.uniform(-0.2, 0.2, (n, 2))
-    J = rng.normal(0.0, 1.0, (n, 2, 2)) + np.eye(2)
-
-    def land(p):
-        return a0 + off + np.einsum("nij,nj->ni", J, p - a0)
-    return {"a0": _f32(a0), "b0": _f32(b0), "c0": _f32(c0), "a1": _f32(land(a0)), "b1": _f32(land(b0)),
-            "c1": _f32(land(c0)), "max_ratio": _f32(np.full(n, 1e3))}
-
-
-_TRIANGLE_LABELS, _triangle_hard = _rows([
-    ("identity: 1", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0.01, 0), (0, 0.01), 8e4),
-    ("folded (reversed winding): positive", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0, 0.01), (0.01, 0), 8e4),
-    ("focused 4x", (0, 0), (0.02, 0), (0, 0.02), (0.3, 0.3), (0.31, 0.3), (0.3, 0.31), 8e4),
-    ("collapsed to a line (cusp): max_ratio", (0, 0), (0.01, 0), (0, 0.01), (0, 0), (0.01, 0), (0.02, 0), 8e4),
-    ("collapsed to a point: max_ratio", (0, 0), (0.01, 0), (0, 0.01), (0.5, 0.5), (0.5, 0.5), (0.5, 0.5), 8e4),
-], ("a0", "b0", "c0", "a1", "b1", "c1", "max_ratio"))
-
-
-def _gsc_angle_sample(rng, n):
-    tilt = rng.uniform(0.0, 70.0, n)
-    tilt = np.where(np.abs(tilt - 48.6) < 1.0, tilt - 2.0, tilt)   # the critical angle's sqrt(k ~ 0)
-    return {"N": _f32(_tilted(tilt, rng.uniform(0.0, 360.0, n))), "eta": _f32(np.full(n, N_WATER))}
-
-
-_GSC_ANGLE_LABELS, _gsc_angle_hard = _rows([
-    ("flat water: 0", (0, 1, 0), N_WATER),
-    ("small tilt 0.5 deg: about 0.17 deg", tuple(_tilted(0.5, 0.0)), N_WATER),
-    ("tilt 30 deg", tuple(_tilted(30.0, 120.0)), N_WATER),
-    ("tilt 47 deg, just below critical", tuple(_tilted(47.0, 0.0)), N_WATER),
-    ("tilt 50 deg: total internal reflection, pi/2", tuple(_tilted(50.0, 0.0)), N_WATER),
-    ("index matched: 0", tuple(_tilted(20.0, 0.0)), 1.0),
-], ("N", "eta"))
-
-
-def _gsc_sun_sample(rng, n):
-    rs, rh = math.radians(SUN_RADIUS_DEG), math.radians(HALO_RADIUS_DEG)
-    a = rng.uniform(0.0, 1.3 * rh, n)
-    a = np.where(np.abs(a - rs) < 1e-5, a + 2e-5, a)   # the disc's edge is a step
-    return {"angle": _f32(a), "sun_radius": _f32(np.full(n, rs)), "halo_radius": _f32(np.full(n, rh))}
-
-
-_RS, _RH = math.radians(SUN_RADIUS_DEG), math.radians(HALO_RADIUS_DEG)
-_GSC_SUN_LABELS, _gsc_sun_hard = _rows([
-    ("centre of the disc", 0.0, _RS, _RH),
-    ("inside the disc edge", 0.99 * _RS, _RS, _RH),
-    ("halo just outside the disc", 1.01 * _RS, _RS, _RH),
-    ("halo half way", 0.5 * (_RS + _RH), _RS, _RH),
-    ("beyond the halo: 0", 2.0 * _RH, _RS, _RH),
-    ("no sun (TIR angle pi/2): 0", GSC_NO_SUN, _RS, _RH),
-], ("angle", "sun_radius", "halo_radius"))
-
-
-def _spec(sample, hard, labels, atol, chunk, rtol=0.0, defines=None):
-    s = {"sample": sample, "hard": hard, "hard_labels": labels, "atol": atol, "rtol": rtol, "chunk": chunk}
-    if defines:
-        s["defines"] = defines
-    return s
-
-
-_SURFACE_DEFINES = TWIN_SURFACE.defines()
-TWIN_SPECS = {
-    "water_height": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 2e-6, "caustics/water_surface.glsl",
-                          defines=_SURFACE_DEFINES),
-    "water_gradient": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 5e-5, "caustics/water_surface.glsl",
-                            defines=_SURFACE_DEFINES),
-    "water_normal": _spec(_surface_sample, _surface_hard, _SURFACE_LABELS, 5e-5, "caustics/water_surface.glsl",
-                          defines=_SURFACE_DEFINES),
-    "refract_to_floor": _spec(_floor_sample, _floor_hard, _FLOOR_LABELS, 2e-5, "caustics/refract_to_floor.glsl",
-                              rtol=2e-5),
-    "caustic_weight": _spec(_weight_sample, _weight_hard, _WEIGHT_LABELS, 2e-6, "caustics/caustic_irradiance.glsl",
-                            rtol=1e-5),
-    "area_ratio": _spec(_ratio_sample, _ratio_hard, _RATIO_LABELS, 1e-6, "caustics/area_ratio.glsl", rtol=1e-5),
-    "triangle_area_ratio": _spec(_triangle_sample, _triangle_hard, _TRIANGLE_LABELS, 1e-6,
-                                 "caustics/area_ratio.glsl", rtol=2e-3),
-    "gsc_angle": _spec(_gsc_angle_sample, _gsc_angle_hard, _GSC_ANGLE_LABELS, 2e-6, "caustics/gsc_sun.glsl",
-                       rtol=1e-5),
-    "gsc_sun": _spec(_gsc_sun_sample, _gsc_sun_hard, _GSC_SUN_LABELS, 1e-6, "caustics/gsc_sun.glsl"),
-}
-"""Cross-language test registry: GLSL function name -> how to compare it with its twin."""

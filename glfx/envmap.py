@@ -2,8 +2,8 @@
 sampling twins, texel geometry, and the GPU side (upload, conversion between lat-long, cube and
 sphere maps, read-back, lookups at given directions).
 
-Twins (same names and argument order as the GLSL in ``shaders/envmap/``, registered in
-:data:`TWIN_SPECS`): ``latlong_uv``, ``latlong_dir``, ``sphere_uv``, ``sphere_dir``,
+Twins (same names and argument order as the GLSL in ``shaders/envmap/``, tested through
+:mod:`glfx.twin_specs.envmap`): ``latlong_uv``, ``latlong_dir``, ``sphere_uv``, ``sphere_dir``,
 ``cube_face_uv``, ``cube_dir``, ``env_white``, ``env_sky``, ``env_panel``, ``env_studio``.
 The sampling twins ``latlong_bilinear``, ``sphere_sample_bilinear`` and ``cube_sample_bilinear``
 reproduce the GPU's level-0 bilinear lookups (seamless across cube faces). Map conventions are
@@ -12,6 +12,7 @@ those of CONVENTIONS.md; the cube face table is PHYSICS.md section 9.
 from __future__ import annotations
 
 import numpy as np
+from .numerics import smoothstep as _smoothstep
 
 PI = np.pi
 SUN_DIR = np.array([0.4, 0.5, -0.6]) / np.linalg.norm([0.4, 0.5, -0.6])
@@ -176,11 +177,6 @@ def cube_dir(face, st):
 
 
 # ----------------------------------------------------------------------------- procedural twins
-
-def _smoothstep(e0, e1, x):
-    t = np.clip((x - e0) / (e1 - e0), 0.0, 1.0)
-    return t * t * (3 - 2 * t)
-
 
 def env_white(d):
     """Uniform radiance 1 (the white furnace).
@@ -857,116 +853,3 @@ def lookup(env, dirs, *, lod=0.0, view=None, nearest=False, ctx=None):
         for o in (fbo, out, dtex) + ((src,) if src is not None else ()):
             o.release()
     return res.reshape(d.shape).copy()
-
-
-# ----------------------------------------------------------------------------- twin registry
-
-def _f32(a):
-    """Round to float32 first, so the GLSL and numpy twins see the same inputs."""
-    return np.asarray(a, np.float32).astype(np.float64)
-
-
-def _unit_dirs(rng, n):
-    d = rng.normal(size=(n, 3))
-    return d / np.linalg.norm(d, axis=-1, keepdims=True)
-
-
-def _rows(rows, names):
-    """(labels, hard) of a table of ``(label, value, ...)`` rows, one value per parameter."""
-    labels = [r[0] for r in rows]
-
-    def hard():
-        return {p: _f32([r[1 + k] for r in rows]) for k, p in enumerate(names)}
-    return labels, hard
-
-
-def _nrm(*v):
-    v = np.asarray(v, np.float64)
-    return tuple(v / np.linalg.norm(v))
-
-
-_DIR_ROWS = [
-    ("north pole +Y", (0.0, 1.0, 0.0)), ("south pole -Y", (0.0, -1.0, 0.0)),
-    ("-Z (centre column, sphere-map centre's opposite)", (0.0, 0.0, -1.0)),
-    ("+Z (the u seam)", (0.0, 0.0, 1.0)),
-    ("just left of the seam", _nrm(-1e-4, 0.0, 1.0)), ("just right of the seam", _nrm(1e-4, 0.0, 1.0)),
-    ("+X (u = 0.75)", (1.0, 0.0, 0.0)), ("-X (u = 0.25)", (-1.0, 0.0, 0.0)),
-    ("near the north pole", _nrm(1e-5, 1.0, 1e-5)), ("near the south pole", _nrm(-1e-5, -1.0, 2e-5)),
-    ("horizon toward the sun", _nrm(SUN_DIR[0], 0.0, SUN_DIR[2])), ("the sun", tuple(SUN_DIR)),
-    ("3 degrees off the sun (edge of its disc)", tuple(latlong_dir(latlong_uv(SUN_DIR) + [0.0, 3.0 / 180]))),
-    ("just below the horizon", _nrm(0.3, -1e-4, -1.0)), ("ground at 45 degrees", _nrm(0.0, -1.0, -1.0)),
-    ("cube edge x = y", _nrm(1.0, 1.0, 0.0)), ("cube corner x = y = z", _nrm(1.0, 1.0, 1.0)),
-    ("cube edge -x = z", _nrm(-1.0, 0.0, 1.0)),
-]
-_DIR_LABELS, _dir_hard = _rows(_DIR_ROWS, ("d",))
-_SPHERE_ROWS = [
-    ("toward the viewer +Z (centre)", (0.0, 0.0, 1.0)),
-    ("rim singularity r = (0, 0, -1)", (0.0, 0.0, -1.0)),
-    ("just off the singularity", _nrm(1e-3, 0.0, -1.0)), ("very close to it", _nrm(0.0, 1e-6, -1.0)),
-    ("+X (s = 1/2 + 1/(2 sqrt 2))", (1.0, 0.0, 0.0)), ("+Y", (0.0, 1.0, 0.0)), ("-Y", (0.0, -1.0, 0.0)),
-    ("diagonal away from the viewer", _nrm(1.0, 1.0, -1.0)),
-]
-_SPHERE_LABELS, _sphere_hard = _rows(_SPHERE_ROWS, ("r",))
-_ST_ROWS = [
-    ("centre", (0.5, 0.5)), ("rim +s", (1.0, 0.5)), ("rim -t", (0.5, 0.0)), ("outside the disc", (1.0, 1.0)),
-    ("corner 0, 0", (0.0, 0.0)), ("just inside the rim", (0.5 + 0.4999, 0.5)),
-]
-_ST_LABELS, _st_hard = _rows(_ST_ROWS, ("st",))
-_UV_ROWS = [
-    ("u = 0, v = 0 (pole, seam)", (0.0, 0.0)), ("u = 0.5, v = 0 (north pole)", (0.5, 0.0)),
-    ("u = 1, v = 1 (south pole, seam)", (1.0, 1.0)), ("u = 0 (seam, +Z)", (0.0, 0.5)), ("u = 1 (seam, +Z)", (1.0, 0.5)),
-    ("u = 0.75 (+X)", (0.75, 0.5)), ("centre -Z", (0.5, 0.5)), ("u outside [0, 1] wraps", (1.25, 0.25)),
-]
-_UV_LABELS, _uv_hard = _rows(_UV_ROWS, ("uv",))
-_CUBE_DIR_ROWS = [(f"face {CUBE_FACE_NAMES[f]} at {st}", f, st)
-                  for f in range(6) for st in ((0.5, 0.5), (0.0, 0.0), (1.0, 0.25))]
-_CUBE_DIR_LABELS = [r[0] for r in _CUBE_DIR_ROWS]
-
-
-def _cube_dir_hard():
-    return {"face": np.array([r[1] for r in _CUBE_DIR_ROWS], np.int32), "st": _f32([r[2] for r in _CUBE_DIR_ROWS])}
-
-
-_PANEL_ROWS = [
-    ("centre of a panel", 0.0, 0.25, 0.0, 0.25, 0.35, 0.22), ("on its edge", 0.33, 0.25, 0.0, 0.25, 0.35, 0.22),
-    ("outside", 1.0, -0.5, 0.0, 0.25, 0.35, 0.22), ("across the azimuth wrap", -3.1, 0.15, PI, 0.15, 0.45, 0.25),
-]
-_PANEL_LABELS, _panel_hard = _rows(_PANEL_ROWS, ("az", "el", "az0", "el0", "hw", "hh"))
-
-
-def _spec(sample, hard, labels, atol, chunk, rtol=0.0):
-    return {"sample": sample, "hard": hard, "hard_labels": labels, "atol": atol, "rtol": rtol, "chunk": chunk}
-
-
-def _dirs_sample(rng, n):
-    return {"d": _f32(_unit_dirs(rng, n))}
-
-
-def _panel_sample(rng, n):
-    return {"az": _f32(rng.uniform(-PI, PI, n)), "el": _f32(rng.uniform(-1.2, 1.2, n)),
-            "az0": _f32(rng.uniform(-PI, PI, n)), "el0": _f32(rng.uniform(-0.5, 0.5, n)),
-            "hw": _f32(rng.uniform(0.1, 0.6, n)), "hh": _f32(rng.uniform(0.1, 0.6, n))}
-
-
-TWIN_SPECS = {
-    # u wraps at the seam: a direction a float32 rounding away from +Z can land on u = 0 or 1,
-    # so the random samples are the same unit vectors in both languages (rounded to float32).
-    "latlong_uv": _spec(_dirs_sample, _dir_hard, _DIR_LABELS, 2e-6, "envmap/latlong.glsl"),
-    "latlong_dir": _spec(lambda rng, n: {"uv": _f32(rng.uniform(0, 1, (n, 2)))}, _uv_hard, _UV_LABELS, 2e-6,
-                         "envmap/latlong.glsl"),
-    "sphere_uv": _spec(lambda rng, n: {"r": _f32(_unit_dirs(rng, n))}, _sphere_hard, _SPHERE_LABELS, 2e-5,
-                       "envmap/sphere.glsl"),
-    "sphere_dir": _spec(lambda rng, n: {"st": _f32(rng.uniform(-0.1, 1.1, (n, 2)))}, _st_hard, _ST_LABELS, 2e-5,
-                        "envmap/sphere.glsl"),
-    "cube_face_uv": _spec(_dirs_sample, _dir_hard, _DIR_LABELS, 2e-6, "envmap/cube.glsl"),
-    "cube_dir": _spec(lambda rng, n: {"face": rng.integers(0, 6, n).astype(np.int32),
-                                      "st": _f32(rng.uniform(0, 1, (n, 2)))}, _cube_dir_hard, _CUBE_DIR_LABELS,
-                      2e-6, "envmap/cube.glsl"),
-    "env_white": _spec(_dirs_sample, _dir_hard, _DIR_LABELS, 0.0, "envmap/procedural.glsl"),
-    # relative 1e-3: Mesa's float32 pow() in the sun's glow, and the sun disc's 1-degree edge
-    "env_sky": _spec(_dirs_sample, _dir_hard, _DIR_LABELS, 5e-4, "envmap/procedural.glsl", rtol=1e-3),
-    "env_panel": _spec(_panel_sample, _panel_hard, _PANEL_LABELS, 1e-4, "envmap/procedural.glsl"),
-    "env_studio": _spec(_dirs_sample, _dir_hard, _DIR_LABELS, 5e-4, "envmap/procedural.glsl", rtol=1e-3),
-}
-"""Cross-language test registry (walked by tests/test_twins.py): GLSL function name -> sample
-and hard inputs, and the tolerance between the float32 GLSL and the float64 twin."""

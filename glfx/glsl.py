@@ -24,9 +24,10 @@ BUILTINS = {
     "normalize": shaderlib.FunctionSig("normalize", "<builtin>", "vec3", (("vec3", "x"),)),
 }
 
-#: Modules whose ``TWIN_SPECS`` registries tests/test_twins.py walks: each maps a GLSL function
-#: name to how it is compared with the module's float64 twin of the same name.
-TWIN_MODULES = ("glfx.optics", "glfx.envmap", "glfx.thickness", "glfx.multiple_refraction", "glfx.sss", "glfx.caustics")
+#: The modules that hold the float64 twins, one per slide (``glfx.optics`` gathers the first five).
+#: How each twin is compared with its GLSL function: :mod:`glfx.twin_specs` (tests/test_twins.py).
+TWIN_MODULES = ("glfx.refraction", "glfx.fresnel", "glfx.dispersion", "glfx.absorption", "glfx.sss", "glfx.envmap",
+                "glfx.thickness", "glfx.multiple_refraction", "glfx.caustics")
 
 #: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
 #: define (``{dispatcher: {define: target}}``). They have no twin of their own; the
@@ -37,7 +38,7 @@ DISPATCHERS = {
 
 #: GLSL functions that read textures, uniforms or whole-pass state, so ``evaluate`` cannot feed
 #: them from numpy arrays: each is held to a float64 reference at image level instead, in the
-#: named test. tests/test_twins.py requires every chunk function to be in a TWIN_SPECS registry,
+#: named test. tests/test_twins.py requires every chunk function to be in :func:`glfx.twin_specs.registry`,
 #: in DISPATCHERS, or here.
 CHECKED_BY_IMAGE = {
     "camera_ray": "tests/test_camera.py: background rays against the CONVENTIONS ray generator",

@@ -1,7 +1,7 @@
 """Float64 twins of the multiple-refraction chunks (``shaders/multiple_refraction/*.glsl``), PHYSICS.md section 6.
 
-Each function here has a GLSL function of the same name and argument order; ``TWIN_SPECS`` tells
-the cross-language test (tests/test_twins.py) how to compare them through
+Each function here has a GLSL function of the same name and argument order; :mod:`glfx.twin_specs.multiple_refraction`
+tells the cross-language test (tests/test_twins.py) how to compare them through
 :func:`glfx.glsl.evaluate`. The chunks that read textures or storage buffers (the heightfield
 march, the BVH traversal, the tracer) cannot run in ``evaluate``; their float64 counterparts are
 :func:`strongest_exit` here and :func:`glfx.reference.trace_glass`, compared image against image.
@@ -22,20 +22,13 @@ from __future__ import annotations
 import numpy as np
 
 from . import optics
+from .numerics import dot as _dot, f64 as _f64
 
 __all__ = ["exit_normal", "exit_direction", "exit_reflectance", "wyman_distance", "ray_triangle",
-           "ray_box", "RAY_TRIANGLE_SLACK", "strongest_exit", "TWIN_SPECS"]
+           "ray_box", "RAY_TRIANGLE_SLACK", "strongest_exit"]
 
 RAY_TRIANGLE_SLACK = 1e-5
 """Barycentric widening of every triangle: no cracks where a ray meets a shared edge or vertex."""
-
-
-def _f64(x):
-    return np.asarray(x, dtype=np.float64)
-
-
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
 
 
 # ----------------------------------------------------------------------------- leaving the glass
@@ -243,132 +236,3 @@ def strongest_exit(mesh, ior, origins, dirs, max_depth=8):
         d[idx] = np.where(stronger_reflection[:, None], reflect(d[idx], N), normalize(T))
         o[idx] = P + 1e-9 * scale * np.where(stronger_reflection[:, None], N, -N)
     return d, inside, hit_any, tir
-
-
-# ----------------------------------------------------------------------------- TWIN_SPECS
-# exit_interface.glsl calls the fresnel() dispatcher, so its entries compile with FRESNEL_EXACT.
-# Every input lies on the float32 grid. Random samples stay away from the float32-discontinuous
-# places: the critical angle at the exit (|k| < 5e-3), and for ray_triangle the widened triangle
-# border (|u|, |v|, |1 - u - v| within 1e-3 of it) and near-parallel rays.
-
-def _f32(arrays):
-    return {k: np.asarray(v, np.float64).astype(np.float32).astype(np.float64) for k, v in arrays.items()}
-
-
-def _unit(rng, n):
-    v = rng.normal(size=(n, 3))
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-def _exit_sample(rng, n):
-    T, N = _unit(rng, n), _unit(rng, n)
-    eta = rng.uniform(1.05, 2.5, n)
-    c = np.abs(_dot(T, N))
-    k = 1.0 - eta ** 2 * (1.0 - c ** 2)
-    bad = (np.abs(k) < 5e-3 * eta ** 2) | (c < 1e-3)
-    T[bad] = N[bad]                      # replace the ill-conditioned rows by normal incidence
-    return _f32({"T": T, "N_out": N, "eta_out": eta})
-
-
-def _exit_hard():
-    s = np.sin(np.radians([0.0, 30.0, 41.0, 42.0, 60.0, 89.0]))
-    T = np.stack([s, -np.sqrt(1 - s ** 2), 0 * s], -1) * np.array([1.0, -1.0, 1.0])   # moving along +y
-    rows = list(T) + [np.array([0.3, -0.9539392, 0.0])]     # a normal facing away from T
-    N = [np.array([0.0, 1.0, 0.0])] * len(rows)
-    return _f32({"T": np.array(rows), "N_out": np.array(N), "eta_out": np.full(len(rows), 1.5)})
-
-
-def _without_eta(arrays):
-    return {k: v for k, v in arrays.items() if k != "eta_out"}
-
-
-_EXIT_LABELS = ("normal exit", "30 deg", "41 deg, below critical 41.8", "42 deg, TIR", "60 deg, TIR",
-                "89 deg, TIR", "outward normal facing away from T")
-
-
-def _wyman_sample(rng, n):
-    ti = rng.uniform(0.0, np.pi / 2 - 1e-3, n)
-    eta = rng.uniform(0.3, 0.95, n)
-    tt = np.arcsin(eta * np.sin(ti))
-    return _f32({"theta_i": ti, "theta_t": tt, "eta": eta, "d_v": rng.uniform(0, 3, n), "d_n": rng.uniform(0, 3, n)})
-
-
-def _wyman_hard():
-    deg = np.radians([0.0, 5e-5, 10.0, 30.0, 45.0, 60.0, 75.0, 89.9])
-    tt = np.arcsin(np.sin(deg) / 1.5)
-    return _f32({"theta_i": deg, "theta_t": tt, "eta": np.full(len(deg), 1 / 1.5),
-                 "d_v": 2 * np.cos(deg), "d_n": np.full(len(deg), 2.0)})
-
-
-_WYMAN_LABELS = ("normal incidence (0/0, uses eta)", "5e-5 rad (below the 1e-4 switch)", "10 deg sphere",
-                 "30 deg sphere", "45 deg sphere", "60 deg sphere", "75 deg sphere", "grazing 89.9 deg")
-
-
-def _triangle_sample(rng, n):
-    p0 = rng.uniform(-1, 1, (n, 3))
-    e1, e2 = rng.uniform(-1, 1, (n, 3)), rng.uniform(-1, 1, (n, 3))
-    u, v = rng.uniform(-0.5, 1.2, n), rng.uniform(-0.5, 1.2, n)
-    target = p0 + u[:, None] * e1 + v[:, None] * e2
-    o = target + rng.uniform(-2, 2, (n, 3))
-    d = target - o
-    d *= rng.choice([-1.0, 1.0], n)[:, None]            # some triangles behind the origin
-    w = 1.0 - u - v
-    border = np.minimum(np.minimum(np.abs(u), np.abs(v)), np.abs(w)) < 1e-3
-    normal = np.cross(e1, e2)
-    cosang = np.abs(_dot(normal, d)) / (np.linalg.norm(normal, axis=-1) * np.linalg.norm(d, axis=-1))
-    keep = ~border & (cosang > 0.05)
-    d[~keep] = normal[~keep]                            # straight on, through a vertex-free point
-    o[~keep] = p0[~keep] + 0.25 * (e1[~keep] + e2[~keep]) - d[~keep]
-    return _f32({"o": o, "d": d, "p0": p0, "e1": e1, "e2": e2})
-
-
-def _triangle_hard():
-    p0, e1, e2 = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]
-    rows = [((0.25, 0.25, 1.0), (0.0, 0.0, -1.0)),      # hit from the front
-            ((0.25, 0.25, -1.0), (0.0, 0.0, 1.0)),      # hit from the back
-            ((0.25, 0.25, 1.0), (0.0, 0.0, 1.0)),       # triangle behind the origin
-            ((0.0, 0.0, 1.0), (0.0, 0.0, -1.0)),        # exactly through vertex p0
-            ((0.5, 0.5, 1.0), (0.0, 0.0, -1.0)),        # exactly on the edge u + v = 1
-            ((2.0, 2.0, 1.0), (0.0, 0.0, -1.0)),        # outside
-            ((0.25, 0.25, 1.0), (1.0, 0.0, 0.0))]       # parallel to the plane
-    o, d = (np.array([r[i] for r in rows]) for i in (0, 1))
-    m = len(rows)
-    return _f32({"o": o, "d": d, "p0": np.tile(p0, (m, 1)), "e1": np.tile(e1, (m, 1)), "e2": np.tile(e2, (m, 1))})
-
-
-_TRIANGLE_LABELS = ("front hit", "back hit", "behind the origin", "through a vertex", "on an edge",
-                    "outside", "parallel")
-
-
-def _box_sample(rng, n):
-    lo = rng.uniform(-1, 0, (n, 3))
-    hi = lo + rng.uniform(0.1, 2, (n, 3))
-    d = _unit(rng, n)
-    d = np.where(np.abs(d) < 1e-3, 1e-3, d)
-    return _f32({"o": rng.uniform(-3, 3, (n, 3)), "inv_d": 1.0 / d, "lo": lo, "hi": hi})
-
-
-def _box_hard():
-    big = 1e20                                          # a zero direction component, made tiny
-    o = np.array([[0.0, 0.0, -5.0], [2.0, 0.0, -5.0], [0.0, 0.0, 0.0], [0.0, 0.0, 5.0]])
-    inv_d = np.array([[big, big, 1.0], [big, big, 1.0], [1.0, 1.0, 1.0], [big, big, 1.0]])
-    lo, hi = np.tile([-1.0, -1.0, -1.0], (4, 1)), np.tile([1.0, 1.0, 1.0], (4, 1))
-    return _f32({"o": o, "inv_d": inv_d, "lo": lo, "hi": hi})
-
-
-TWIN_SPECS = {
-    "exit_normal": dict(sample=lambda rng, n: _without_eta(_exit_sample(rng, n)),
-                        hard=lambda: _without_eta(_exit_hard()), hard_labels=_EXIT_LABELS, atol=1e-6,
-                        chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
-    "exit_direction": dict(sample=_exit_sample, hard=_exit_hard, hard_labels=_EXIT_LABELS, atol=2e-5,
-                           chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
-    "exit_reflectance": dict(sample=_exit_sample, hard=_exit_hard, hard_labels=_EXIT_LABELS, atol=2e-5,
-                             chunk="multiple_refraction/exit_interface.glsl", defines={"FRESNEL_EXACT": True}),
-    "wyman_distance": dict(sample=_wyman_sample, hard=_wyman_hard, hard_labels=_WYMAN_LABELS, atol=2e-6,
-                           rtol=2e-6, chunk="multiple_refraction/wyman_distance.glsl"),
-    "ray_triangle": dict(sample=_triangle_sample, hard=_triangle_hard, hard_labels=_TRIANGLE_LABELS,
-                         atol=1e-4, rtol=1e-4, chunk="multiple_refraction/ray_triangle.glsl"),
-    "ray_box": dict(sample=_box_sample, hard=_box_hard, hard_labels=("through", "beside", "from inside",
-                                                                     "pointing away"),
-                    atol=1e-4, rtol=1e-5, chunk="multiple_refraction/ray_triangle.glsl"),
-}

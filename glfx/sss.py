@@ -1,15 +1,13 @@
-"""Float64 twins of the subsurface-scattering chunks (``shaders/sss/*.glsl``), PHYSICS.md section 8.
+"""Float64 twins of subsurface scattering (slide "Sub-surface Scattering"; PHYSICS.md section 8).
 
-Each function here has a GLSL function of the same name and argument order; :data:`TWIN_SPECS`
-tells the cross-language test (tests/test_twins.py) how to compare them through
-:func:`glfx.glsl.evaluate`. The slide-level formulas with twins in :mod:`glfx.optics`
-(``wrap_diffuse``, ``jensen_fdr``, ``dipole_rd``, ``dipole_total_reflectance``,
-``scattering_albedo``, ``reduced_albedo``) are used, not repeated; ``jensen_fdr`` is registered
-here because its GLSL lives beside ``dipole_rd`` in ``optics/dipole.glsl``.
+The slide-level formulas (``scattering_albedo``, ``reduced_albedo``, ``wrap_diffuse``,
+``jensen_fdr``, ``dipole_rd``, ``dipole_total_reflectance``; chunks ``optics/wrap_diffuse.glsl``
+and ``optics/dipole.glsl``, also reachable as ``glfx.optics.<name>``) and the pieces of the
+``sss=`` rungs (chunks ``shaders/sss/*.glsl``; the effect is glfx/passes/sss.py). Each function
+here that has a GLSL function has the same name and argument order; the cross-language test's
+inputs and tolerances are in :mod:`glfx.twin_specs.sss`.
 
-The rungs of ``sss=`` (glfx/passes/sss.py) are built from these pieces:
-
-- ``wrap``: :func:`glfx.optics.wrap_diffuse` plus Green's :func:`scatter_band`;
+- ``wrap``: :func:`wrap_diffuse` plus Green's :func:`scatter_band`;
   :func:`wrap_diffuse_normalised` is Hill's energy-conserving variant (shown, not a rung);
 - ``frostbite``: :func:`frostbite_back_light` times a local translucency;
 - ``depth-map``: :func:`light_space` and :func:`depth_map_path`;
@@ -22,16 +20,11 @@ import math
 
 import numpy as np
 
-from . import optics
-from .optics import _TINY, _f32_grid, _table, _unit, jensen_fdr  # the twins' input helpers
+from .numerics import dot as _dot, f64 as _f64, in_range as _in_range, non_negative as _non_negative
 
-__all__ = ["wrap_diffuse_normalised", "scatter_band", "frostbite_back_light", "light_space",
-           "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
-           "jensen_fdr", "TWIN_SPECS"]
-
-
-def _f64(x):
-    return np.asarray(x, dtype=np.float64)
+__all__ = ["scattering_albedo", "reduced_albedo", "wrap_diffuse", "jensen_fdr", "dipole_rd",
+           "dipole_total_reflectance", "wrap_diffuse_normalised", "scatter_band", "frostbite_back_light",
+           "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative"]
 
 
 def _positive(name, x, why):
@@ -41,8 +34,158 @@ def _positive(name, x, why):
     return a
 
 
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
+# ----------------------------------------------------------------------------- the slide's formulas
+
+def scattering_albedo(sigma_a, sigma_s):
+    """Single-scattering albedo ``sigma_s / (sigma_s + sigma_a)`` (scattering over extinction).
+
+    The slide's "absorption over scattering" is wrong (PHYSICS.md statement 9).
+
+    Source: PHYSICS.md statement 9.
+
+    Parameters
+    ----------
+    sigma_a : array_like (...), float64, 1/length, >= 0.
+    sigma_s : array_like (...), float64, 1/length, >= 0, sigma_a + sigma_s > 0.
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1].
+    """
+    return _albedo(sigma_a, sigma_s, "sigma_s")
+
+
+def _albedo(sigma_a, sigma_s, s_name):
+    sigma_a = _non_negative("sigma_a", sigma_a, "an absorption coefficient")
+    sigma_s = _non_negative(s_name, sigma_s, "a scattering coefficient")
+    sigma_t = sigma_a + sigma_s
+    if np.any(sigma_t <= 0.0):
+        raise ValueError(f"sigma_a + {s_name} must be > 0: the albedo of a vacuum is undefined")
+    return sigma_s / sigma_t
+
+
+def reduced_albedo(sigma_a, sigma_s_prime):
+    """Reduced albedo ``alpha' = sigma_s' / (sigma_s' + sigma_a)``, sigma_s' = (1 - g) sigma_s.
+
+    Source: Jensen et al. 2001, SIGGRAPH; PHYSICS.md statement 9.
+
+    Parameters
+    ----------
+    sigma_a : array_like (...), float64, 1/length, >= 0.
+    sigma_s_prime : array_like (...), float64, 1/length, >= 0, with a positive sum.
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1].
+    """
+    return _albedo(sigma_a, sigma_s_prime, "sigma_s_prime")
+
+
+def wrap_diffuse(n_dot_l, w):
+    """Wrap lighting ``max(0, (N.L + w) / (1 + w))`` (not energy conserving).
+
+    Source: Green, GPU Gems 1 ch. 16; PHYSICS.md section 8.
+
+    Parameters
+    ----------
+    n_dot_l : array_like (...), float64, unitless, dot(N, L) in [-1, 1].
+    w : array_like (...), float64, unitless, wrap amount in [0, 1] (0 is Lambert).
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1] for n_dot_l in [-1, 1].
+    """
+    n_dot_l = _f64(n_dot_l)
+    w = _in_range("w", w, 0.0, 1.0, "the wrap amount")
+    return np.maximum((n_dot_l + w) / (1.0 + w), 0.0)
+
+
+_JENSEN_ETA_RANGE = (1.0, 3.0)
+_JENSEN_ETA_WHY = "relative index n_medium/n_outside; the F_dr polynomial is fitted for 1 <= eta <= 3"
+
+
+def jensen_fdr(eta):
+    """Diffuse Fresnel reflectance, ``F_dr = -1.440/eta^2 + 0.710/eta + 0.668 + 0.0636 eta``.
+
+    The average internal reflectance seen by diffuse light inside a medium of relative
+    index eta (about 0 at eta = 1, 0.44 at eta = 1.3).
+
+    Source: Jensen et al. 2001, SIGGRAPH (polynomial as commonly reproduced); PHYSICS.md section 8.
+
+    Parameters
+    ----------
+    eta : array_like (...), float64, unitless, n_medium/n_outside in [1, 3].
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1).
+    """
+    eta = _in_range("eta", eta, *_JENSEN_ETA_RANGE, _JENSEN_ETA_WHY)
+    return -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta
+
+
+def _dipole_a(eta):
+    f = jensen_fdr(eta)
+    return (1.0 + f) / (1.0 - f)
+
+
+def dipole_rd(r, sigma_a, sigma_s_prime, eta):
+    """Jensen's dipole diffuse reflectance profile R_d(r).
+
+    ``sigma_t' = sigma_a + sigma_s'``, ``alpha' = sigma_s'/sigma_t'``,
+    ``sigma_tr = sqrt(3 sigma_a sigma_t')``, ``z_r = 1/sigma_t'``, ``z_v = z_r (1 + 4A/3)``,
+    ``A = (1 + F_dr)/(1 - F_dr)``, ``d_{r,v} = sqrt(r^2 + z_{r,v}^2)``,
+    ``R_d = alpha'/(4 pi) [z_r (1 + sigma_tr d_r) e^(-sigma_tr d_r)/d_r^3
+    + z_v (1 + sigma_tr d_v) e^(-sigma_tr d_v)/d_v^3]``.
+    Finite at r = 0 (z_r > 0); sigma_a = 0 is fine.
+
+    Source: Jensen, Marschner, Levoy & Hanrahan 2001, SIGGRAPH; PHYSICS.md section 8.
+
+    Parameters
+    ----------
+    r : array_like (...), float64, length (same unit as 1/sigma), distance on the surface.
+    sigma_a : array_like (...), float64, 1/length, >= 0.
+    sigma_s_prime : array_like (...), float64, 1/length, >= 0; sigma_a + sigma_s' > 0.
+    eta : array_like (...), float64, unitless, relative index in [1, 3].
+
+    Returns
+    -------
+    ndarray (...) float64 >= 0, 1/length^2.
+    """
+    r = _f64(r)
+    alpha = reduced_albedo(sigma_a, sigma_s_prime)
+    sigma_t = _f64(sigma_a) + _f64(sigma_s_prime)
+    A = _dipole_a(eta)
+    sigma_tr = np.sqrt(3.0 * _f64(sigma_a) * sigma_t)
+    z_r = 1.0 / sigma_t
+    z_v = z_r * (1.0 + 4.0 / 3.0 * A)
+    d_r = np.sqrt(r * r + z_r * z_r)
+    d_v = np.sqrt(r * r + z_v * z_v)
+    real = z_r * (1.0 + sigma_tr * d_r) * np.exp(-sigma_tr * d_r) / (d_r * d_r * d_r)
+    virtual = z_v * (1.0 + sigma_tr * d_v) * np.exp(-sigma_tr * d_v) / (d_v * d_v * d_v)
+    return alpha / (4.0 * math.pi) * (real + virtual)
+
+
+def dipole_total_reflectance(alpha_prime, eta):
+    """Total diffuse reflectance of the dipole, the closed form of the integral of R_d 2 pi r dr.
+
+    ``R = alpha'/2 (1 + e^(-4/3 A sqrt(3(1 - alpha')))) e^(-sqrt(3(1 - alpha')))``.
+
+    Source: Jensen et al. 2001 dipole integrated analytically; PHYSICS.md section 8.
+
+    Parameters
+    ----------
+    alpha_prime : array_like (...), float64, unitless, reduced albedo in [0, 1].
+    eta : array_like (...), float64, unitless, relative index in [1, 3].
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1]; exactly 1 for alpha' = 1 (nothing absorbed).
+    """
+    a = _in_range("alpha_prime", alpha_prime, 0.0, 1.0, "a reduced albedo")
+    A = _dipole_a(eta)
+    s = np.sqrt(3.0 * (1.0 - a))
+    return 0.5 * a * (1.0 + np.exp(-4.0 / 3.0 * A * s)) * np.exp(-s)
 
 
 # ----------------------------------------------------------------------------- wrap lighting
@@ -63,7 +206,7 @@ def wrap_diffuse_normalised(n_dot_l, w):
     -------
     ndarray (...) float64 in [0, 1].
     """
-    return optics.wrap_diffuse(n_dot_l, w) / (1.0 + _f64(w))
+    return wrap_diffuse(n_dot_l, w) / (1.0 + _f64(w))
 
 
 def scatter_band(diffuse, width):
@@ -183,7 +326,7 @@ def dipole_coefficients(sigma_a, sigma_s_prime, eta):
         ``sigma_tr = sqrt(3 sigma_a sigma_t')`` (1/length), ``z_r = 1/sigma_t'`` and
         ``z_v = z_r (1 + 4A/3)`` (length), ``alpha_prime = sigma_s'/sigma_t'``.
     """
-    alpha = optics.reduced_albedo(sigma_a, sigma_s_prime)
+    alpha = reduced_albedo(sigma_a, sigma_s_prime)
     sigma_t = _f64(sigma_a) + _f64(sigma_s_prime)
     f = jensen_fdr(eta)
     A = (1.0 + f) / (1.0 - f)
@@ -201,7 +344,7 @@ def dipole_profile(r, sigma_tr, z_r, z_v, alpha_prime):
     """Jensen's R_d(r) from precomputed coefficients, per channel.
 
     ``R_d = alpha'/(4 pi) sum_{z in (z_r, z_v)} z (1 + sigma_tr d) e^(-sigma_tr d) / d^3``,
-    ``d = sqrt(r^2 + z^2)``; equal to :func:`glfx.optics.dipole_rd`.
+    ``d = sqrt(r^2 + z^2)``; equal to :func:`glfx.dipole_rd`.
 
     Parameters
     ----------
@@ -227,7 +370,7 @@ def dipole_cumulative(r, sigma_tr, z_r, z_v, alpha_prime):
 
     With ``d' = r' dr' / d`` and ``d/dd (-e^(-sigma d)/d) = (1 + sigma d) e^(-sigma d)/d^2``:
     ``P(r) = alpha'/2 sum_z (e^(-sigma_tr z) - z e^(-sigma_tr d)/d)``. ``P(inf)`` is
-    :func:`glfx.optics.dipole_total_reflectance`. The dipole rung uses it for the disc around the
+    :func:`glfx.dipole_total_reflectance`. The dipole rung uses it for the disc around the
     shaded point, where point samples of the 1/r^3 peak would be poor.
 
     Parameters
@@ -246,143 +389,3 @@ def dipole_cumulative(r, sigma_tr, z_r, z_v, alpha_prime):
         d, e = _pole_terms(r, s, z)
         total = total + np.exp(-s * z) - z * e / d
     return 0.5 * _f64(alpha_prime) * total
-
-
-# ----------------------------------------------------------------------------- registry
-
-_WRAP_N_ROWS = [
-    ("Lambert (w = 0), lit", 0.5, 0.0),
-    ("Lambert (w = 0), facing away", -0.5, 0.0),
-    ("full wrap (w = 1), back side", -1.0, 1.0),
-    ("n_dot_l = -w (terminator)", -0.25, 0.25),
-    ("n_dot_l = 1, w = 1 (1/2)", 1.0, 1.0),
-    ("denormal n_dot_l", _TINY, 0.0),
-]
-_WRAP_N_LABELS, _wrap_n_hard = _table(_WRAP_N_ROWS, ("n_dot_l", "w"))
-
-
-def _wrap_n_sample(rng, n):
-    return _f32_grid({"n_dot_l": rng.uniform(-1.0, 1.0, n), "w": rng.random(n)})
-
-
-_BAND_ROWS = [
-    ("D = 0 (band starts)", 0.0, 0.3),
-    ("D = W (peak, 1)", 0.3, 0.3),
-    ("D = 2W (band ends)", 0.6, 0.3),
-    ("D beyond 2W", 0.9, 0.3),
-    ("narrow band W = 1e-3 at its peak", 1e-3, 1e-3),
-    ("wide band W = 0.5, D = 1", 1.0, 0.5),
-    ("denormal D", _TINY, 0.2),
-]
-_BAND_LABELS, _band_hard = _table(_BAND_ROWS, ("diffuse", "width"))
-
-
-def _band_sample(rng, n):
-    return _f32_grid({"diffuse": rng.random(n), "width": rng.uniform(0.02, 0.5, n)})
-
-
-_FB_ROWS = [
-    ("light straight behind, no distortion", (0, 0, 1), (0, 0, -1), (0, 0, 1), 0.0, 4.0, 1.0),
-    ("light in front (no back light)", (0, 0, 1), (0, 0, 1), (0, 0, 1), 0.2, 4.0, 1.0),
-    ("L = -N delta (bent vector is zero)", (0, 0, 1), (0, 0, -1), (0, 0, 1), 1.0, 2.0, 1.0),
-    ("grazing view, distortion 0.5", (1, 0, 0), (-0.6, 0.0, -0.8), (0, 0, 1), 0.5, 3.0, 2.0),
-    ("power 1, scale 0", (0, 0, 1), (0, 0, -1), (0, 1, 0), 0.3, 1.0, 0.0),
-    ("high power 64", (0, 0.6, 0.8), (0, 0, -1), (0, 0, 1), 0.1, 64.0, 1.0),
-]
-_FB_LABELS, _fb_hard = _table(_FB_ROWS, ("V", "L", "N", "distortion", "power", "scale"))
-
-
-def _fb_sample(rng, n):
-    return _f32_grid({"V": _unit(rng, n), "L": _unit(rng, n), "N": _unit(rng, n),
-                      "distortion": rng.uniform(0.0, 1.0, n), "power": rng.uniform(0.5, 16.0, n),
-                      "scale": rng.uniform(0.0, 4.0, n)})
-
-
-_LS_ROWS = [
-    ("the plane's centre", (0, 0, 0), (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), 1.0),
-    ("a corner of the map", (1, 1, 0.5), (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), 1.0),
-    ("behind the plane (negative depth)", (0.2, 0.1, -0.3), (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), 2.0),
-    ("oblique light, far origin", (0.3, -0.2, 0.5), (0, 4, 0), (1, 0, 0), (0, 0, 1), (0, -1, 0), 1.5),
-]
-_LS_LABELS, _ls_hard = _table(_LS_ROWS, ("P", "origin", "right", "up", "direction", "extent"))
-
-
-def _ls_sample(rng, n):
-    d = _unit(rng, n)
-    helper = np.where(np.abs(d[:, 1:2]) > 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    right = np.cross(d, helper)
-    right /= np.linalg.norm(right, axis=-1, keepdims=True)
-    up = np.cross(right, d)
-    return _f32_grid({"P": rng.uniform(-2, 2, (n, 3)), "origin": rng.uniform(-3, 3, (n, 3)), "right": right,
-                      "up": up, "direction": d, "extent": rng.uniform(0.5, 3.0, n)})
-
-
-_PATH_ROWS = [
-    ("on the lit surface (s = 0)", 1.0, 1.0),
-    ("behind by bias (clamped to 0)", 0.999, 1.0),
-    ("through a unit sphere", 2.0, 0.0),
-    ("denormal difference", 1.0, 1.0 - 1e-7),
-]
-_PATH_LABELS, _path_hard = _table(_PATH_ROWS, ("depth", "d_in"))
-
-
-def _path_sample(rng, n):
-    return _f32_grid({"depth": rng.uniform(0.0, 4.0, n), "d_in": rng.uniform(0.0, 4.0, n)})
-
-
-def _coeff_rows(sa, ssp, eta):
-    c = dipole_coefficients(np.asarray(sa, float), np.asarray(ssp, float), eta)
-    return tuple(tuple(float(x) for x in c[k]) for k in ("sigma_tr", "z_r", "z_v", "alpha_prime"))
-
-
-_WAX = _coeff_rows((0.05, 0.2, 0.6), (8.0, 8.0, 8.0), 1.3)
-_MILK = _coeff_rows((0.0014, 0.0025, 0.0142), (0.70, 1.22, 1.90), 1.3)
-_CLEAR = _coeff_rows((0.0, 0.0, 0.0), (1.0, 2.0, 4.0), 1.0)
-_DARK = _coeff_rows((2.0, 5.0, 9.0), (0.5, 0.5, 0.5), 1.5)
-_DIPOLE_ROWS = [
-    ("r = 0 (finite: z_r > 0)", 0.0) + _WAX,
-    ("denormal r", _TINY) + _WAX,
-    ("near the source", 0.05) + _WAX,
-    ("a mean free path away", 1.0) + _MILK,
-    ("no absorption (sigma_tr = 0)", 0.5) + _CLEAR,
-    ("far from the source (tiny values)", 40.0) + _WAX,
-    ("strong absorption", 0.2) + _DARK,
-]
-_DIPOLE_NAMES = ("r", "sigma_tr", "z_r", "z_v", "alpha_prime")
-_DIPOLE_LABELS, _dipole_hard = _table(_DIPOLE_ROWS, _DIPOLE_NAMES)
-
-
-def _dipole_sample(rng, n):
-    sa = rng.uniform(0.0, 1.0, (n, 3)) ** 2
-    ssp = rng.uniform(0.5, 10.0, (n, 3))
-    c = dipole_coefficients(sa, ssp, rng.uniform(1.0, 1.6, (n, 1)))
-    return _f32_grid({"r": rng.uniform(0.0, 3.0, n), **c})
-
-
-_FDR_ROWS = [("eta = 1 (index matched)", 1.0), ("eta = 1.3 (skin, milk)", 1.3), ("eta = 1.5 (glass)", 1.5),
-             ("eta = 3 (top of the fit)", 3.0)]
-_FDR_LABELS, _fdr_hard = _table(_FDR_ROWS, ("eta",))
-
-
-def _fdr_sample(rng, n):
-    return _f32_grid({"eta": rng.uniform(1.0, 3.0, n)})
-
-
-def _spec(sample, hard, labels, atol, chunk, rtol=0.0):
-    return {"sample": sample, "hard": hard, "hard_labels": labels, "atol": atol, "rtol": rtol, "chunk": chunk}
-
-
-TWIN_SPECS = {
-    "jensen_fdr": _spec(_fdr_sample, _fdr_hard, _FDR_LABELS, 1e-6, "optics/dipole.glsl"),
-    "wrap_diffuse_normalised": _spec(_wrap_n_sample, _wrap_n_hard, _WRAP_N_LABELS, 1e-6,
-                                     "optics/wrap_diffuse.glsl"),
-    "scatter_band": _spec(_band_sample, _band_hard, _BAND_LABELS, 2e-6, "sss/scatter_band.glsl"),
-    "frostbite_back_light": _spec(_fb_sample, _fb_hard, _FB_LABELS, 2e-5, "sss/frostbite.glsl", rtol=1e-4),
-    "light_space": _spec(_ls_sample, _ls_hard, _LS_LABELS, 2e-6, "sss/light_space.glsl", rtol=1e-6),
-    "depth_map_path": _spec(_path_sample, _path_hard, _PATH_LABELS, 1e-6, "sss/light_space.glsl"),
-    "dipole_profile": _spec(_dipole_sample, _dipole_hard, _DIPOLE_LABELS, 1e-5, "sss/dipole_profile.glsl",
-                            rtol=1e-4),
-    "dipole_cumulative": _spec(_dipole_sample, _dipole_hard, _DIPOLE_LABELS, 2e-6, "sss/dipole_profile.glsl",
-                               rtol=1e-4),
-}
-"""Cross-language test registry: GLSL function name -> how to compare it with its twin."""

@@ -5,7 +5,7 @@ import pytest
 
 import glfx
 from glfx import envmap as E
-from glfx import meshes, shaderlib
+from glfx import meshes, shaderlib, twin_specs
 
 
 def encode(d):
@@ -286,16 +286,19 @@ def test_studio_has_a_sun_panels_and_ground():
         assert np.allclose(E.env_studio(d), col)
 
 
+SPECS = twin_specs.load("envmap").TWIN_SPECS
+
+
 def test_twin_registry_covers_the_hard_cases():
     """tests/test_twins.py runs the registry; here: every mapping and procedural chunk function is
     in it, with poles, the seam, -Z and the sphere map's singular point among its hard cases."""
     for name in ("latlong_uv", "latlong_dir", "sphere_uv", "sphere_dir", "cube_face_uv", "cube_dir",
                  "env_studio", "env_sky", "env_white", "env_panel"):
-        assert name in E.TWIN_SPECS and callable(getattr(E, name)), name
-    labels = " ".join(E.TWIN_SPECS["latlong_uv"]["hard_labels"] + E.TWIN_SPECS["sphere_uv"]["hard_labels"])
+        assert name in SPECS and callable(getattr(E, name)), name
+    labels = " ".join(SPECS["latlong_uv"]["hard_labels"] + SPECS["sphere_uv"]["hard_labels"])
     for must in ("pole", "seam", "-Z", "r = (0, 0, -1)"):
         assert must in labels
-    hard = E.TWIN_SPECS["sphere_uv"]["hard"]()["r"]
+    hard = SPECS["sphere_uv"]["hard"]()["r"]
     assert np.all(np.isfinite(E.sphere_uv(hard))) and np.any(np.all(hard == [0, 0, -1], -1))
 
 

@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.integrate import quad
 
-from glfx import glasses, optics as o
+from glfx import glasses, optics as o, twin_specs
 
 RNG_SEED = 20240601
 UP = np.array([0.0, 1.0, 0.0])
@@ -561,14 +561,18 @@ EXPECTED_TWINS = {"reflect", "refract", "faceforward", "refract_bec97", "refract
                   "wrap_diffuse", "dipole_rd",
                   # issue 3: the slide's teaching forms and the radiance scale
                   "fresnel_sin_tan", "fresnel_sin_tan_slide", "fresnel_schlick_slide", "transmitted_radiance_scale",
-                  "absorption_sigma"}  # issue 4: optics/beer_lambert.glsl
+                  "absorption_sigma",  # issue 4: optics/beer_lambert.glsl
+                  "jensen_fdr"}        # issue 10: the twins of every optics/ chunk are reachable as glfx.optics.<name>
+
+
+SPECS = {n: s for n, (_, s) in twin_specs.registry().items() if n in o.__all__}
 
 
 def test_twin_specs_are_complete():
-    assert set(o.TWIN_SPECS) == EXPECTED_TWINS
+    assert set(SPECS) == EXPECTED_TWINS
     for name in ("reflect", "refract", "faceforward"):
-        assert o.TWIN_SPECS[name]["chunk"] is None
-    for name, spec in o.TWIN_SPECS.items():
+        assert SPECS[name]["chunk"] is None
+    for name, spec in SPECS.items():
         assert set(spec) == {"sample", "hard", "hard_labels", "atol", "rtol", "chunk"}
         assert 0 < spec["atol"] <= 1e-4 and 0 <= spec["rtol"] <= 1e-4
         assert spec["chunk"] is None or spec["chunk"].startswith("optics/")
@@ -576,7 +580,7 @@ def test_twin_specs_are_complete():
 
 @pytest.mark.parametrize("name", sorted(EXPECTED_TWINS))
 def test_twin_specs_run(name, rng):
-    spec = o.TWIN_SPECS[name]
+    spec = SPECS[name]
     f = getattr(o, name)
     argnames = f.__code__.co_varnames[:f.__code__.co_argcount]
     for arrays in (spec["sample"](rng, 512), spec["hard"]()):
@@ -592,10 +596,10 @@ def test_twin_specs_run(name, rng):
 
 
 def test_twin_samples_avoid_the_critical_band(rng):
-    s = o.TWIN_SPECS["refract"]["sample"](rng, 20000)
+    s = SPECS["refract"]["sample"](rng, 20000)
     k = 1.0 - s["eta"] ** 2 * (1.0 - np.sum(s["N"] * s["I"], -1) ** 2)
-    assert np.all(np.abs(k) >= 0.9 * o._K_MARGIN)
+    assert np.all(np.abs(k) >= 0.9 * twin_specs.K_MARGIN)
     assert np.any(k < 0) and np.any(k > 0)  # both TIR and transmission are sampled
-    f = o.TWIN_SPECS["fresnel_exact"]["sample"](rng, 20000)
+    f = SPECS["fresnel_exact"]["sample"](rng, 20000)
     matched = f["n1"] == f["n2"]
-    assert np.any(matched) and np.all(np.abs(f["n1"] - f["n2"])[~matched] >= 0.9 * o._MATCH_MARGIN)
+    assert np.any(matched) and np.all(np.abs(f["n1"] - f["n2"])[~matched] >= 0.9 * twin_specs.MATCH_MARGIN)

@@ -1,6 +1,6 @@
 """Subsurface scattering (PHYSICS.md section 8): the Translucent material, the ``sss`` rungs and
 their oracles. The GLSL chunks' twins are walked by tests/test_twins.py (``glfx.sss`` and
-``glfx.optics`` TWIN_SPECS); here are the physics and image-level checks."""
+``glfx.twin_specs.sss``); here are the physics and image-level checks."""
 import math
 
 import numpy as np

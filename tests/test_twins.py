@@ -1,6 +1,6 @@
 """The cross-language test: every GLSL function against its float64 numpy twin.
 
-It walks the ``TWIN_SPECS`` registry of each module in :data:`glfx.glsl.TWIN_MODULES`, runs
+It walks :func:`glfx.twin_specs.registry` (one spec module per twin module), runs
 ``glfx.glsl.evaluate(name, **inputs)`` and the twin ``module.name(**inputs)`` over the same
 seeded random inputs and the same named hard cases, and requires
 
@@ -18,19 +18,15 @@ import warnings
 import numpy as np
 import pytest
 
-from glfx import glsl, shaderlib
+from glfx import glsl, shaderlib, twin_specs
 
 N_RANDOM = 4096
 SEED = 20240613
 
 
 def _entries():
-    out = []
-    for modname in glsl.TWIN_MODULES:
-        mod = importlib.import_module(modname)
-        for name, spec in sorted(getattr(mod, "TWIN_SPECS", {}).items()):
-            out.append(pytest.param(mod, name, spec, id=f"{modname.split('.')[-1]}.{name}"))
-    return out
+    return [pytest.param(mod, name, spec, id=f"{mod.__name__.split('.')[-1]}.{name}")
+            for name, (mod, spec) in sorted(twin_specs.registry().items(), key=lambda kv: (kv[1][0].__name__, kv[0]))]
 
 
 ENTRIES = _entries()
@@ -67,17 +63,23 @@ def _compare(mod, name, spec, inputs, labels=None):
     return float(err.max()) if err.size else 0.0
 
 
-def test_every_module_has_a_registry():
+def test_every_spec_module_has_a_registry_for_a_twin_module():
+    for stem in twin_specs.MODULES:
+        mod = twin_specs.load(stem)
+        assert isinstance(mod.TWIN_SPECS, dict) and mod.TWIN_SPECS, f"{mod.__name__} has no TWIN_SPECS dict"
+        assert mod.TWINS in glsl.TWIN_MODULES, f"{mod.__name__} tests {mod.TWINS}, which is not in TWIN_MODULES"
+
+
+def test_twin_modules_hold_only_twins():
     for modname in glsl.TWIN_MODULES:
-        mod = importlib.import_module(modname)
-        specs = getattr(mod, "TWIN_SPECS", None)
-        assert isinstance(specs, dict) and specs, f"{modname} is in TWIN_MODULES but has no TWIN_SPECS dict"
+        assert not hasattr(importlib.import_module(modname), "TWIN_SPECS"), \
+            f"{modname} carries its test table: it belongs in glfx.twin_specs"
 
 
 @pytest.mark.parametrize("mod,name,spec", ENTRIES)
 def test_spec_is_complete(mod, name, spec):
     for key in ("sample", "hard", "atol", "chunk"):
-        assert key in spec, f"{mod.__name__}.TWIN_SPECS[{name!r}] lacks {key!r}"
+        assert key in spec, f"the spec of {mod.__name__}.{name} lacks {key!r}"
     assert spec["atol"] >= 0, f"{name}: atol must be >= 0"
     labels = spec.get("hard_labels")
     hard = spec["hard"]()
@@ -118,9 +120,7 @@ def test_hard_cases_match_twin(gl, mod, name, spec):
 
 
 def test_every_optics_chunk_function_has_a_twin():
-    registered = set()
-    for modname in glsl.TWIN_MODULES:
-        registered |= set(getattr(importlib.import_module(modname), "TWIN_SPECS", {}))
+    registered = set(twin_specs.registry())
     optics = {n: f.chunk for n, f in shaderlib.functions().items() if f.chunk.startswith("optics/")}
     assert optics, "no functions found under shaders/optics/"
     missing = sorted(f"{n} ({c})" for n, c in optics.items() if n not in registered and n not in glsl.DISPATCHERS)
@@ -128,9 +128,7 @@ def test_every_optics_chunk_function_has_a_twin():
 
 
 def test_every_chunk_function_has_a_twin_or_an_image_level_check():
-    registered = set(glsl.DISPATCHERS)
-    for modname in glsl.TWIN_MODULES:
-        registered |= set(getattr(importlib.import_module(modname), "TWIN_SPECS", {}))
+    registered = set(glsl.DISPATCHERS) | set(twin_specs.registry())
     funcs = shaderlib.functions()
     missing = sorted(f"{n} ({f.chunk})" for n, f in funcs.items()
                      if n not in registered and n not in glsl.CHECKED_BY_IMAGE)
@@ -142,10 +140,7 @@ def test_every_chunk_function_has_a_twin_or_an_image_level_check():
 
 @pytest.mark.parametrize("dispatcher", sorted(glsl.DISPATCHERS))
 def test_dispatchers_route_to_their_target(gl, dispatcher):
-    specs = {}
-    for modname in glsl.TWIN_MODULES:
-        mod = importlib.import_module(modname)
-        specs.update({n: (mod, s) for n, s in getattr(mod, "TWIN_SPECS", {}).items()})
+    specs = twin_specs.registry()
     for define, target in glsl.DISPATCHERS[dispatcher].items():
         mod, spec = specs[target]
         inputs = spec["sample"](np.random.default_rng(SEED), 512)
