@@ -113,7 +113,7 @@ def _check_image(name, a, *, square=False, cube=False):
         raise ValueError(f"{name}: expected a numeric image array, got dtype {a.dtype}")
     if a.dtype.kind in "ui":
         raise ValueError(f"{name}: got integer dtype {a.dtype}; environment maps hold linear float radiance. "
-                         "Load 8-bit pictures with glfx.envmap.load (it decodes sRGB) or divide by 255 and "
+                         "Load 8-bit pictures with glfx.Environment.load (it decodes sRGB) or divide by 255 and "
                          "linearise yourself")
     want = "(6, N, N, 3)" if cube else "(N, N, 3)" if square else "(H, W, 3)"
     nd = 4 if cube else 3
@@ -176,8 +176,15 @@ class Environment:
 
     @classmethod
     def load(cls, path, kind="latlong"):
-        """Read ``.hdr``, ``.exr``, ``.npy`` or ``.png``/``.jpg`` (sRGB decoded) into a map."""
+        """Read ``.hdr``, ``.exr``, ``.npy`` or ``.png``/``.jpg`` (sRGB decoded) into a map.
+
+        ``kind`` is ``"latlong"`` or ``"sphere"``; a cube map's six faces are one (6, N, N, 3)
+        array: ``Environment.cube(numpy.load(path))``.
+        """
         from .imageio import read_image
+        if kind not in ("latlong", "sphere"):
+            raise ValueError(f"Environment.load reads one image, a lat-long or sphere map; got kind {kind!r} "
+                             "(a cube map is six faces: Environment.cube(numpy.load(path)))")
         img = read_image(path)
         return getattr(cls, kind)(img, name=Path(path).stem)
 

@@ -6,6 +6,7 @@ import pytest
 import glfx
 from glfx import envmap as E
 from glfx import meshes, shaderlib, twin_specs
+from glfx.passes import envmap_bake as gpu
 
 
 def encode(d):
@@ -122,7 +123,7 @@ def test_direction_maps_on_the_gpu_within_a_texel(gl, rng, kind):
     make, texel = CASES[kind]
     env = make()
     d = np.concatenate([unit(rng, 4000), SEAM_AND_POLES])
-    err = angle_deg(decode(E.lookup(env, d)), d)
+    err = angle_deg(decode(gpu.lookup(env, d)), d)
     assert err.max() <= texel, f"{kind}: worst {err.max():.3f} deg at {d[np.argmax(err)]}"
     assert np.percentile(err, 99) <= 0.1 * texel       # a half-texel offset would give ~0.5 texel
     seam_poles = err[-len(SEAM_AND_POLES):]
@@ -149,10 +150,10 @@ def test_sphere_direction_map_within_the_local_texel(gl, rng):
     r = unit(rng, 4000)
     rho = np.linalg.norm(2 * E.sphere_uv(r) - 1, axis=-1)
     local = np.degrees(4 / (n * np.sqrt(np.maximum(1 - rho ** 2, 1e-12))))
-    err = angle_deg(decode(E.lookup(env, r)), r)
+    err = angle_deg(decode(gpu.lookup(env, r)), r)
     inside = rho < 0.95
     assert np.max(err[inside] / local[inside]) <= 1.0
-    rim = E.lookup(env, np.array([[0, 0, -1.0], [0, 1e-7, -1.0]]))
+    rim = gpu.lookup(env, np.array([[0, 0, -1.0], [0, 1e-7, -1.0]]))
     assert np.all(np.isfinite(rim))
     assert np.allclose(rim, E.sphere_sample_bilinear(env.data, [[0, 0, -1.0], [0, 1e-7, -1.0]]), atol=1e-5)
 
@@ -180,7 +181,7 @@ def test_hardware_breaks_cube_ties_like_the_twin(gl):
     env = glfx.Environment.cube(faces)
     ties = np.array([[1, 1, 0], [1, -1, 0], [-1, 1, 0], [1, 0, 1], [-1, 0, -1], [0, 1, 1], [0, -1, -1],
                      [1, 1, 1], [-1, -1, -1]], float)
-    got = E.lookup(env, ties, nearest=True)[:, 0]
+    got = gpu.lookup(env, ties, nearest=True)[:, 0]
     assert np.array_equal(got, E.cube_face_uv(ties)[:, 0])
 
 
@@ -192,7 +193,7 @@ def test_cube_filtering_is_seamless(gl, rng):
     faces[4] = (0, 0, 1)      # +Z blue
     env = glfx.Environment.cube(faces)
     on_edge = np.array([[1.0, 0.2, 1.0 - 1e-4], [1.0, -0.3, 0.98]])
-    got = E.lookup(env, on_edge)
+    got = gpu.lookup(env, on_edge)
     assert got[0, 2] > 0.45 and got[0, 0] > 0.45          # half a texel from each face
     assert got[1, 2] > 0.05                               # still blending inside +X's last half-texel
     assert np.allclose(got, E.cube_sample_bilinear(faces, on_edge), atol=1e-5)
@@ -201,7 +202,7 @@ def test_cube_filtering_is_seamless(gl, rng):
 def test_cube_twin_matches_the_gpu_everywhere(gl, rng):
     faces = rng.random((6, 8, 8, 3)).astype(np.float32)
     d = unit(rng, 4000)
-    got = E.lookup(glfx.Environment.cube(faces), d)
+    got = gpu.lookup(glfx.Environment.cube(faces), d)
     assert np.abs(got - E.cube_sample_bilinear(faces, d)).max() < 1e-5   # edges and corners included
 
 
@@ -209,16 +210,16 @@ def test_cube_mipmaps_are_box_filtered(gl, rng):
     faces = rng.random((6, 8, 8, 3)).astype(np.float32)
     env = glfx.Environment.cube(faces)
     centre = E.cube_dir(4, [0.25, 0.25])                  # texel (0, 0) of level 2 on +Z
-    assert np.allclose(E.lookup(env, centre, lod=2.0), faces[4, :4, :4].mean((0, 1)), atol=1e-5)
+    assert np.allclose(gpu.lookup(env, centre, lod=2.0), faces[4, :4, :4].mean((0, 1)), atol=1e-5)
 
 
 def test_latlong_and_sphere_twins_match_the_gpu(gl, rng):
     img = rng.random((16, 32, 3)).astype(np.float32)
     d = np.concatenate([unit(rng, 3000), SEAM_AND_POLES])
-    got = E.lookup(glfx.Environment.latlong(img), d)
+    got = gpu.lookup(glfx.Environment.latlong(img), d)
     assert np.abs(got - E.latlong_bilinear(img, d)).max() < 2e-5
     ball = rng.random((16, 16, 3)).astype(np.float32)
-    got = E.lookup(glfx.Environment.sphere(ball), d)
+    got = gpu.lookup(glfx.Environment.sphere(ball), d)
     assert np.abs(got - E.sphere_sample_bilinear(ball, d)).max() < 2e-5
 
 
@@ -306,16 +307,16 @@ def test_twin_registry_covers_the_hard_cases():
 
 def test_latlong_to_cube_orientation_and_values(gl):
     n = 16
-    faces = E.latlong_to_cube(encode(E.latlong_texel_dirs(64)), n)
+    faces = gpu.latlong_to_cube(encode(E.latlong_texel_dirs(64)), n)
     assert faces.shape == (6, n, n, 3) and faces.dtype == np.float32
     err = angle_deg(decode(faces), E.cube_texel_dirs(n))
     assert err.max() < 180 / 64                           # within one lat-long texel
-    smooth = E.latlong_to_cube(glfx.Environment.latlong(SMOOTH(E.latlong_texel_dirs(64)).astype(np.float32)), n)
+    smooth = gpu.latlong_to_cube(glfx.Environment.latlong(SMOOTH(E.latlong_texel_dirs(64)).astype(np.float32)), n)
     assert np.abs(smooth - SMOOTH(E.cube_texel_dirs(n))).max() < 0.01
 
 
 def test_latlong_to_cube_of_the_procedural_studio_is_exact_per_texel(gl):
-    faces = E.latlong_to_cube(glfx.Environment.procedural("studio"), 16)
+    faces = gpu.latlong_to_cube(glfx.Environment.procedural("studio"), 16)
     want = E.env_studio(E.cube_texel_dirs(16))
     assert np.all(np.abs(faces - want) <= 2e-3 + 2e-3 * want)
 
@@ -324,14 +325,14 @@ def test_make_sphere_map_photographs_a_mirrored_ball(gl):
     n, h = 64, 128
     cam = glfx.Camera(eye=(1, 2, 3), target=(0, 0, 0))
     view = cam.view_matrix()
-    ball = E.make_sphere_map(encode(E.latlong_texel_dirs(h)), n, view=view)
+    ball = gpu.make_sphere_map(encode(E.latlong_texel_dirs(h)), n, view=view)
     assert ball.shape == (n, n, 3) and ball.dtype == np.float32 and np.all(np.isfinite(ball))
     world = E.sphere_texel_dirs(n) @ view[:3, :3]          # view to world: V^T r
     err = angle_deg(decode(ball), world)
     assert err.max() < 180 / h                             # rim included: within a lat-long texel
     outside = np.linalg.norm(2 * (np.indices((n, n)).transpose(1, 2, 0) + 0.5) / n - 1, axis=-1) >= 1
     assert angle_deg(decode(ball[outside]), -view[2, :3]).max() < 180 / h   # the rim direction -Z_view
-    studio = E.make_sphere_map(glfx.Environment.procedural("studio"), n)
+    studio = gpu.make_sphere_map(glfx.Environment.procedural("studio"), n)
     want = E.env_studio(E.sphere_texel_dirs(n))
     assert np.all(np.abs(studio - want) <= 2e-3 + 2e-3 * want)
 
@@ -347,10 +348,10 @@ def test_evaluate_every_kind(gl, rng):
     d = unit(rng, 500)
     ll = SMOOTH(E.latlong_texel_dirs(32)).astype(np.float32)
     assert np.allclose(E.evaluate(glfx.Environment.latlong(ll), d), E.latlong_bilinear(ll, d))
-    faces = E.latlong_to_cube(ll, 16)
+    faces = gpu.latlong_to_cube(ll, 16)
     assert np.abs(E.evaluate(glfx.Environment.cube(faces), d) - SMOOTH(d)).max() < 0.02
     view = glfx.Camera(eye=(0, 1, 3)).view_matrix()
-    ball = E.make_sphere_map(ll, 64, view=view)
+    ball = gpu.make_sphere_map(ll, 64, view=view)
     front = (d @ view[:3, :3].T)[:, 2] > -0.5              # away from the rim
     got = E.evaluate(glfx.Environment.sphere(ball), d, view=view)
     assert np.abs(got - SMOOTH(d))[front].max() < 0.02
@@ -368,10 +369,10 @@ def test_evaluate_every_kind(gl, rng):
     (lambda: glfx.Environment.cube(np.ones((5, 4, 4, 3))), "6 square faces"),
     (lambda: glfx.Environment.sphere(np.ones((8, 6, 3))), "square"),
     (lambda: glfx.Environment.procedural("beach"), "studio"),
-    (lambda: E.make_sphere_map(glfx.Environment.procedural("sky"), 0), "size"),
-    (lambda: E.make_sphere_map(glfx.Environment.procedural("sky"), 8, view=2 * np.eye(4)), "rotation"),
-    (lambda: E.latlong_to_cube(np.ones((8, 16, 3), np.float32), 8.5), "size"),
-    (lambda: E.lookup(glfx.Environment.procedural("sky"), np.zeros((2, 3))), "non-zero"),
+    (lambda: gpu.make_sphere_map(glfx.Environment.procedural("sky"), 0), "size"),
+    (lambda: gpu.make_sphere_map(glfx.Environment.procedural("sky"), 8, view=2 * np.eye(4)), "rotation"),
+    (lambda: gpu.latlong_to_cube(np.ones((8, 16, 3), np.float32), 8.5), "size"),
+    (lambda: gpu.lookup(glfx.Environment.procedural("sky"), np.zeros((2, 3))), "non-zero"),
 ])
 def test_bad_environment_input_is_a_value_error(make, match):
     with pytest.raises(ValueError, match=match):
@@ -448,7 +449,7 @@ def test_dynamic_cube_faces_follow_the_face_table(gl):
     scene = glfx.Scene(camera=glfx.Camera(eye=(0, 0, 3)), environment=env, objects=[mirror, floor])
     r = glfx.renderer.Renderer()
     r.render(scene, 16, 16, cube_size=16)
-    faces = E.read_texture(r.last_frame.res["env_dynamic[0]"]["tex"])
+    faces = gpu.read_texture(r.last_frame.res["env_dynamic[0]"]["tex"])
     err = angle_deg(decode(faces), E.cube_texel_dirs(16))
     below = E.cube_texel_dirs(16)[..., 1] < -0.95          # where the little box is seen
     assert err[~below].max() < 180 / 64

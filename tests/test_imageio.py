@@ -130,7 +130,7 @@ def test_environment_load_reads_hdr_and_exr_files(tmp_path, hdr_image):
     gio.write_image(tmp_path / "ball.exr", hdr_image[:12, :12])
     env = glfx.Environment.load(tmp_path / "sky.hdr")
     assert env.kind == "latlong" and env.data.shape == (12, 20, 3) and env.name == "sky"
-    ball = glfx.envmap.load(tmp_path / "ball.exr", kind="sphere")
+    ball = glfx.Environment.load(tmp_path / "ball.exr", kind="sphere")
     assert ball.kind == "sphere" and np.array_equal(ball.data, hdr_image[:12, :12])
     with pytest.raises(ValueError, match="cube"):
-        glfx.envmap.load(tmp_path / "ball.exr", kind="cube")
+        glfx.Environment.load(tmp_path / "ball.exr", kind="cube")

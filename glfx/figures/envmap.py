@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import envmap, meshes, metrics, shaderlib
+from ..passes import envmap_bake
 from ..materials import Diffuse, Glass, Mirror
 from ..renderer import render
 from ..scene import Camera, Environment, Object, Scene
@@ -74,7 +75,7 @@ def dynamic_cube_scene():
 
 def seam_views(size=64):
     """(fixed, naive) renders of a smooth lat-long map looking across the u seam (+Z)."""
-    smooth = envmap.make_latlong(STUDIO, 64)
+    smooth = envmap_bake.make_latlong(STUDIO, 64)
     scene = Scene(camera=Camera(eye=(0, 0, 0), target=(0.02, -0.05, 1.0), fov_y=60.0),
                   environment=Environment.latlong(smooth))
     fixed = render(scene, size, size)
@@ -90,7 +91,7 @@ def seam_views(size=64):
                 "column looks down -Z, the left and right edges meet at the seam (+Z, the yellow panel). Each "
                 "pole is one point stretched over a whole row.", order=10)
 def latlong_map():
-    return envmap.make_latlong(STUDIO, 112)
+    return envmap_bake.make_latlong(STUDIO, 112)
 
 
 @figure(LESSON, "sphere_map", title="The studio as a sphere map (Miller & Hoffman)",
@@ -98,14 +99,14 @@ def latlong_map():
                 "viewer's own direction (+Z), the whole rim is the one direction straight behind the ball (-Z).",
         order=20)
 def sphere_map():
-    return envmap.make_sphere_map(STUDIO, 160)
+    return envmap_bake.make_sphere_map(STUDIO, 160)
 
 
 @figure(LESSON, "cube_cross", title="The studio as a cube map (Greene), unfolded",
         caption="Six 90-degree faces in OpenGL's table, stored as seen from outside the cube: -X, +Z, +X, -Z "
                 "across, +Y above and -Y below +Z. The faces meet without seams (seamless filtering).", order=30)
 def cube_cross_figure():
-    return cube_cross(envmap.latlong_to_cube(STUDIO, 48))
+    return cube_cross(envmap_bake.latlong_to_cube(STUDIO, 48))
 
 
 @figure(LESSON, "mirror_each_kind", title="A mirror sphere reflecting each map kind",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmap
+from .envmap_bake import bake, glsl_defines, upload
 from ..planner import Effect, Pass, register_effect
 from ..renderer import executor
 
@@ -47,9 +47,9 @@ class EnvironmentEffect(Effect):
                    + (f" ({size}x{size} per face)" if kind == "cube" else
                       f" ({2 * size}x{size})" if kind == "latlong" else f" ({size}x{size}, for this view)"))
             passes.append(Pass("envmap", "envmap", how, params={"source": env.kind, "target": kind, "size": size},
-                               writes=("env",), defines=envmap.glsl_defines(env.kind, env.name)))
+                               writes=("env",), defines=glsl_defines(env.kind, env.name)))
         passes.append(Pass("background", "background", "draw the environment behind everything",
-                           defines=envmap.glsl_defines(kind, env.name), reads=("env",), writes=("color",)))
+                           defines=glsl_defines(kind, env.name), reads=("env",), writes=("color",)))
         return passes
 
     def applies(self, scene, index, obj, opts):
@@ -57,14 +57,14 @@ class EnvironmentEffect(Effect):
 
     def defines(self, scene, index, obj, opts):
         kind, _ = env_target(scene, opts)
-        return envmap.glsl_defines(kind, scene.environment.name)
+        return glsl_defines(kind, scene.environment.name)
 
 
 # ----------------------------------------------------------------------------- executors
 
 def source_texture(frame, env):
     """The scene's own map on the GPU (cached by environment identity)."""
-    return frame.cache.get(("env-src", env.uid), lambda: envmap.upload(frame.ctx, env))
+    return frame.cache.get(("env-src", env.uid), lambda: upload(frame.ctx, env))
 
 
 def bind_env(frame, prog, unit=0, resource="env"):
@@ -102,7 +102,7 @@ def run_envmap(frame, p):
     source = None if env.kind == "procedural" else source_texture(frame, env)
     source_view = frame.view if env.kind == "sphere" else None
     key = ("env-baked", env.uid, target, size) + _view_key(view) + _view_key(source_view)
-    tex = frame.cache.get(key, lambda: envmap.bake(frame.ctx, env, target, size, view=view, source_tex=source,
+    tex = frame.cache.get(key, lambda: bake(frame.ctx, env, target, size, view=view, source_tex=source,
                                                     source_view=source_view))
     frame.res["env"] = {"tex": tex, "view": view, "kind": target}
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import envmap
+from .envmap_bake import copy_to_cube_face
 from ..materials import Glass, Mirror
 from ..planner import Effect, Pass, register_effect
 from ..renderer import EXECUTORS, Frame, executor
@@ -111,7 +112,7 @@ def run_dynamic_cube(frame, p):
         EXECUTORS["background"](sub, bg)
         for q in others:
             EXECUTORS["surface"](sub, q)
-        envmap.copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
+        copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
     cube.build_mipmaps()
     cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     frame.res[f"env_dynamic[{i}]"] = {"tex": cube, "view": None, "kind": "cube"}

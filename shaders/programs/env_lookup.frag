@@ -1,6 +1,6 @@
 #version 430 core
 // Sample the environment along the directions stored in u_dirs, one per pixel, at mip level
-// u_lod (glfx.envmap.lookup: GPU lookups at given directions, for tests and students).
+// u_lod (glfx.passes.envmap_bake.lookup: GPU lookups at given directions, for tests and students).
 #include "envmap/environment.glsl"
 uniform sampler2D u_dirs;
 uniform float u_lod;
