@@ -19,14 +19,14 @@ _LAZY = {
     "Glass": ("glfx.materials", "Glass"),
     "Mirror": ("glfx.materials", "Mirror"),
     "Diffuse": ("glfx.materials", "Diffuse"),
-    "Translucent": ("glfx.translucent", "Translucent"),
+    "Translucent": ("glfx.materials", "Translucent"),
     "ShaderError": ("glfx.errors", "ShaderError"),
     "GlfxError": ("glfx.errors", "GlfxError"),
     "ContextError": ("glfx.errors", "ContextError"),
 }
 _SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmap", "planner",
                "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
-               "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss", "translucent",
+               "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss",
                "refraction", "fresnel", "dispersion", "absorption", "colour", "twin_specs"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)

@@ -1,10 +1,11 @@
 """From a scene and options to the passes that will run.
 
-Effects declare what they need: a render option each rung of their ladder is chosen by, the
-defines they add to an object's surface program, and the passes they must run before it.
+Effects declare what they need: the render options each rung of their ladder is chosen by
+(declared once, with the effect), the defines they add to an object's surface program, the
+passes they must run before it, and how they look from another object's dynamic cube map.
 ``plan()`` asks every registered effect about every object, so a scene pays only for what its
 materials call for, and a new effect adds passes by registering itself (in a module under
-``glfx/passes/``), never by editing the renderer.
+``glfx/passes/``, one per slide), never by editing the planner or the renderer.
 """
 from __future__ import annotations
 
@@ -45,37 +46,54 @@ class Option:
         return v
 
 
-OPTIONS: dict[str, Option] = {}
+class _Options(dict):
+    """The registered options, by name; reading it first imports every effect module, since each
+    effect declares its own options (:attr:`Effect.options`)."""
+
+    def _loaded(self):
+        _load_effects()
+        return self
+
+    def __getitem__(self, k):
+        return dict.__getitem__(self._loaded(), k)
+
+    def __iter__(self):
+        return dict.__iter__(self._loaded())
+
+    def __len__(self):
+        return dict.__len__(self._loaded())
+
+    def __contains__(self, k):
+        return dict.__contains__(self._loaded(), k)
+
+    def get(self, k, default=None):
+        return dict.get(self._loaded(), k, default)
+
+    def keys(self):
+        return dict.keys(self._loaded())
+
+    def values(self):
+        return dict.values(self._loaded())
+
+    def items(self):
+        return dict.items(self._loaded())
 
 
-def register_option(opt: Option) -> Option:
-    OPTIONS[opt.name] = opt
+OPTIONS: dict[str, Option] = _Options()
+"""Every render option, declared by the effect it belongs to (name -> :class:`Option`)."""
+
+OWNERS: dict[str, str] = {}
+"""Option name -> the name of the effect that declares it."""
+
+
+def register_option(opt: Option, owner: str = "") -> Option:
+    """Register ``opt`` once: a second declaration of the same name is an error."""
+    if dict.__contains__(OPTIONS, opt.name):
+        raise RuntimeError(f"option {opt.name!r} is declared twice: by {OWNERS.get(opt.name) or 'glfx'} "
+                           f"and by {owner or 'glfx'}")
+    dict.__setitem__(OPTIONS, opt.name, opt)
+    OWNERS[opt.name] = owner
     return opt
-
-
-for _o in (
-    Option("envmap", "latlong", ("latlong", "cube", "sphere", "procedural"),
-           doc="how the environment is looked up; 'procedural' evaluates a procedural environment exactly"),
-    Option("envmap_size", 512, low=4, high=8192, kind=int, doc="lat-long height / sphere size when a map is baked"),
-    Option("cube_size", 256, low=2, high=4096, kind=int, doc="cube face size in texels"),
-    Option("dynamic_cube", "auto", ("auto", "on", "off"),
-           doc="render a cube map from each glass or mirror object's centre "
-               "('auto': when the scene has other objects for it to see)"),
-    Option("shading", "fragment", ("fragment", "vertex"),
-           doc="where glass computes reflection and refraction (opaque materials always shade per fragment)"),
-    Option("fresnel", "exact", ("exact", "schlick"), doc="Fresnel reflectance formula"),
-    Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "traced"),
-           doc="how many interfaces the refracted ray crosses and how"),
-    Option("dispersion", "rgb", ("none", "rgb", "spectral"), doc="how a dispersive glass spreads colours"),
-    Option("wavelengths", 16, low=1, high=256, kind=int, doc="samples for dispersion='spectral'"),
-    Option("thickness", "auto", ("auto", "two-pass", "peel", "additive", "kbuffer"),
-           doc="how the distance travelled inside an absorbing object is found"),
-    Option("peel_layers", 4, low=1, high=32, kind=int, doc="layers kept by thickness='peel' (one pass each) and 'kbuffer' (its k)"),
-    Option("march_steps", 32, low=1, high=1024, kind=int, doc="linear steps of the image-space ray march"),
-    Option("tir_bounces", 2, low=0, high=16, kind=int, doc="total internal reflections followed (Davis & Wyman)"),
-    Option("trace_depth", 8, low=1, high=32, kind=int, doc="bounce depth of the traced reference"),
-):
-    register_option(_o)
 
 
 def normalise_options(options: dict) -> dict:
@@ -124,15 +142,42 @@ class Pass:
         return f"{self.name:<22} {self.reason}" + (f"\n{'':<22}   defines: {d}" if d else "")
 
 
-class Effect:
-    """Something a material can call for. Subclass and decorate with :func:`register_effect`.
+@dataclass
+class ObjectPart:
+    """What one effect adds for one object: defines and params of its surface pass, and the
+    passes that must run before it."""
+    defines: dict = field(default_factory=dict)
+    params: dict = field(default_factory=dict)
+    passes: list = field(default_factory=list)
 
-    ``order`` sorts effects (smaller first); ``scene_passes`` run once before the objects'
-    passes; ``object_passes`` run before that object's surface pass; ``defines`` go into the
-    object's surface program.
+
+class Effect:
+    """Something a scene can call for. Subclass and decorate with :func:`register_effect`.
+
+    Attributes and methods a subclass defines (all optional but ``applies``):
+
+    ``name``, ``order``
+        Its name in plans and errors; effects run in ``order`` (smaller first).
+    ``options``
+        The render options the effect reads, declared here and nowhere else (:class:`Option`);
+        registering the effect registers them.
+    ``applies(scene, index, obj, opts)``
+        Whether object ``index`` needs it. Then ``plan_object`` (by default: ``defines``,
+        ``params`` and ``object_passes``) says what it adds to that object; an effect whose
+        choices depend on each other (a mode resolved from the mesh) overrides ``plan_object``
+        to work them out once.
+    ``applies_to_scene(scene, opts)``, ``scene_passes(scene, opts)``
+        Passes that run once, before every object's.
+    ``in_cube(scene, index, obj, opts)``
+        How the effect looks when its object is drawn into another object's dynamic cube map,
+        where the main camera's screen-space resources do not exist: ``True`` (as in the camera
+        view), ``False`` (left out) or a dict of option values that replace the camera view's
+        there (a cheaper rung). The planner plans that view (:func:`plan_object` with
+        ``cube=True``); nothing is rewritten while rendering.
     """
     name = "effect"
     order = 100
+    options: tuple = ()
 
     def applies(self, scene, index, obj, opts) -> bool:  # pragma: no cover - interface
         return False
@@ -146,18 +191,27 @@ class Effect:
     def object_passes(self, scene, index, obj, opts) -> list:
         return []
 
+    def plan_object(self, scene, index, obj, opts) -> ObjectPart:
+        return ObjectPart(self.defines(scene, index, obj, opts), self.params(scene, index, obj, opts),
+                          self.object_passes(scene, index, obj, opts))
+
     def scene_passes(self, scene, opts) -> list:
         return []
 
     def applies_to_scene(self, scene, opts) -> bool:
         return False
 
+    def in_cube(self, scene, index, obj, opts):
+        return True
+
 
 EFFECTS: list[Effect] = []
 
 
 def register_effect(cls):
-    """Class decorator: register an effect (instantiated once)."""
+    """Class decorator: register an effect (instantiated once) and the options it declares."""
+    for opt in cls.options:
+        register_option(opt, owner=cls.name)
     EFFECTS.append(cls())
     EFFECTS.sort(key=lambda e: (e.order, e.name))
     return cls
@@ -197,6 +251,11 @@ class Plan:
     def find(self, kind: str) -> list:
         return [p for p in self.passes if p.kind == kind]
 
+    def with_passes(self, passes) -> "Plan":
+        """The same plan (scene, options, notes) running ``passes`` instead: how a probe or a
+        named reference takes the place of some passes (:meth:`glfx.renderer.Renderer.run`)."""
+        return Plan(list(passes), self.options, self.scene, list(self.notes))
+
     def explain(self) -> str:
         """The plan in words: each pass and why it runs."""
         s = self.scene
@@ -227,32 +286,76 @@ def plan(scene, **options) -> Plan:
     for eff in EFFECTS:
         if eff.applies_to_scene(scene, opts):
             passes += eff.scene_passes(scene, opts)
-    for i, obj in enumerate(scene.objects):
-        defines, params, pre = {}, {}, []
-        for eff in EFFECTS:
-            if eff.applies(scene, i, obj, opts):
-                defines.update(eff.defines(scene, i, obj, opts))
-                new = eff.params(scene, i, obj, opts)
-                textures = {**params.get("textures", {}), **new.get("textures", {})}
-                params.update(new)
-                if textures:  # several effects may each bind a texture
-                    params["textures"] = textures
-                pre += eff.object_passes(scene, i, obj, opts)
-        passes += pre
-        defines = {k: v for k, v in defines.items() if v is not None and v is not False}  # False/None: withdrawn
-        passes.append(Pass(f"surface[{i}]", "surface",
-                           f"shade object {i} ({obj.name or type(obj.material).__name__}) "
-                           f"as {obj.material.kind}",
-                           object=i, defines=defines, params=params,
-                           reads=tuple(sorted({r for p in pre for r in p.writes} | {"env"})), writes=("color",)))
-    names = [p.name for p in passes]
-    dup = {n for n in names if names.count(n) > 1}
-    if dup:
-        raise RuntimeError(f"plan has duplicate pass names {sorted(dup)}: two effects added the same pass")
+    for i in range(len(scene.objects)):
+        pre, surface = plan_object(scene, i, opts)
+        passes += pre + [surface]
+    passes = _dedupe(passes)
     unused = [k for k in options if k not in opts.read]
     notes = [f"option {k}={options[k]!r} changes nothing here: nothing in this scene calls for it"
              for k in unused]
     return Plan(passes, dict(opts), scene, notes)
+
+
+def plan_object(scene, index: int, opts, *, cube: bool = False) -> tuple:
+    """``(passes before it, surface pass)`` of object ``index``.
+
+    Parameters
+    ----------
+    scene : Scene
+    index : int
+    opts : dict
+        Normalised options (:func:`normalise_options`).
+    cube : bool, default False
+        Plan the object as another object's dynamic cube map sees it: every effect's
+        :meth:`Effect.in_cube` declaration applies (effects left out, cheaper option values).
+    """
+    obj = scene.objects[index]
+    if cube:
+        opts = _cube_options(scene, index, obj, opts)
+    defines, params, pre = {}, {}, []
+    for eff in EFFECTS:
+        if not eff.applies(scene, index, obj, opts) or (cube and eff.in_cube(scene, index, obj, opts) is False):
+            continue
+        part = eff.plan_object(scene, index, obj, opts)
+        defines.update(part.defines)
+        textures = {**params.get("textures", {}), **part.params.get("textures", {})}
+        params.update(part.params)
+        if textures:  # several effects may each bind a texture
+            params["textures"] = textures
+        pre += part.passes
+    defines = {k: v for k, v in defines.items() if v is not None and v is not False}  # False/None: withdrawn
+    name = f"surface[{index}]" + ("@cube" if cube else "")
+    view = " as a dynamic cube map sees it" if cube else ""
+    surface = Pass(name, "surface", f"shade object {index} ({obj.name or type(obj.material).__name__}) "
+                   f"as {obj.material.kind}{view}", object=index, defines=defines, params=params,
+                   reads=tuple(sorted({r for p in pre for r in p.writes} | {"env"})), writes=("color",))
+    return pre, surface
+
+
+def _cube_options(scene, index, obj, opts):
+    overrides = {}
+    for eff in EFFECTS:
+        if eff.applies(scene, index, obj, opts):
+            r = eff.in_cube(scene, index, obj, opts)
+            if isinstance(r, dict):
+                overrides.update(r)
+    out = _Tracked({**opts, **overrides})
+    out.read = opts.read if isinstance(opts, _Tracked) else out.read
+    return out
+
+
+def _dedupe(passes):
+    """Drop a pass planned twice (one object's pass that another object's dynamic cube map needs
+    first); two different passes of one name are an error."""
+    seen, out = {}, []
+    for p in passes:
+        q = seen.get(p.name)
+        if q is None:
+            seen[p.name] = p
+            out.append(p)
+        elif (q.kind, q.object, q.writes) != (p.kind, p.object, p.writes):
+            raise RuntimeError(f"plan has two different passes named {p.name!r}: two effects added the same pass")
+    return out
 
 
 class _Tracked(dict):

@@ -138,14 +138,19 @@ class GpuMesh:
 # ----------------------------------------------------------------------------- frame
 
 class Frame:
-    """Everything a pass executor needs: context, camera, targets, resources, caches."""
+    """Everything a pass executor needs: context, camera, targets, resources, caches.
 
-    def __init__(self, renderer, scene, plan, width, height):
+    Made by :meth:`Renderer.run` (one per sample of a frame), and by :meth:`subframe` for a
+    view inside a frame (a dynamic cube map's faces); executors never make one themselves.
+    """
+
+    def __init__(self, renderer, scene, plan, width, height, prefix=""):
         self.renderer = renderer
         self.ctx = renderer.ctx
         self.cache = renderer.cache
         self.scene, self.plan, self.opts = scene, plan, plan.options
         self.width, self.height = width, height
+        self.prefix = prefix
         self.res: dict = {}
         cam = scene.camera
         self.near, self.far = scene.clip_planes()
@@ -157,11 +162,20 @@ class Frame:
         self.tan_half = math.tan(math.radians(cam.fov_y) / 2)
         self.timings: dict = {}
 
+    def subframe(self, camera, width, height, prefix):
+        """A sub-frame seeing the same scene through ``camera`` at ``width`` x ``height``: it reads
+        this frame's resources, and its render targets are its own (cached under ``prefix``)."""
+        from dataclasses import replace
+        sub = Frame(self.renderer, replace(self.scene, camera=camera), self.plan, width, height,
+                    prefix=f"{self.prefix}{prefix}/")
+        sub.res = {k: v for k, v in self.res.items() if k != "color"}
+        return sub
+
     # ---- targets
     def target(self, name, components=4, dtype="f4", depth=True, size=None):
         """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
         w, h = size or (self.width, self.height)
-        key = ("target", name, w, h, components, dtype, depth)
+        key = ("target", self.prefix + name, w, h, components, dtype, depth)
 
         def build():
             tex = self.ctx.texture((w, h), components, dtype=dtype)
@@ -172,6 +186,25 @@ class Frame:
             fbo = self.ctx.framebuffer([tex], dep)
             return {"tex": tex, "depth": dep, "fbo": fbo}
         return self.cache.get(key, build)
+
+    def execute(self, p):
+        """Run pass ``p`` on this frame with the executor registered for its kind."""
+        fn = EXECUTORS.get(p.kind)
+        if fn is None:
+            raise GlfxError(f"no executor registered for pass kind {p.kind!r} (pass {p.name})")
+        fn(self, p)
+
+    def read(self, name) -> np.ndarray:
+        """Resource ``name`` of this frame as numpy, row 0 at the top.
+
+        A render target or texture gives (H, W, C) (float32 for float textures); a list of them
+        (L, H, W, C); anything else is read by its own ``read_back(frame)`` method (the
+        k-buffer's slots, for instance).
+        """
+        if name not in self.res:
+            have = ", ".join(sorted(self.res)) or "none"
+            raise GlfxError(f"this frame has no resource {name!r} (it has {have}): the plan does not write it")
+        return read_resource(self, self.res[name])
 
     def mesh(self, index):
         obj = self.scene.objects[index]
@@ -200,6 +233,33 @@ class Frame:
                 set_uniform(prog, k, v)
 
 
+def read_texture(tex) -> np.ndarray:
+    """A 2-D texture's level 0 as (H, W, C), row 0 at the top (GL row 0 is the bottom)."""
+    dtype = {"f4": np.float32, "f1": np.uint8, "u4": np.uint32, "i4": np.int32}.get(tex.dtype, np.float32)
+    w, h = tex.size
+    return np.ascontiguousarray(np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)[::-1])
+
+
+def read_resource(frame, r):
+    if hasattr(r, "read_back"):
+        return r.read_back(frame)
+    if isinstance(r, (list, tuple)):
+        return np.stack([read_resource(frame, x) for x in r])
+    return read_texture(r["tex"] if isinstance(r, dict) else r)
+
+
+def needed(passes, read) -> list:
+    """The passes that produce the resources in ``read``: a pass is needed when it writes a
+    resource that is read, or that a needed pass reads (a pass that declares no writes always
+    runs). The order is kept."""
+    want, keep = set(read), []
+    for p in reversed(passes):
+        if not p.writes or want.intersection(p.writes):
+            keep.append(p)
+            want.update(p.reads)
+    return keep[::-1]
+
+
 def set_uniform(prog, name, value):
     """Set a uniform from numpy or python values (matrices are given row-major, as numpy)."""
     u = prog[name]
@@ -226,29 +286,68 @@ class Renderer:
 
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
-        width, height = self._check_size(width, height)
         p = plan if plan is not None else make_plan(scene, **options)
-        frame = Frame(self, scene, p, width, height)
-        with context.use(self.ctx):
-            for ps in p.passes:
-                fn = EXECUTORS.get(ps.kind)
-                if fn is None:
-                    raise GlfxError(f"no executor registered for pass kind {ps.kind!r} (pass {ps.name})")
-                if timings:
-                    q = self.ctx.query(time=True)
-                    t0 = time.perf_counter()
-                    with q:
-                        fn(frame, ps)
-                    self.ctx.finish()
-                    frame.timings[ps.name] = {"gpu_ms": q.elapsed / 1e6, "wall_ms": (time.perf_counter() - t0) * 1e3}
-                else:
-                    fn(frame, ps)
-            img = self._read(frame)
-            self.cache.trim()
-        self.last_frame = frame
-        return img
+        img = self.run(p, width, height, timings=timings)["color"]
+        return self._checked(np.ascontiguousarray(img[..., :3]), p.scene)
 
-    def _check_size(self, width, height):
+    def run(self, plan, width, height, *, read=("color",), timings=False) -> dict:
+        """Run ``plan`` at ``width`` x ``height`` and read back the resources named in ``read``.
+
+        The one way a plan runs: :func:`glfx.render`, the probes (thickness maps, refraction
+        exits, light paths, the G-buffer), the ladders and the figures all come here. Only the
+        passes the read resources need run (:func:`needed`), so reading a thickness map or a
+        caustic map costs that pass and what it reads, not the whole frame.
+
+        Parameters
+        ----------
+        plan : glfx.planner.Plan
+            From :func:`glfx.plan` (its passes may be replaced by probes: :meth:`Plan.with_passes`).
+        width, height : int
+            Pixels, > 0 and within the GL maximum.
+        read : str or sequence of str, default ("color",)
+            Resources to read back (``"color"``, ``"thickness[0]"``, ``"caustics[1]"``, ...).
+        timings : bool, default False
+            Record each pass's GPU and wall time in ``self.last_frame.timings``.
+
+        Returns
+        -------
+        dict
+            Resource name -> numpy array, row 0 at the top (:meth:`Frame.read`); ``"color"`` is
+            (H, W, 4) float32 linear RGB and the coverage alpha.
+
+        Notes
+        -----
+        Sampling lives here and only here: a frame is one :class:`Frame` per sample, and a later
+        ``samples=N`` (jittered sub-pixel camera offsets, every pass run per sample, the reads
+        averaged with a box filter) or a live view's progressive accumulation loops over
+        :meth:`_sample` with the offsets and averages what it returns.
+        """
+        width, height = self.check_size(width, height)
+        names = (read,) if isinstance(read, str) else tuple(read)
+        passes = needed(plan.passes, names)
+        with context.use(self.ctx):
+            out = self._sample(plan, passes, width, height, names, timings)
+            self.cache.trim()
+        return out
+
+    def _sample(self, plan, passes, width, height, names, timings):
+        """One sample of a frame: run ``passes`` on a fresh :class:`Frame`, read ``names``."""
+        frame = Frame(self, plan.scene, plan, width, height)
+        for ps in passes:
+            if timings:
+                q = self.ctx.query(time=True)
+                t0 = time.perf_counter()
+                with q:
+                    frame.execute(ps)
+                self.ctx.finish()
+                frame.timings[ps.name] = {"gpu_ms": q.elapsed / 1e6, "wall_ms": (time.perf_counter() - t0) * 1e3}
+            else:
+                frame.execute(ps)
+        self.last_frame = frame
+        return {name: frame.read(name) for name in names}
+
+    def check_size(self, width, height):
+        """``(width, height)`` as ints, or a ValueError: integers > 0 within the GL maximum."""
         for n, v in (("width", width), ("height", height)):
             if not isinstance(v, (int, np.integer)) or isinstance(v, bool):
                 raise ValueError(f"{n} must be an integer number of pixels; got {v!r}")
@@ -259,13 +358,7 @@ class Renderer:
             raise ValueError(f"image {width}x{height} exceeds this GL's maximum of {limit} pixels per side")
         return int(width), int(height)
 
-    def _read(self, frame):
-        t = frame.res.get("color")
-        if t is None:
-            raise GlfxError("the plan produced no 'color' output")
-        tex = t["tex"] if isinstance(t, dict) else t
-        data = np.frombuffer(tex.read(), np.float32).reshape(frame.height, frame.width, -1)
-        img = np.ascontiguousarray(data[::-1, :, :3])
+    def _checked(self, img, scene):
         bad = ~np.isfinite(img)
         if bad.any():
             raise RenderError(f"render produced {int(bad.any(-1).sum())} pixels with NaN or inf "
@@ -273,11 +366,31 @@ class Renderer:
                               "a shader divided by zero or normalised a zero vector")
         if not img.any():
             import warnings
-            src = "its environment is black" if _black_environment(frame.scene.environment) else \
+            src = "its environment is black" if _black_environment(scene.environment) else \
                 "the environment is not black, so a pass or shader wrote zeros"
-            warnings.warn(f"render is entirely black ({frame.width}x{frame.height}): {src}", RuntimeWarning,
+            warnings.warn(f"render is entirely black ({img.shape[1]}x{img.shape[0]}): {src}", RuntimeWarning,
                           stacklevel=3)
         return img
+
+
+@executor("upload")
+def run_upload(frame, p):
+    """Put an image made elsewhere into resource ``p.writes[0]``: how a plan uses a named
+    reference (the ray-cast thickness, the photon histogram) in place of a pass.
+
+    ``p.params["image"]`` is (H, W) or (H, W, C) float32 with C <= 4, row 0 at the top, the
+    frame's size (or ``p.params["size"]``); ``p.params["what"]`` names it in errors.
+    """
+    img = np.asarray(p.params["image"], np.float32)
+    img = img[..., None] if img.ndim == 2 else img
+    w, h = p.params.get("size") or (frame.width, frame.height)
+    if img.ndim != 3 or img.shape[:2] != (h, w) or not 1 <= img.shape[2] <= 4:
+        raise ValueError(f"{p.params.get('what', p.name)} is {img.shape[1:2] and img.shape[1]}x{img.shape[0]} "
+                         f"pixels with {img.shape[2:] or 0} channel(s); the frame needs {w}x{h}, 1 to 4 channels")
+    name = p.writes[0]
+    out = frame.target(f"upload/{name}", components=img.shape[2], depth=False, size=(w, h))
+    out["tex"].write(np.ascontiguousarray(img[::-1]).tobytes())
+    frame.res[name] = out
 
 
 def _black_environment(env) -> bool:

@@ -205,21 +205,32 @@ class Object:
     ----------
     mesh : trimesh.Trimesh
         Triangles; validated (non-empty, finite); zero-area faces are dropped with a warning.
-    material : Glass, Mirror or Diffuse
+    material : Glass, Mirror, Diffuse or Translucent
     transform : (4, 4) float, default identity
         Object to world.
     name : str, optional
+    inside : Object, optional
+        The object whose medium surrounds this one (a liquid inside a glass, a bubble inside a
+        paperweight, a pool floor under water); ``None``: the scene's medium, air with n = 1.
+        Nesting is containment: this object lies within the one it is inside, which must be a
+        transmissive object of the same scene (checked by :class:`Scene`).
     """
     mesh: object
     material: object
     transform: np.ndarray = None
     name: str = ""
+    inside: object = None
 
     def __post_init__(self):
         from .materials import Material
         from .meshes import validate_mesh
         if not isinstance(self.material, Material):
             raise TypeError(f"Object material must be a glfx material (Glass, Mirror, Diffuse); got {type(self.material).__name__}")
+        if self.inside is not None and not isinstance(self.inside, Object):
+            raise TypeError(f"Object inside must be the glfx.Object that surrounds this one, or None (air); "
+                            f"got {type(self.inside).__name__}")
+        if self.inside is self:
+            raise ValueError("an Object cannot be inside itself")
         self.mesh = validate_mesh(self.mesh)
         t = np.eye(4) if self.transform is None else np.asarray(self.transform, np.float64)
         if t.shape != (4, 4) or not np.all(np.isfinite(t)):
@@ -268,6 +279,44 @@ class Light:
         object.__setattr__(self, "color", tuple(float(x) for x in c))
 
 
+AIR_IOR = 1.0
+"""The scene's own medium (CONVENTIONS.md: air, n = 1)."""
+
+
+def _containers(objects) -> list:
+    """Each object's container index (``Object.inside``), validated: an object of the same scene,
+    a transmissive one, no cycles, and containment (its bounds within the container's)."""
+    index = {id(o): i for i, o in enumerate(objects)}
+    out = []
+    for i, o in enumerate(objects):
+        if o.inside is None:
+            out.append(None)
+            continue
+        if id(o.inside) not in index:
+            raise ValueError(f"object {i}{' (' + o.name + ')' if o.name else ''} is inside an Object that is not "
+                             "in this scene: add the container to Scene(objects=[...]) too")
+        c = index[id(o.inside)]
+        if not getattr(o.inside.material, "transmissive", False):
+            raise ValueError(f"object {i} is inside object {c}, a {type(o.inside.material).__name__}: only a "
+                             "transmissive object (Glass, Translucent) has a medium to be inside of")
+        seen, k = {i}, c
+        while k is not None:
+            if k in seen:
+                raise ValueError(f"object {i} is inside object {c}, which is (through its containers) inside "
+                                 "object " f"{i}: nesting must not form a cycle")
+            seen.add(k)
+            nxt = objects[k].inside
+            k = None if nxt is None else index.get(id(nxt))
+        lo, hi = o.bounds()
+        clo, chi = o.inside.bounds()
+        tol = 1e-6 * max(float(np.max(chi - clo)), 1.0)
+        if np.any(lo < clo - tol) or np.any(hi > chi + tol):
+            raise ValueError(f"object {i} is inside object {c} but reaches out of its bounds: nesting is "
+                             "containment (a liquid within its glass, a floor within the water)")
+        out.append(c)
+    return out
+
+
 @dataclass(eq=False)
 class Scene:
     """A camera, an environment and objects.
@@ -298,6 +347,21 @@ class Scene:
         for li in self.lights:
             if not isinstance(li, Light):
                 raise TypeError(f"Scene lights must be glfx.Light; got {type(li).__name__}")
+        self._containers = _containers(self.objects)
+
+    def container(self, index: int):
+        """Index of the object whose medium surrounds object ``index``, or None (the scene's air)."""
+        return self._containers[index]
+
+    def outside_ior(self, index: int) -> float:
+        """Refractive index of the medium around object ``index``: 1.0 (air) unless it is
+        ``inside`` another object, then that object's index (its ``ior_d`` for a dispersive
+        glass). Every interface refracts with the ratio of the indices on its two sides."""
+        c = self._containers[index]
+        if c is None:
+            return AIR_IOR
+        m = self.objects[c].material
+        return float(m.ior_d if hasattr(m, "ior_d") else m.ior)
 
     def bounds(self):
         """World-space bounding box of all objects, or ``None`` for an empty scene."""

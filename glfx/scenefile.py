@@ -209,7 +209,7 @@ def _mesh(w, key, name, params, base):
 
 def _material(w, key, m):
     from .materials import Diffuse, Glass, Mirror
-    from .translucent import Translucent
+    from .materials import Translucent
     if isinstance(m, str):
         m = {"type": m}
     if not isinstance(m, dict) or "type" not in m:
@@ -321,7 +321,7 @@ def _object_entry(o, i, path):
 
 def _material_entry(m):
     from .materials import Glass
-    from .translucent import Translucent
+    from .materials import Translucent
     if isinstance(m, Translucent):
         d = {"type": "translucent", "name": m.name}
         for k in TRANSLUCENT_KEYS:

@@ -12,7 +12,7 @@ import pytest
 
 import glfx
 from glfx import meshes, metrics, optics
-from glfx.passes.surface import dispersion_samples
+from glfx.passes.dispersion import dispersion_samples
 
 # n_d and V_d: PHYSICS.md section 4 (N-BK7, fused silica, N-SF11) and the catalogue's sources
 CATALOGUE = {"bk7": (1.51680, 64.17), "fused_silica": (1.45846, 67.8), "sf11": (1.78472, 25.68),

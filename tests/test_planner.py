@@ -69,7 +69,7 @@ def test_absorbing_glass_adds_absorption_and_thickness():
     if HAS_THICKNESS:
         (t,) = p.find("thickness")
         assert p.passes.index(t) < p.passes.index(surface(p))
-        assert t.writes == ("thickness[0]",) and "thickness[0]" in surface(p).reads
+        assert t.writes[0] == "thickness[0]" and "thickness[0]" in surface(p).reads
         assert [k for k in d if k.startswith("THICKNESS_")]
 
 
@@ -213,7 +213,7 @@ def test_round_trip_of_arrays_meshes_and_materials(tmp_path):
 
 
 def test_round_trip_of_lights_and_translucent_materials(tmp_path):
-    from glfx.translucent import Translucent
+    from glfx.materials import Translucent
     mat = Translucent(sigma_a=(0.1, 0.3, 0.9), sigma_s=6.0, wrap=0.3, name="wax")
     s = glfx.Scene(objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), mat)],
                    lights=[glfx.Light((0.3, -1.0, 0.2), (2.0, 1.9, 1.7))])

@@ -184,13 +184,13 @@ def test_no_nan_without_absorption_and_at_r_zero(gl):
 # ----------------------------------------------------------------------------- thickness
 
 def test_depth_map_path_is_the_sphere_chord(gl):
-    from glfx.passes.sss import _texel
+    from glfx.passes.sss import texel_size
     s = scene(lights=(glfx.Light(direction=(-1.0, 0.0, 0.0)),))          # lit from +x
     r = light_path_map(s, 0, W, W, sss_map_size=64)
     P, path = r["position"][r["mask"]], r["path"][r["mask"]]
     radius = np.linalg.norm(P, axis=1)
     chord = np.maximum(np.sqrt(np.maximum(radius ** 2 - P[:, 1] ** 2 - P[:, 2] ** 2, 0.0)) - P[:, 0], 0.0)
-    texel = _texel(s.objects[0], 64)
+    texel = texel_size(s.objects[0], 64)
     back = (P[:, 0] < -0.3) & (np.hypot(P[:, 1], P[:, 2]) < 0.8)         # entry away from grazing
     assert back.sum() > 150 and path.max() > 1.8
     assert np.max(np.abs(path[back] - chord[back])) < texel

@@ -178,7 +178,7 @@ def spectral_weights():
                 "(N-SF11 sphere, 64 x 64, computed with the float64 twin of the shader).", order=30)
 def spectral_ladder():
     from ..ladders.fresnel import sphere_shader_twin
-    from ..passes.surface import dispersion_samples
+    from ..passes.dispersion import dispersion_samples
     plt = _plt()
     glass = Glass(ior="sf11")
     scene = _sphere(glass)

@@ -14,7 +14,7 @@ from ..passes.sss import light_path_map
 from ..scene import Light
 from ..reference.sss import dipole_sphere_image, random_walk_slab
 from ..tour import figure
-from ..translucent import Translucent
+from ..materials import Translucent
 
 LESSON = "08_subsurface_scattering"
 SIZE = 96

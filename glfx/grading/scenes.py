@@ -93,7 +93,7 @@ def translucent_sphere(light_dir=(0.0, 0.0, 1.0), wrap=0.5, scatter_color=None, 
     default light travels along +Z, away from the camera: straight from behind."""
     from ..ladders.sss import ladder_scene
     from ..scene import Light
-    from ..translucent import Translucent
+    from ..materials import Translucent
     m = Translucent(wrap=wrap, scatter_color=None if scatter_color is None else tuple(scatter_color),
                     scatter_width=scatter_width)
     lights = [Light(direction=tuple(light_dir), color=tuple(light_color))]

@@ -22,7 +22,7 @@ from ..bench import Rung, ladder
 from ..meshes import sphere
 from ..scene import Camera, Environment, Light, Object, Scene
 from ..reference.sss import dipole_sphere_image
-from ..translucent import Translucent
+from ..materials import Translucent
 
 LIGHT = Light(direction=(-0.8, -0.25, 0.55), color=(4.0, 4.0, 4.0))
 CAMERA = Camera(eye=(0.0, 0.0, 4.0), fov_y=36.0)

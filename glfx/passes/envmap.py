@@ -9,8 +9,14 @@ from __future__ import annotations
 import numpy as np
 
 from .envmap_bake import bake, glsl_defines, upload
-from ..planner import Effect, Pass, register_effect
+from ..planner import Effect, Option, Pass, register_effect
 from ..renderer import executor
+
+ENVMAP = Option("envmap", "latlong", ("latlong", "cube", "sphere", "procedural"),
+                doc="how the environment is looked up; 'procedural' evaluates a procedural environment exactly")
+ENVMAP_SIZE = Option("envmap_size", 512, low=4, high=8192, kind=int,
+                     doc="lat-long height / sphere size when a map is baked")
+CUBE_SIZE = Option("cube_size", 256, low=2, high=4096, kind=int, doc="cube face size in texels")
 
 
 def env_target(scene, opts):
@@ -27,11 +33,19 @@ def env_target(scene, opts):
     return want, opts["envmap_size"]
 
 
+def background_pass(scene, opts) -> Pass:
+    """The pass that draws the environment behind everything (into ``color``)."""
+    kind, _ = env_target(scene, opts)
+    return Pass("background", "background", "draw the environment behind everything",
+                defines=glsl_defines(kind, scene.environment.name), reads=("env",), writes=("color",))
+
+
 @register_effect
 class EnvironmentEffect(Effect):
     """Every render reads an environment; its lookup kind is a define of every program."""
     name = "environment"
     order = 0
+    options = (ENVMAP, ENVMAP_SIZE, CUBE_SIZE)
 
     def applies_to_scene(self, scene, opts):
         return True
@@ -48,9 +62,7 @@ class EnvironmentEffect(Effect):
                       f" ({2 * size}x{size})" if kind == "latlong" else f" ({size}x{size}, for this view)"))
             passes.append(Pass("envmap", "envmap", how, params={"source": env.kind, "target": kind, "size": size},
                                writes=("env",), defines=glsl_defines(env.kind, env.name)))
-        passes.append(Pass("background", "background", "draw the environment behind everything",
-                           defines=glsl_defines(kind, env.name), reads=("env",), writes=("color",)))
-        return passes
+        return passes + [background_pass(scene, opts)]
 
     def applies(self, scene, index, obj, opts):
         return True

@@ -10,24 +10,29 @@ Option ``dynamic_cube``: ``"on"`` gives every glass or mirror object one; ``"aut
 only when the scene has other objects for it to see; ``"off"`` never. Face size: ``cube_size``.
 
 Approximations: the cube is seen from the centre, so reflections of nearby objects have
-parallax error (they are exact only for points at the centre); other objects are drawn with
-the scene's own map and a single interface, without the screen-space resources of the main
-camera (thickness for absorption, image-space refraction) and without nested dynamic maps.
+parallax error (they are exact only for points at the centre). The other objects are drawn as
+the planner plans them for a cube face (:func:`glfx.planner.plan_object` with ``cube=True``):
+each effect declares how it looks there (:meth:`glfx.planner.Effect.in_cube`): the screen-space
+resources of the main camera do not exist in a cube face, so thickness is left out,
+image-space and traced refraction become a single interface, Green's light-space maps become
+wrap lighting, and no nested dynamic maps are made; view-independent resources (a mesh's
+local thickness, a floor's caustic map) are planned before the cube and used as they are.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .. import envmap
-from .envmap_bake import copy_to_cube_face
 from ..materials import Glass, Mirror
-from ..planner import Effect, Pass, register_effect
-from ..renderer import EXECUTORS, Frame, executor
-from ..scene import Camera, Scene
+from ..planner import Effect, Option, Pass, plan_object, register_effect
+from ..renderer import executor
+from ..scene import Camera
+from .envmap import background_pass
+from .envmap_bake import copy_to_cube_face
 
-#: Defines of another object's surface pass that read main-camera resources; dropped (with
-#: the object's own lookup kind) when that object is drawn into a dynamic cube map.
-_VIEW_DEPENDENT = ("ENVMAP_TYPE_", "ENV_PROCEDURAL", "THICKNESS_", "REFRACTION_")
+DYNAMIC_CUBE = Option("dynamic_cube", "auto", ("auto", "on", "off"),
+                      doc="render a cube map from each glass or mirror object's centre "
+                          "('auto': when the scene has other objects for it to see)")
 
 
 def wants_dynamic_cube(scene, index, opts) -> bool:
@@ -45,9 +50,13 @@ class DynamicCubeEffect(Effect):
     """A glass or mirror object reads a cube map rendered from its centre each frame."""
     name = "dynamic_cube"
     order = 50
+    options = (DYNAMIC_CUBE,)
 
     def applies(self, scene, index, obj, opts):
         return wants_dynamic_cube(scene, index, opts)
+
+    def in_cube(self, scene, index, obj, opts):
+        return False            # no nested dynamic maps
 
     def defines(self, scene, index, obj, opts):
         d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
@@ -59,59 +68,38 @@ class DynamicCubeEffect(Effect):
 
     def object_passes(self, scene, index, obj, opts):
         n, size = len(scene.objects) - 1, opts["cube_size"]
-        return [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
-                     f"render the background and {n} other object(s) into a {size}x{size} cube map from "
-                     f"object {index}'s centre, for its reflection and refraction",
-                     object=index, params={"size": size}, reads=("env",), writes=(f"env_dynamic[{index}]",))]
+        before, faces = [], [background_pass(scene, opts)]
+        for j in range(len(scene.objects)):
+            if j != index:
+                pre, surface = plan_object(scene, j, opts, cube=True)
+                before += pre
+                faces.append(surface)
+        reads = sorted({r for q in faces for r in q.reads} | {"env"})
+        return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
+                              f"render the background and {n} other object(s) into a {size}x{size} cube map from "
+                              f"object {index}'s centre, for its reflection and refraction",
+                              object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
+                              writes=(f"env_dynamic[{index}]",))]
 
 
-class FaceFrame(Frame):
-    """A frame that renders one cube face: a 90-degree camera at ``eye`` looking along the
-    face's major axis, with its own render targets and the parent's environment map."""
-
-    def __init__(self, parent, eye, face, size):
-        major, up = np.asarray(envmap.CUBE_FACES[face][0], float), envmap.CUBE_UP[face]
-        cam = Camera(eye=tuple(eye), target=tuple(eye + major), up=up, fov_y=90.0)
-        scene = Scene(camera=cam, environment=parent.scene.environment, objects=parent.scene.objects)
-        super().__init__(parent.renderer, scene, parent.plan, size, size)
-        self.res = {"env": parent.res["env"]} if "env" in parent.res else {}
-
-    def target(self, name, *args, **kwargs):
-        return super().target(f"dynamic_cube/{name}", *args, **kwargs)
-
-
-def _as_seen_from_outside(p):
-    """A copy of another object's surface pass that needs no main-camera resources."""
-    from dataclasses import replace
-    defines = {k: v for k, v in p.defines.items() if not k.startswith(_VIEW_DEPENDENT)}
-    if defines.get("MATERIAL_GLASS"):
-        defines["REFRACTION_SINGLE"] = True
-    if defines.pop("SSS_DEPTH_MAP", None) or defines.pop("SSS_DIPOLE", None):
-        defines["SSS_WRAP"] = True      # the light-space maps are textures of the main frame
-    params = {k: v for k, v in p.params.items() if k not in ("textures", "env_resource")}
-    return replace(p, defines=defines, params=params)
+def face_camera(eye, face) -> Camera:
+    """The 90-degree camera at ``eye`` that sees cube face ``face`` (GL order, PHYSICS.md section 9)."""
+    major, up = np.asarray(envmap.CUBE_FACES[face][0], float), envmap.CUBE_UP[face]
+    return Camera(eye=tuple(eye), target=tuple(np.asarray(eye) + major), up=up, fov_y=90.0)
 
 
 @executor("dynamic_cube")
 def run_dynamic_cube(frame, p):
-    """Render the six faces (background, then the other objects) and copy them into the cube."""
+    """Run the planned face passes (background, then the other objects) for each of the six
+    faces and copy them into the cube."""
     ctx, i, size = frame.ctx, p.object, p.params["size"]
-    background = frame.plan.find("background")
-    if not background:
-        raise RuntimeError("a dynamic cube map needs the plan's background pass")
-    bg = background[0]
-    env_defines = bg.defines
-    others = [_as_seen_from_outside(q) for q in frame.plan.find("surface") if q.object != i]
-    for q in others:
-        q.defines.update(env_defines)
     cube = frame.cache.get(("dynamic-cube", frame.scene.objects[i].uid, size),
                            lambda: ctx.texture_cube((size, size), 4, dtype="f4"))
     centre = frame.scene.objects[i].centre()
     for face in range(6):
-        sub = FaceFrame(frame, centre, face, size)
-        EXECUTORS["background"](sub, bg)
-        for q in others:
-            EXECUTORS["surface"](sub, q)
+        sub = frame.subframe(face_camera(centre, face), size, size, prefix="dynamic_cube")
+        for q in p.params["faces"]:
+            sub.execute(q)
         copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
     cube.build_mipmaps()
     cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)

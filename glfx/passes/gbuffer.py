@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import context
-from ..planner import Plan
-from ..renderer import Frame, default_renderer
+from ..planner import Pass, Plan
+from ..renderer import default_renderer, executor
+
+OUTPUTS = ("gbuffer-normal-depth", "gbuffer-position")
 
 
 def render_gbuffer(scene, width: int = 256, height: int = 256, *, ctx=None) -> dict:
@@ -35,32 +36,35 @@ def render_gbuffer(scene, width: int = 256, height: int = 256, *, ctx=None) -> d
         ``position`` (H, W, 3) float32: world position, 0 where uncovered;
         ``mask`` (H, W) bool: covered pixels. Row 0 is the top of the image.
     """
-    renderer = default_renderer(ctx)
-    width, height = renderer._check_size(width, height)
-    frame = Frame(renderer, scene, Plan([], {}, scene), width, height)
-    c = renderer.ctx
-    with context.use(c):
-        nd = frame.target("gbuffer-normal-depth")
-        pos = frame.cache.get(("target", "gbuffer-position", width, height),
-                              lambda: c.texture((width, height), 4, dtype="f4"))
-        fbo = frame.cache.get(("gbuffer-fbo", width, height, id(nd["tex"]), id(pos)),
-                              lambda: c.framebuffer([nd["tex"], pos], nd["depth"]))
-        fbo.use()
-        c.viewport = (0, 0, width, height)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        c.enable(c.DEPTH_TEST)
-        c.disable(c.CULL_FACE | c.BLEND)
-        prog = frame.program("programs/surface.vert", "programs/gbuffer.frag")
-        for i, obj in enumerate(scene.objects):
-            nm = np.linalg.inv(obj.transform[:3, :3]).T
-            frame.set_uniforms(prog, u_model=obj.transform, u_normal_matrix=nm)
-            frame.mesh(i).vao(c, prog).render(c.TRIANGLES)
-        c.disable(c.DEPTH_TEST)
-        a = np.frombuffer(nd["tex"].read(), np.float32).reshape(height, width, 4)[::-1]
-        p = np.frombuffer(pos.read(), np.float32).reshape(height, width, 4)[::-1]
-        frame.cache.trim()
-    mask = p[..., 3] > 0.5
+    p = Pass("gbuffer", "gbuffer", "every object's front-most surface: eye depth, world normal and position",
+             writes=OUTPUTS)
+    out = default_renderer(ctx).run(Plan([p], {}, scene), width, height, read=OUTPUTS)
+    a, pos = out["gbuffer-normal-depth"], out["gbuffer-position"]
+    mask = pos[..., 3] > 0.5
     return {"depth": np.where(mask, a[..., 3], 0.0).astype(np.float32),
             "normal": np.where(mask[..., None], a[..., :3], 0.0).astype(np.float32),
-            "position": np.where(mask[..., None], p[..., :3], 0.0).astype(np.float32),
+            "position": np.where(mask[..., None], pos[..., :3], 0.0).astype(np.float32),
             "mask": mask}
+
+
+@executor("gbuffer")
+def run_gbuffer(frame, p):
+    """Draw every object with programs/gbuffer.frag into two RGBA32F targets sharing one depth."""
+    c, width, height = frame.ctx, frame.width, frame.height
+    nd = frame.target("gbuffer-normal-depth")
+    pos = frame.cache.get(("target", frame.prefix + "gbuffer-position", width, height),
+                          lambda: c.texture((width, height), 4, dtype="f4"))
+    fbo = frame.cache.get(("gbuffer-fbo", width, height, id(nd["tex"]), id(pos)),
+                          lambda: c.framebuffer([nd["tex"], pos], nd["depth"]))
+    fbo.use()
+    c.viewport = (0, 0, width, height)
+    fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+    c.enable(c.DEPTH_TEST)
+    c.disable(c.CULL_FACE | c.BLEND)
+    prog = frame.program("programs/surface.vert", "programs/gbuffer.frag")
+    for i, obj in enumerate(frame.scene.objects):
+        nm = np.linalg.inv(obj.transform[:3, :3]).T
+        frame.set_uniforms(prog, u_model=obj.transform, u_normal_matrix=nm)
+        frame.mesh(i).vao(c, prog).render(c.TRIANGLES)
+    c.disable(c.DEPTH_TEST)
+    frame.res["gbuffer-normal-depth"], frame.res["gbuffer-position"] = nd, pos

@@ -24,16 +24,23 @@ thickness passes (``refraction="single"`` only) are not planned.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from .. import context
 from ..materials import Glass
-from ..planner import Effect, Pass, register_effect
+from ..planner import Effect, Option, Pass, register_effect
 from ..planner import plan as make_plan
-from ..renderer import EXECUTORS, Frame, default_renderer, executor
+from ..renderer import default_renderer, executor
 from .envmap import bind_env
 from .surface import bind_textures, object_uniforms
 
+REFRACTION = Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "traced"),
+                    doc="how many interfaces the refracted ray crosses and how")
+MARCH_STEPS = Option("march_steps", 32, low=1, high=1024, kind=int, doc="linear steps of the image-space ray march")
+TIR_BOUNCES = Option("tir_bounces", 2, low=0, high=16, kind=int,
+                     doc="total internal reflections followed (Davis & Wyman)")
 IMAGE_SPACE_MODES = ("wyman", "two-interface", "davis-wyman")
 MARCH_REFINE = 8
 """Bisection steps after the linear march: the exit is found to 1/256 of a step."""
@@ -124,37 +131,47 @@ def layer_pass(scene, index: int, layer: str) -> Pass:
 
 
 @register_effect
-class ImageSpaceRefractionEffect(Effect):
-    """The second interface in image space: Wyman, Oliveira & Brauwers, Davis & Wyman."""
-    name = "image-space-refraction"
+class MultipleRefractionEffect(Effect):
+    """How many interfaces glass refracts at (``REFRACTION_*``), and for the image-space modes
+    (Wyman, Oliveira & Brauwers, Davis & Wyman) the second interface's layers."""
+    name = "multiple_refraction"
     order = 40
+    options = (REFRACTION, MARCH_STEPS, TIR_BOUNCES)
 
     def applies(self, scene, index, obj, opts):
-        return isinstance(obj.material, Glass) and opts["refraction"] in IMAGE_SPACE_MODES
+        return isinstance(obj.material, Glass)
 
     def defines(self, scene, index, obj, opts):
         mode = opts["refraction"]
-        if mode == "wyman":
-            return {}
-        d = {"MARCH_STEPS": opts["march_steps"], "MARCH_REFINE": MARCH_REFINE}
+        d = {f"REFRACTION_{mode.upper().replace('-', '_')}": True}
+        if mode in ("two-interface", "davis-wyman"):
+            d.update(MARCH_STEPS=opts["march_steps"], MARCH_REFINE=MARCH_REFINE)
         if mode == "davis-wyman":
             d.update(HEIGHTFIELD_FRONT=True, TIR_BOUNCES=opts["tir_bounces"])
         return d
 
     def params(self, scene, index, obj, opts):
+        if opts["refraction"] not in IMAGE_SPACE_MODES:
+            return {}
         textures = {"u_backfaces": f"backfaces[{index}]"}
         if opts["refraction"] == "davis-wyman":
             textures["u_frontfaces"] = f"frontfaces[{index}]"
         return {"textures": textures, "u_march_length": march_length(obj)}
 
+    def in_cube(self, scene, index, obj, opts):
+        # another object's cube map has no layers of this one, and no tracer of its own
+        return True if opts["refraction"] == "single" else {"refraction": "single"}
+
     def object_passes(self, scene, index, obj, opts):
+        if opts["refraction"] not in IMAGE_SPACE_MODES:
+            return []
         passes = [layer_pass(scene, index, "back")]
         if opts["refraction"] == "davis-wyman":
             passes.append(layer_pass(scene, index, "front"))
         if opts["refraction"] == "wyman":
             passes.append(Pass(f"normal-distance[{index}]", "normal-distance",
                                f"Wyman's d_N for object {index}'s vertices: ray cast along -N (once per mesh)",
-                               object=index))
+                               object=index, writes=(f"normal-distance[{index}]",)))
         return passes
 
 
@@ -203,14 +220,16 @@ def coverage(renderer=None) -> np.ndarray:
     renderer : glfx.renderer.Renderer, optional
         Defaults to the default context's renderer (the one :func:`glfx.render` uses).
     """
+    frame = _last_frame(renderer, "color", "coverage() reads the last render's colour target: render something first")
+    return frame.read("color")[..., 3].copy()
+
+
+def _last_frame(renderer, name, why):
     r = renderer or default_renderer()
     frame = r.last_frame
-    if frame is None or "color" not in frame.res:
-        raise ValueError("coverage() reads the last render's colour target: render something first")
-    with context.use(r.ctx):
-        tex = frame.res["color"]["tex"]
-        a = np.frombuffer(tex.read(), np.float32).reshape(frame.height, frame.width, -1)
-    return np.ascontiguousarray(a[::-1, :, 3])
+    if frame is None or name not in frame.res:
+        raise ValueError(why)
+    return frame
 
 
 def read_layer(name: str = "backfaces[0]", renderer=None) -> dict:
@@ -236,7 +255,7 @@ def read_layer(name: str = "backfaces[0]", renderer=None) -> dict:
         raise ValueError(f"the last render has no layer {name!r} (it has {have or 'none'}); render with "
                          "refraction='wyman', 'two-interface' or 'davis-wyman' first")
     with context.use(r.ctx):
-        a = np.frombuffer(frame.res[name]["tex"].read(), np.float32).reshape(frame.height, frame.width, 4)[::-1]
+        a = frame.read(name)
     mask = a[..., 3] > 0
     return {"normal": np.where(mask[..., None], a[..., :3], 0.0).astype(np.float32),
             "distance": np.where(mask, a[..., 3], 0.0).astype(np.float32), "mask": mask}
@@ -267,47 +286,52 @@ def refraction_exits(scene, width: int = 128, height: int = 128, *, ctx=None, **
         interface; ``glass`` (H, W) bool, pixels showing glass; ``tir`` (H, W) bool, total
         internal reflection at the first interface. Row 0 is the top.
     """
-    renderer = default_renderer(ctx)
-    width, height = renderer._check_size(width, height)
     plan = make_plan(scene, **options)
-    frame = Frame(renderer, scene, plan, width, height)
-    c = renderer.ctx
-    with context.use(c):
-        for ps in plan.passes:
-            if ps.kind != "surface":
-                EXECUTORS[ps.kind](frame, ps)
-        fbo, texs = _probe_target(frame)
-        fbo.use()
-        c.viewport = (0, 0, width, height)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        c.enable(c.DEPTH_TEST)
-        c.disable(c.CULL_FACE | c.BLEND)
-        for ps in plan.find("surface"):
-            if isinstance(scene.objects[ps.object].material, Glass):
-                _draw_probe(frame, ps)
-        c.disable(c.DEPTH_TEST)
-        a, b = (np.frombuffer(t.read(), np.float32).reshape(height, width, 4)[::-1] for t in texs)
+    probes, first = [], True
+    for ps in plan.passes:
+        if ps.kind != "surface":
+            probes.append(ps)
+        elif isinstance(scene.objects[ps.object].material, Glass):
+            probes.append(replace(ps, name=f"refraction-probe[{ps.object}]", kind="refraction-probe",
+                                  reason=f"where object {ps.object}'s refracted light leaves it",
+                                  params={**ps.params, "clear": first}, writes=PROBE_OUTPUTS))
+            first = False
+    out = default_renderer(ctx).run(plan.with_passes(probes), width, height, read=PROBE_OUTPUTS) if not first else {}
+    if first:                             # no glass: nothing to probe
+        a = b = np.zeros((height, width, 4), np.float32)
+    else:
+        a, b = out["refraction-exit"], out["refraction-flags"]
     glass = b[..., 1] > 0.5
     return {"direction": np.ascontiguousarray(a[..., :3]), "path_length": np.ascontiguousarray(a[..., 3]),
             "covered": ~glass | (b[..., 0] > 0.5), "glass": glass, "tir": glass & (b[..., 2] > 0.5)}
 
 
-def _probe_target(frame):
-    w, h = frame.width, frame.height
+PROBE_OUTPUTS = ("refraction-exit", "refraction-flags")
+
+
+@executor("refraction-probe")
+def run_refraction_probe(frame, p):
+    """Draw one glass object with programs/refraction_probe.frag into the probe's two targets
+    (exit direction and path length; flags), cleared by the first probe of the plan."""
+    c, w, h = frame.ctx, frame.width, frame.height
 
     def build():
-        exit_tex, flags_tex = (frame.ctx.texture((w, h), 4, dtype="f4") for _ in range(2))
-        depth = frame.ctx.depth_texture((w, h))
-        return {"fbo": frame.ctx.framebuffer([exit_tex, flags_tex], depth), "exit": exit_tex,
-                "flags": flags_tex, "depth": depth}
-    t = frame.cache.get(("target", "refraction-probe", w, h), build)
-    return t["fbo"], (t["exit"], t["flags"])
-
-
-def _draw_probe(frame, p):
+        exit_tex, flags_tex = (c.texture((w, h), 4, dtype="f4") for _ in range(2))
+        depth = c.depth_texture((w, h))
+        return {"fbo": c.framebuffer([exit_tex, flags_tex], depth), "exit": exit_tex, "flags": flags_tex,
+                "depth": depth}
+    t = frame.cache.get(("target", frame.prefix + "refraction-probe", w, h), build)
+    t["fbo"].use()
+    c.viewport = (0, 0, w, h)
+    if p.params.get("clear"):
+        t["fbo"].clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+    c.enable(c.DEPTH_TEST)
+    c.disable(c.CULL_FACE | c.BLEND)
     prog = frame.program("programs/surface.vert", "programs/refraction_probe.frag", defines=p.defines)
     bind_env(frame, prog)
     bind_textures(frame, prog, p.params.get("textures", {}))
     uniforms = {k: v for k, v in p.params.items() if k.startswith("u_")}
     frame.set_uniforms(prog, **object_uniforms(frame, p.object), **uniforms)
     frame.mesh(p.object).vao(frame.ctx, prog).render(frame.ctx.TRIANGLES)
+    c.disable(c.DEPTH_TEST)
+    frame.res["refraction-exit"], frame.res["refraction-flags"] = t["exit"], t["flags"]

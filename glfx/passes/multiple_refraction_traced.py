@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..materials import Diffuse, Glass, Mirror
-from ..planner import Effect, Pass, register_effect
+from ..planner import Effect, Option, Pass, register_effect
 from ..renderer import executor
 
 LEAF_SIZE = 4
@@ -32,6 +32,7 @@ MIN_WEIGHT = 1e-4
 EPSILON = 1e-4
 """Spawn offset along the normal, as a fraction of the scene's size (float32 hits err ~1e-6)."""
 BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
+TRACE_DEPTH = Option("trace_depth", 8, low=1, high=32, kind=int, doc="bounce depth of the traced reference")
 KINDS = {Glass: 0, Mirror: 1, Diffuse: 2}
 
 
@@ -193,6 +194,7 @@ class TracedEffect(Effect):
     """Ray-traced refraction and reflection through the scene's triangles (the ground truth)."""
     name = "traced"
     order = 40
+    options = (TRACE_DEPTH,)
 
     def applies(self, scene, index, obj, opts):
         return isinstance(obj.material, Glass) and opts["refraction"] == "traced"

@@ -29,12 +29,19 @@ import hashlib
 import numpy as np
 
 from .. import optics
-from ..planner import Effect, Pass, register_effect
+from ..materials import Translucent
+from ..planner import Effect, Option, Pass, register_effect
 from ..renderer import executor
 from ..reference.sss import cosine_directions
-from ..translucent import Translucent
 from .surface import bind_textures, object_uniforms
 
+SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole"),
+             doc="how light scattered below a Translucent surface is approximated")
+SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole"),
+                         doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s")
+SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
+                      doc="texels per side of the light-space map of sss='depth-map' and 'dipole'")
+SSS_MODES = SSS.choices
 MAP_MODES = {"depth-map": "light-depth", "dipole": "irradiance-map"}
 LOCAL_THICKNESS_RAYS = 64
 """Cosine-weighted rays per vertex of the Frostbite precompute."""
@@ -85,7 +92,7 @@ def _bounding_sphere(obj):
     return centre, max(float(np.linalg.norm(v - centre, axis=1).max()) * _EXTENT_MARGIN, 1e-6)
 
 
-def _texel(obj, size):
+def texel_size(obj, size):
     """Light-map texel size, world units, for ``size`` texels per side."""
     return 2.0 * _bounding_sphere(obj)[1] / size
 
@@ -101,10 +108,15 @@ def _mode_define(mode):
 
 
 @register_effect
-class TranslucentEffect(Effect):
+class SssEffect(Effect):
     """Light scattered below the surface of ``Translucent`` objects, by the rung ``sss`` picks."""
-    name = "translucent"
+    name = "sss"
     order = 30
+    options = (SSS, SSS_ATTENUATION, SSS_MAP_SIZE)
+
+    def in_cube(self, scene, index, obj, opts):
+        # the light-space maps are not planned for a cube face's view of this object: wrap lighting there
+        return {"sss": "wrap"} if opts["sss"] in MAP_MODES else True
 
     def applies(self, scene, index, obj, opts):
         return isinstance(obj.material, Translucent)
@@ -149,7 +161,8 @@ class TranslucentEffect(Effect):
         if mode == "frostbite":
             return [Pass(f"local-thickness[{index}]", "local-thickness",
                          f"Frostbite's local thickness of object {index}'s vertices: {LOCAL_THICKNESS_RAYS} "
-                         "inward rays each, traced once per mesh", object=index)]
+                         "inward rays each, traced once per mesh", object=index,
+                         writes=(f"local-thickness[{index}]",))]
         if mode in MAP_MODES:
             size, n = opts["sss_map_size"], len(scene.lights)
             grow = _grow(obj, mode, size)
@@ -164,7 +177,7 @@ class TranslucentEffect(Effect):
 
 
 def _grow(obj, mode, size):
-    return GROW_TEXELS * _texel(obj, size) if mode == "depth-map" else 0.0
+    return GROW_TEXELS * texel_size(obj, size) if mode == "depth-map" else 0.0
 
 
 # ----------------------------------------------------------------------------- executors
@@ -277,36 +290,40 @@ def light_path_map(scene, index=0, width=128, height=128, *, light=0, ctx=None, 
         ``path`` (H, W) float32 world units (0 off the object), ``position`` (H, W, 3) float32
         world position of the visible surface, ``mask`` (H, W) bool. Row 0 is the top.
     """
-    from .. import context
+    from dataclasses import replace
+
     from ..planner import plan as make_plan
-    from ..renderer import EXECUTORS, Frame, default_renderer
+    from ..renderer import default_renderer
     if not 0 <= index < len(scene.objects) or not isinstance(scene.objects[index].material, Translucent):
         raise ValueError(f"light_path_map needs object {index} to be a Translucent object of the scene")
     if not 0 <= light < len(scene.lights):
         raise ValueError(f"light_path_map: light {light} is not one of the scene's {len(scene.lights)} light(s)")
     options["sss"] = "depth-map"
-    renderer = default_renderer(ctx)
-    width, height = renderer._check_size(width, height)
     plan = make_plan(scene, **options)
-    frame = Frame(renderer, scene, plan, width, height)
     (surf,) = [p for p in plan.find("surface") if p.object == index]
-    c = renderer.ctx
-    with context.use(c):
-        for ps in plan.passes:
-            if ps.kind == "light-map" and ps.object == index:
-                EXECUTORS[ps.kind](frame, ps)
-        target = frame.target("sss-path-probe", components=4, dtype="f4", depth=True)
-        target["fbo"].use()
-        c.viewport = (0, 0, width, height)
-        target["fbo"].clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
-        c.enable(c.DEPTH_TEST)
-        prog = frame.program("programs/surface.vert", "programs/sss_path_probe.frag", defines=surf.defines)
-        bind_textures(frame, prog, surf.params.get("textures", {}))
-        uniforms = {k: v for k, v in surf.params.items() if k.startswith("u_")}
-        frame.set_uniforms(prog, **object_uniforms(frame, index), **uniforms, u_probe_light=int(light))
-        frame.mesh(index).vao(c, prog).render(c.TRIANGLES)
-        c.disable(c.DEPTH_TEST)
-        a = np.frombuffer(target["tex"].read(), np.float32).reshape(height, width, 4)[::-1]
+    probe = replace(surf, name=f"sss-path-probe[{index}]", kind="sss-path-probe",
+                    reason=f"Green's path inside object {index} for light {light}",
+                    params={**surf.params, "u_probe_light": int(light)}, writes=("sss-path-probe",))
+    a = default_renderer(ctx).run(plan.with_passes(plan.passes + [probe]), width, height,
+                                  read="sss-path-probe")["sss-path-probe"]
     mask = a[..., 3] >= 0.0
     return {"path": np.where(mask, a[..., 3], 0.0).astype(np.float32),
             "position": np.ascontiguousarray(a[..., :3]), "mask": mask}
+
+
+@executor("sss-path-probe")
+def run_sss_path_probe(frame, p):
+    """Draw object ``p.object`` with programs/sss_path_probe.frag: world position and path s."""
+    c = frame.ctx
+    target = frame.target("sss-path-probe", components=4, dtype="f4", depth=True)
+    target["fbo"].use()
+    c.viewport = (0, 0, frame.width, frame.height)
+    target["fbo"].clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
+    c.enable(c.DEPTH_TEST)
+    prog = frame.program("programs/surface.vert", "programs/sss_path_probe.frag", defines=p.defines)
+    bind_textures(frame, prog, p.params.get("textures", {}))
+    uniforms = {k: v for k, v in p.params.items() if k.startswith("u_")}
+    frame.set_uniforms(prog, **object_uniforms(frame, p.object), **uniforms)
+    frame.mesh(p.object).vao(c, prog).render(c.TRIANGLES)
+    c.disable(c.DEPTH_TEST)
+    frame.res["sss-path-probe"] = target

@@ -1,8 +1,10 @@
-"""Surface shading of each object: the slide's refraction shader and its material options.
+"""Surface shading of each object: the surface pass, and the material every object has.
 
-Effects here choose the object's ``MATERIAL_*``, ``SHADING_*``, ``FRESNEL_*``, ``REFRACTION_*``
-and the dispersion samples (``NUM_SAMPLES``, indices and weights uploaded as uniforms).
-Absorption adds ``USE_ABSORPTION`` only when the glass absorbs.
+:class:`MaterialEffect` chooses the object's ``MATERIAL_*`` (and ``SHADING_FRAGMENT`` for the
+opaque ones). The slides' effects add the rest, each in its own module: refraction
+(``SHADING_*``, ``u_ior_outside``), fresnel (``FRESNEL_*``), dispersion (``DISPERSION_*``,
+``NUM_SAMPLES``), absorption (``USE_ABSORPTION``), multiple_refraction (``REFRACTION_*``),
+thickness, sss, caustics, envmap. :func:`run_surface` draws the object with them.
 """
 from __future__ import annotations
 
@@ -14,26 +16,9 @@ from ..renderer import executor
 from .envmap import bind_env
 
 
-def dispersion_samples(material, opts):
-    """``(mode, indices, weights)``: the per-sample absolute indices and RGB weights.
-
-    A glass whose index does not vary with wavelength gets one sample whatever the option:
-    dispersion that a material does not have costs nothing.
-    """
-    from .. import optics
-    mode = opts["dispersion"]
-    if not material.dispersive or mode == "none":
-        return "none", np.array([material.ior_d]), np.ones((1, 3))
-    if mode == "rgb":
-        return "rgb", np.asarray(material.ior_channels(), float), np.eye(3)
-    lam = np.asarray(optics.spectral_wavelengths(opts["wavelengths"]), float)
-    return "spectral", np.asarray(material.ior_at(lam), float), np.asarray(optics.spectral_weights(lam), float)
-
-
 @register_effect
 class MaterialEffect(Effect):
-    """What every object needs: its material, shading rate and, for glass, Fresnel,
-    refraction and dispersion."""
+    """What every object needs: its material (subclasses shade as their base class)."""
     name = "material"
     order = 10
 
@@ -42,41 +27,15 @@ class MaterialEffect(Effect):
 
     def defines(self, scene, index, obj, opts):
         m = obj.material
-        base = next((c for c in (Glass, Mirror, Diffuse) if isinstance(m, c)), type(m))  # subclasses shade as their base
+        base = next((c for c in (Glass, Mirror, Diffuse) if isinstance(m, c)), type(m))
         d = {f"MATERIAL_{base.__name__.upper()}": True}
-        if isinstance(m, Glass):
-            d[f"SHADING_{opts['shading'].upper()}"] = True
-            d[f"FRESNEL_{opts['fresnel'].upper()}"] = True
-            d[f"REFRACTION_{opts['refraction'].upper().replace('-', '_')}"] = True
-            mode, ior, _ = dispersion_samples(m, opts)
-            d[f"DISPERSION_{mode.upper()}"] = True
-            d["NUM_SAMPLES"] = len(ior)
-        else:
+        if not isinstance(m, Glass):
             d["SHADING_FRAGMENT"] = True
         return d
 
     def params(self, scene, index, obj, opts):
         m = obj.material
-        if isinstance(m, Glass):
-            _, ior, w = dispersion_samples(m, opts)
-            return {"u_ior_inside": ior.astype("f4"), "u_sample_weight": w.astype("f4"),
-                    "u_ior_outside": 1.0, "u_sigma": m.sigma()}
-        if isinstance(m, (Mirror, Diffuse)):
-            return {"u_color": m.color}
-        return {}
-
-
-@register_effect
-class AbsorptionEffect(Effect):
-    """Beer-Lambert absorption, only for glass that absorbs."""
-    name = "absorption"
-    order = 20
-
-    def applies(self, scene, index, obj, opts):
-        return isinstance(obj.material, Glass) and obj.material.absorbs
-
-    def defines(self, scene, index, obj, opts):
-        return {"USE_ABSORPTION": True}
+        return {"u_color": m.color} if isinstance(m, (Mirror, Diffuse)) else {}
 
 
 def bind_textures(frame, prog, textures: dict, first_unit=1):

@@ -37,12 +37,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..materials import Glass
-from ..planner import Effect, Pass, Plan, normalise_options, register_effect
+from ..planner import Effect, ObjectPart, Option, Pass, Plan, normalise_options, register_effect
 from ..renderer import executor
 from .envmap import fullscreen
 from .surface import object_uniforms
 
-MODES = ("two-pass", "peel", "additive", "kbuffer")
+THICKNESS = Option("thickness", "auto", ("auto", "two-pass", "peel", "additive", "kbuffer"),
+                   doc="how the distance travelled inside an absorbing object is found")
+PEEL_LAYERS = Option("peel_layers", 4, low=1, high=32, kind=int,
+                     doc="layers kept by thickness='peel' (one pass each) and 'kbuffer' (its k)")
+MODES = THICKNESS.choices[1:]
+"""The thickness modes, cheapest first (the option's values but ``"auto"``)."""
 PEEL_EPSILON = 1e-5
 """Peeling threshold, as a fraction of the far-plane distance (float32 rounding of t is ~1e-7 of it)."""
 
@@ -72,7 +77,7 @@ def choose_mode(obj, requested: str) -> tuple:
     ----------
     obj : glfx.Object
     requested : str
-        ``"auto"`` or one of :data:`MODES`.
+        ``"auto"`` or one of :data:`MODES` (checked by the option, :data:`THICKNESS`).
 
     Returns
     -------
@@ -81,30 +86,35 @@ def choose_mode(obj, requested: str) -> tuple:
     why : str
         The reason, in words, for the plan.
     """
-    if requested not in ("auto",) + MODES:
-        raise ValueError(f"thickness={requested!r} is not one of auto, {', '.join(MODES)}")
-    closed, convex = mesh_shape(obj.mesh)
-    shape = "closed, convex" if convex else "closed, non-convex" if closed else "open"
+    return _resolve(THICKNESS.check(requested), mesh_shape(obj.mesh))
+
+
+def _resolve(requested, shape):
+    """``choose_mode`` for an option value already checked, given ``mesh_shape``."""
+    closed, convex = shape
+    how = "closed, convex" if convex else "closed, non-convex" if closed else "open"
     if requested != "auto":
-        return requested, f"thickness={requested!r} (mesh {shape})"
+        return requested, f"thickness={requested!r} (mesh {how})"
     mode = "two-pass" if convex else "additive" if closed else "peel"
-    return mode, f"auto: mesh {shape} -> {mode}"
+    return mode, f"auto: mesh {how} -> {mode}"
 
 
-def camera_inside(scene, obj) -> bool:
+def camera_inside(scene, obj, shape=None) -> bool:
     """Whether the camera's eye is inside ``obj``: the thickness then starts at the eye.
 
     Parameters
     ----------
     scene : glfx.Scene
     obj : glfx.Object
+    shape : (closed, convex), optional
+        :func:`mesh_shape` of ``obj.mesh``, when already known.
 
     Returns
     -------
     bool
         Always False for an open mesh (inside is undefined there).
     """
-    closed, convex = mesh_shape(obj.mesh)
+    closed, convex = shape or mesh_shape(obj.mesh)
     if not closed:
         return False
     eye = np.append(np.asarray(scene.camera.eye, np.float64), 1.0)
@@ -144,12 +154,21 @@ def thickness_pass(scene, index: int, mode: str = "auto", peel_layers: int = 4, 
         Warn when the mesh is open.
     """
     obj = scene.objects[index]
-    resolved, why = choose_mode(obj, mode)
-    closed, _ = mesh_shape(obj.mesh)
-    if warn:
-        _warn_shape(index, resolved, closed, mode)
-    k = int(peel_layers)
-    inside = camera_inside(scene, obj)
+    shape = mesh_shape(obj.mesh)
+    return _thickness_pass(scene, index, *_resolve(THICKNESS.check(mode), shape), int(PEEL_LAYERS.check(peel_layers)),
+                           shape, mode if warn else None)
+
+
+#: Resources each mode writes besides ``thickness[i]`` (what :func:`thickness_map` reads back).
+AUX = {"two-pass": "thickness-front", "peel": "thickness-layers", "additive": "thickness-sum",
+       "kbuffer": "thickness-kbuffer"}
+
+
+def _thickness_pass(scene, index, resolved, why, k, shape, warn_for):
+    obj = scene.objects[index]
+    if warn_for is not None:
+        _warn_shape(index, resolved, shape[0], warn_for)
+    inside = camera_inside(scene, obj, shape)
     t_ref = float(np.linalg.norm(obj.centre() - np.asarray(scene.camera.eye, np.float64)))
     how = {"two-pass": "front then back faces, d = t_back - t_front",
            "peel": f"depth peeling, {k} layer(s), d = sum of (leave - enter) pairs",
@@ -167,7 +186,7 @@ def thickness_pass(scene, index: int, mode: str = "auto", peel_layers: int = 4, 
                 object=index, defines=defines,
                 params={"mode": resolved, "layers": k, "start_inside": float(inside), "t_ref": t_ref,
                         "epsilon": PEEL_EPSILON * far, "mirrored": bool(np.linalg.det(obj.transform[:3, :3]) < 0)},
-                writes=(f"thickness[{index}]",))
+                writes=(f"thickness[{index}]", f"{AUX[resolved]}[{index}]"))
 
 
 @register_effect
@@ -175,20 +194,23 @@ class ThicknessEffect(Effect):
     """The path length inside absorbing glass; nothing at all for clear glass."""
     name = "thickness"
     order = 30
+    options = (THICKNESS, PEEL_LAYERS)
 
     def applies(self, scene, index, obj, opts):
         # the other refraction modes follow the refracted path and know its length themselves
         return isinstance(obj.material, Glass) and obj.material.absorbs and opts["refraction"] == "single"
 
-    def defines(self, scene, index, obj, opts):
-        mode, _ = choose_mode(obj, opts["thickness"])
-        return {f"THICKNESS_{mode.upper().replace('-', '_')}": True}
+    def in_cube(self, scene, index, obj, opts):
+        return False        # the view-ray thickness is the main camera's
 
-    def params(self, scene, index, obj, opts):
-        return {"textures": {"u_thickness": f"thickness[{index}]"}}
-
-    def object_passes(self, scene, index, obj, opts):
-        return [thickness_pass(scene, index, opts["thickness"], opts["peel_layers"])]
+    def plan_object(self, scene, index, obj, opts):
+        """The mode is resolved once per object (``auto``: from the mesh's shape), for the define
+        of the surface program and the pass together."""
+        shape = mesh_shape(obj.mesh)
+        resolved, why = _resolve(opts["thickness"], shape)
+        p = _thickness_pass(scene, index, resolved, why, opts["peel_layers"], shape, opts["thickness"])
+        return ObjectPart({f"THICKNESS_{resolved.upper().replace('-', '_')}": True},
+                          {"textures": {"u_thickness": f"thickness[{index}]"}}, [p])
 
 
 # ----------------------------------------------------------------------------- GL helpers
@@ -228,7 +250,7 @@ def _geometry_program(frame, fragment, defines=None):
     return frame.program("programs/thickness.vert", f"programs/{fragment}", defines=defines or {})
 
 
-def _resolve(frame, p, fragment, textures, defines=None, **uniforms):
+def _full_screen(frame, p, fragment, textures, defines=None, **uniforms):
     """Full-screen pass into ``thickness[i]`` (RG32F: R thickness, G a per-pixel count)."""
     out = frame.target(f"thickness[{p.object}]", components=2, depth=False)
     out["fbo"].use()
@@ -266,8 +288,13 @@ class _KBuffer:
     """The k-buffer's storage buffers: K uint slots and one fragment count per pixel."""
 
     def __init__(self, ctx, width, height, k):
+        self.shape = (height, width, k)
         self.slots = ctx.buffer(reserve=width * height * k * 4)
         self.count = ctx.buffer(reserve=width * height * 4)
+
+    def read_back(self, frame):
+        """The slots' keys, (H, W, K) uint32, row 0 at the top (:meth:`glfx.renderer.Frame.read`)."""
+        return np.ascontiguousarray(np.frombuffer(self.slots.read(), np.uint32).reshape(self.shape)[::-1])
 
     def clear(self):
         self.slots.clear(chunk=b"\xff\xff\xff\xff")
@@ -335,7 +362,7 @@ def _additive(frame, p):
     with _raster(frame, p, blend=True):
         _draw_object(frame, p, _geometry_program(frame, "thickness_additive.frag"), u_t_ref=p.params["t_ref"])
     frame.res[f"thickness-sum[{i}]"] = acc
-    _resolve(frame, p, "thickness_additive_resolve.frag", {"u_sum": acc["tex"]},
+    _full_screen(frame, p, "thickness_additive_resolve.frag", {"u_sum": acc["tex"]},
              u_t_ref=p.params["t_ref"], u_start_inside=p.params["start_inside"])
 
 
@@ -352,22 +379,11 @@ def _kbuffer(frame, p):
     with _raster(frame, p):
         _draw_object(frame, p, _geometry_program(frame, "thickness_kbuffer.frag", defines))
     frame.ctx.memory_barrier()
-    _resolve(frame, p, "thickness_kbuffer_resolve.frag", {}, defines, u_start_inside=p.params["start_inside"])
+    _full_screen(frame, p, "thickness_kbuffer_resolve.frag", {}, defines, u_start_inside=p.params["start_inside"])
     frame.res[f"thickness-kbuffer[{i}]"] = kb
 
 
-def _given(frame, p):
-    """Upload a thickness map computed elsewhere (the ray-cast oracle): the reference rung."""
-    i, img = p.object, p.params["image"]
-    if img.shape != (frame.height, frame.width):
-        raise ValueError(f"given thickness for object {i} is {img.shape[1]}x{img.shape[0]} pixels; "
-                         f"the frame is {frame.width}x{frame.height}")
-    out = frame.target(f"thickness-given[{i}]", components=1, depth=False)
-    out["tex"].write(np.ascontiguousarray(img[::-1], np.float32).tobytes())
-    frame.res[f"thickness[{i}]"] = out
-
-
-RUNNERS = {"two-pass": _two_pass, "peel": _peel, "additive": _additive, "kbuffer": _kbuffer, "given": _given}
+RUNNERS = {"two-pass": _two_pass, "peel": _peel, "additive": _additive, "kbuffer": _kbuffer}
 
 
 @executor("thickness")
@@ -408,36 +424,30 @@ class ThicknessMap:
     start_inside: bool
 
 
-def _read(tex, width, height):
-    a = np.frombuffer(tex.read(), np.float32).reshape(height, width, -1)
-    return np.ascontiguousarray(a[::-1])
-
-
 def _layers_from_crossings(c):
     c = np.asarray(c, np.float64)
     t = np.where(c == 0.0, np.nan, np.abs(c)).astype(np.float32)
     return t, np.sign(c).astype(np.int8)
 
 
-def _crossings(frame, p):
+def _crossings(maps, p):
     """(L, H, W) signed crossings the pass captured: two-pass 2, peel and kbuffer K, additive none."""
-    i, w, h, mode = p.object, frame.width, frame.height, p.params["mode"]
+    i, mode = p.object, p.params["mode"]
+    out = maps[f"thickness[{i}]"]
     if mode == "two-pass":
-        front = _read(frame.res[f"thickness-front[{i}]"]["tex"], w, h)[..., 0]
-        return np.stack([-front, _read(frame.res[f"thickness[{i}]"]["tex"], w, h)[..., 1]])
+        return np.stack([-maps[f"thickness-front[{i}]"][..., 0], out[..., 1]])
     if mode == "peel":
-        return np.stack([_read(t["tex"], w, h)[..., 0] for t in frame.res[f"thickness-layers[{i}]"]])
+        return maps[f"thickness-layers[{i}]"][..., 0]
     if mode == "kbuffer":
         from ..thickness import kbuffer_crossing
-        keys = np.frombuffer(frame.res[f"thickness-kbuffer[{i}]"].slots.read(), np.uint32)
-        return np.moveaxis(kbuffer_crossing(keys.reshape(h, w, p.params["layers"])[::-1]), -1, 0)
-    return np.zeros((0, h, w))
+        return np.moveaxis(kbuffer_crossing(maps[f"thickness-kbuffer[{i}]"]), -1, 0)
+    return np.zeros((0,) + out.shape[:2])
 
 
-def _readback(frame, p, with_layers=True):
-    out = _read(frame.res[f"thickness[{p.object}]"]["tex"], frame.width, frame.height)
+def _readback(maps, p, with_layers=True):
+    out = maps[f"thickness[{p.object}]"]
     two_pass = p.params["mode"] == "two-pass"
-    crossings = _crossings(frame, p) if with_layers or two_pass else np.zeros((0,) + out.shape[:2])
+    crossings = _crossings(maps, p) if with_layers or two_pass else np.zeros((0,) + out.shape[:2])
     count = np.sum(crossings != 0, axis=0) if two_pass else out[..., 1]
     if not with_layers:
         crossings = np.zeros((0,) + out.shape[:2])
@@ -474,18 +484,14 @@ def thickness_map(scene, index=0, width=128, height=128, mode="auto", peel_layer
     ThicknessMap
         ``.thickness`` (H, W) float32 and the per-layer distances ``.layers``.
     """
-    from .. import context
-    from ..renderer import Frame, default_renderer
+    from ..renderer import default_renderer
     if not 0 <= int(index) < len(scene.objects):
         raise ValueError(f"object index {index} out of range: the scene has {len(scene.objects)} object(s)")
     opts = normalise_options({"thickness": mode, "peel_layers": peel_layers})
-    renderer = default_renderer(ctx)
-    width, height = renderer._check_size(width, height)
     p = thickness_pass(scene, int(index), opts["thickness"], opts["peel_layers"])
-    frame = Frame(renderer, scene, Plan([p], opts, scene), width, height)
-    with context.use(renderer.ctx):
-        run_thickness(frame, p)
-        return _readback(frame, p, with_layers)
+    read = p.writes if with_layers or p.params["mode"] == "two-pass" else p.writes[:1]
+    maps = default_renderer(ctx).run(Plan([p], opts, scene), width, height, read=read)
+    return _readback(maps, p, with_layers)
 
 
 def raycast_thickness_map(scene, index=0, width=128, height=128) -> np.ndarray:
@@ -549,7 +555,8 @@ def render_with_thickness(scene, thickness: dict, width=256, height=256, *, ctx=
     unused = sorted(set(given) - uses)
     if unused:
         raise ValueError(f"object(s) {unused} do not absorb (or do not exist), so no thickness is used for them")
-    p.passes = [Pass(ps.name, "thickness", f"thickness of object {ps.object} given by the caller",
-                     object=ps.object, params={"mode": "given", "image": given[ps.object]}, writes=ps.writes)
-                if ps.kind == "thickness" and ps.object in given else ps for ps in p.passes]
+    p = p.with_passes([Pass(ps.name, "upload", f"thickness of object {ps.object} given by the caller (a reference)",
+                            object=ps.object, params={"image": given[ps.object], "what": f"given thickness for object "
+                                                      f"{ps.object}"}, writes=ps.writes[:1])
+                       if ps.kind == "thickness" and ps.object in given else ps for ps in p.passes])
     return default_renderer(ctx).render(scene, width, height, plan=p)
