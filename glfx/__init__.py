@@ -20,6 +20,7 @@ _LAZY = {
     "Mirror": ("glfx.materials", "Mirror"),
     "Diffuse": ("glfx.materials", "Diffuse"),
     "Translucent": ("glfx.materials", "Translucent"),
+    "Water": ("glfx.caustics", "Water"),
     "ShaderError": ("glfx.errors", "ShaderError"),
     "GlfxError": ("glfx.errors", "GlfxError"),
     "ContextError": ("glfx.errors", "ContextError"),

@@ -1,8 +1,9 @@
 """Water caustics on a pool floor (slides "Caustics" and "Water Caustics"; PHYSICS.md section 7).
 
-Sunlight refracted by a wavy water surface concentrates into bright lines on the floor. Three
-ways of computing the caustic irradiance E(x, z) on a square floor patch, seen from straight
-above (orthographic), are offered by :class:`WaterCaustics`:
+Sunlight refracted by a wavy water surface concentrates into bright lines on the floor. A scene
+asks for caustics with a :class:`Water` object and an object ``inside`` it (the floor), lit by a
+light; the option ``caustics`` picks one of three ways of computing the caustic irradiance
+E(x, z) on the floor's square patch, seen from straight above (orthographic):
 
 ========= ====================================== ===========================================
 method    what it computes                        what it assumes
@@ -41,21 +42,28 @@ patch with sigma = 0 the floor receives ``sum E A_bin = E0 A mean((1 - F)(-l . N
 is ``E0 A mean(1 - F)`` for a sun at the zenith. Light entering water cannot undergo total
 internal reflection (eta = 1/1.333 < 1); GSC's reverse ray (water to air, eta = 1.333) can.
 
-Each GLSL function under ``shaders/caustics/`` has a float64 twin here of the same name and
-argument order, tested through :mod:`glfx.twin_specs.caustics`. The wave parameters are compile-time
+This module holds the slide's float64 twins (each GLSL function under ``shaders/caustics/`` has
+one here, of the same name and argument order, tested through :mod:`glfx.twin_specs.caustics`),
+the analytic surface (:class:`WaterSurface`), the material (:class:`Water`), the problem an
+executor solves (:class:`Pool`), and the facade :class:`WaterCaustics` that renders a caustic map
+through the planner. The effect and the GPU passes are glfx/passes/caustics.py; the float64 photon
+histogram is :func:`glfx.reference.caustics.photon_histogram`. The wave parameters are compile-time
 constants of the programs (:meth:`WaterSurface.defines`); time is a uniform.
 """
 from __future__ import annotations
 
 import math
 import numbers
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import optics
+from .materials import Glass
 from .numerics import dot as _dot, f64 as _f64
 
-__all__ = ["WaterSurface", "WaterCaustics", "water_height", "water_gradient", "water_normal",
+__all__ = ["WaterSurface", "Water", "Pool", "WaterCaustics", "pool_objects", "wave_state",
+           "water_normal_from_gradient", "water_height", "water_gradient", "water_normal",
            "refract_to_floor", "caustic_weight", "area_ratio", "triangle_area_ratio", "gsc_angle",
            "gsc_sun", "box_filter", "pool_tiles", "floor_flux", "etendue_limit", "N_WATER", "SUN_RADIUS_DEG",
            "HALO_RADIUS_DEG", "HALO_LEVEL", "WATER_SIGMA", "GSC_NO_SUN", "METHODS", "TWIN_SURFACE"]
@@ -108,7 +116,7 @@ def _phases(x, z, t, w):
     return x * w[:, 1] + z * w[:, 2] + (w[:, 4] - t * w[:, 3])
 
 
-def _surface(x, z, t, w, height=True):
+def wave_state(x, z, t, w, height=True):
     """``(h, dh/dx, dh/dz)`` of the waves ``w`` (h is None unless asked for): one phase
     evaluation shared by the height and the gradient."""
     psi = _phases(x, z, t, w)
@@ -148,11 +156,11 @@ def water_gradient(x, z, t, waves=None):
     -------
     ndarray (..., 2), float64, unitless slopes.
     """
-    _, gx, gz = _surface(x, z, t, _waves(waves), height=False)
+    _, gx, gz = wave_state(x, z, t, _waves(waves), height=False)
     return np.stack([gx, gz], axis=-1)
 
 
-def _normal(gx, gz):
+def water_normal_from_gradient(gx, gz):
     inv = 1.0 / np.sqrt(1.0 + gx * gx + gz * gz)
     return np.stack([-gx * inv, inv, -gz * inv], axis=-1)
 
@@ -164,8 +172,8 @@ def water_normal(x, z, t, waves=None):
     -------
     ndarray (..., 3), float64, unit, y > 0.
     """
-    _, gx, gz = _surface(x, z, t, _waves(waves), height=False)
-    return _normal(gx, gz)
+    _, gx, gz = wave_state(x, z, t, _waves(waves), height=False)
+    return water_normal_from_gradient(gx, gz)
 
 
 def refract_to_floor(S, N, light_dir, eta, floor_y):
@@ -540,9 +548,9 @@ def floor_flux(image, size):
 
 # ----------------------------------------------------------------------------- the effect
 
-def _positive_number(name, v, why):
+def _positive_number(name, v, why, who="WaterCaustics"):
     if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
-        raise ValueError(f"WaterCaustics {name} must be a finite number > 0 ({why}); got {v!r}")
+        raise ValueError(f"{who} {name} must be a finite number > 0 ({why}); got {v!r}")
     return float(v)
 
 
@@ -552,8 +560,193 @@ def _count(name, v, low, high, why):
     return int(v)
 
 
+def _sigma3(v, who):
+    s = np.broadcast_to(_f64(v), (3,)).copy() if np.ndim(v) in (0, 1) and np.size(v) in (1, 3) else None
+    if s is None or not np.all(np.isfinite(s)) or np.any(s < 0):
+        raise ValueError(f"{who} sigma must be a number or 3 numbers >= 0 (absorption per world unit); got {v!r}")
+    return s
+
+
+def check_light(direction, who):
+    if direction[1] >= -math.cos(math.radians(85.0)):
+        raise ValueError(f"{who} light direction {tuple(direction)} must travel downward, at most "
+                         "85 degrees from the zenith (y < -0.087): grazing light crosses many patches")
+
+
+# ----------------------------------------------------------------------------- the problem
+
+@dataclass(frozen=True, eq=False)
+class Pool:
+    """One caustics problem, everything a method needs: a water surface around y = 0, a floor
+    ``depth`` below it, the square floor patch ``(x_min, z_min, side)`` the map covers, and a
+    directional light. Built by :class:`CausticsEffect` from a scene (glfx/passes/caustics.py) and
+    by :class:`WaterCaustics` from its arguments; the executors and the photon reference read it.
+    """
+    surface: WaterSurface
+    depth: float
+    patch: tuple
+    light_dir: tuple = (0.0, -1.0, 0.0)
+    light_color: tuple = (1.0, 1.0, 1.0)
+    ior: float = N_WATER
+    sigma: tuple = WATER_SIGMA
+    time: float = 0.0
+    sun_radius: float = SUN_RADIUS_DEG
+    halo_radius: float = HALO_RADIUS_DEG
+    max_ratio: float = 0.0
+
+    @property
+    def periodic(self) -> bool:
+        """Whether the surface tiles the patch (then the energy balance is exact)."""
+        return self.surface.is_periodic(self.patch[2])
+
+    def reach(self) -> float:
+        """Bound on the horizontal distance light travels from the surface to the floor.
+
+        The refracted ray lies on the arc between the light and -N, so its angle from the
+        vertical is at most ``min(max(tau, theta_l), theta_l + g(theta_l + tau))`` with tau the
+        largest normal tilt and ``g(theta) = theta - asin(sin(theta) / n)`` the bending.
+        """
+        down = math.acos(min(1.0, -self.light_dir[1]))
+        tau = math.atan(self.surface.max_slope())
+        t = min(down + tau, math.pi / 2)
+        bend = t - math.asin(math.sin(t) / self.ior)
+        angle = min(max(tau, down), down + bend)
+        return (self.depth + self.surface.max_height()) * math.tan(angle)
+
+    def source_region(self, cells: int):
+        """``(x_min, z_min, side, cells)``: the surface region whose light can land on the patch,
+        on a lattice of ``cells`` per patch side (extended by whole cells)."""
+        x0, z0, L = self.patch
+        h = L / cells
+        ext = int(math.ceil(self.reach() / h - 1e-9))
+        if ext > 4 * cells:
+            raise ValueError(f"light can travel {self.reach():.3g} world units sideways, more than 4 patch "
+                             "widths: lower the waves' slope or the depth, or raise the sun")
+        return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
+
+    def mesh_region(self, grid: int, width: int, height: int):
+        """The mesh's source region: :meth:`source_region` widened by one pixel (a splat reaches
+        one pixel past its centroid) and shifted by an irrational fraction of a cell, so grid
+        vertices do not sit on pixel centres: a point-sampled vertex picks one of its triangles
+        by angle, not area, which biases the flux."""
+        sx, sz, side, cells = self.source_region(grid)
+        h = side / cells
+        pad = int(math.ceil(self.patch[2] / min(width, height) / h))
+        return (sx - (pad + MESH_OFFSET[0]) * h, sz - (pad + MESH_OFFSET[1]) * h, side + (2 * pad + 1) * h,
+                cells + 2 * pad + 1)
+
+
+MESH_OFFSET = (0.3819660112501051, 0.6180339887498949)
+"""Shift of the mesh's source lattice, in cells (the golden ratio's fractional parts)."""
+
+
+# ----------------------------------------------------------------------------- the material
+
+class Water(Glass):
+    """A body of water under a wavy surface: it refracts as glass of index ``ior``, absorbs by
+    ``sigma``, and throws caustics on what lies ``inside`` it (a pool floor), lit by the scene's
+    first light (slides "Caustics" and "Water Caustics"; the option ``caustics`` picks the method).
+
+    The surface is analytic (``surface``, around the top of the water object's bounds); the water
+    object's mesh is what the camera sees of it.
+
+    Parameters
+    ----------
+    surface : WaterSurface
+    ior : float, default 1.333, >= 1
+        Index of the water (air above is 1).
+    sigma : float or (3,) float, default :data:`WATER_SIGMA`, 1/world units, >= 0
+        Absorption per RGB channel (0: clear).
+    time : float, default 0.0, seconds
+        When the waves are seen.
+    sun_radius, halo_radius : float, default 0.265 and 2.65, degrees, 0 < sun < halo < 45
+        The sun's angular radius (its disc bounds how far light can concentrate: the cusp clamp
+        at the etendue limit) and GSC's halo (the artistic constant of the cheapest rung).
+    max_ratio : float, optional, > 0
+        Cusp clamp of the area ratio A0/A1; default :func:`etendue_limit` of ``ior`` and the sun.
+    name : str, default "water"
+    """
+
+    def __init__(self, surface, ior=N_WATER, sigma=WATER_SIGMA, time=0.0, sun_radius=SUN_RADIUS_DEG,
+                 halo_radius=HALO_RADIUS_DEG, max_ratio=None, name="water"):
+        if not isinstance(surface, WaterSurface):
+            raise TypeError(f"Water surface must be a glfx.caustics.WaterSurface; got {type(surface).__name__}")
+        ior = _positive_number("ior", ior, "the water's refractive index; air is 1", who="Water")
+        if ior < 1.0:
+            raise ValueError(f"Water ior must be >= 1 (water is denser than the air above it); got {ior!r}")
+        super().__init__(ior=ior, name=name)
+        self.surface = surface
+        self.water_sigma = _sigma3(sigma, "Water")
+        if isinstance(time, bool) or not isinstance(time, numbers.Real) or not math.isfinite(time):
+            raise ValueError(f"Water time must be a finite number of seconds; got {time!r}")
+        self.time = float(time)
+        self.sun_radius = _positive_number("sun_radius", sun_radius, "degrees", who="Water")
+        self.halo_radius = _positive_number("halo_radius", halo_radius, "degrees", who="Water")
+        if not self.sun_radius < self.halo_radius < 45.0:
+            raise ValueError(f"Water needs 0 < sun_radius < halo_radius < 45 degrees; got {sun_radius!r}, "
+                             f"{halo_radius!r}")
+        self.max_ratio = etendue_limit(ior, self.sun_radius) if max_ratio is None else \
+            _positive_number("max_ratio", max_ratio, "the cusp clamp of A0/A1", who="Water")
+
+    @property
+    def absorbs(self) -> bool:
+        return bool(np.any(self.water_sigma > 0))
+
+    def sigma(self) -> np.ndarray:
+        return self.water_sigma.copy()
+
+    def __repr__(self):
+        return f"Water({self.surface!r}, ior={self.ior}, sigma={tuple(self.water_sigma)})"
+
+
+def pool_objects(surface, depth, size=1.0, center=(0.0, 0.0), water=None, floor=None, thickness=0.02):
+    """The two objects of a pool: the water (a box from below the floor up to y = 0, over the
+    patch) and the floor ``inside`` it (a slab whose top is the patch at y = -depth).
+
+    Parameters
+    ----------
+    surface : WaterSurface
+    depth : float, world units, > the surface's largest height
+    size : float, default 1.0
+        Side of the square floor patch, world units.
+    center : (2,) float, default (0, 0)
+        (x, z) of the patch centre.
+    water : Water, optional
+        Default ``Water(surface)``.
+    floor : Material, optional
+        Default a tiled-turquoise ``Diffuse``.
+    thickness : float, default 0.02
+        The floor slab's thickness, world units.
+
+    Returns
+    -------
+    list of glfx.Object
+        ``[water, floor]``.
+    """
+    from .materials import Diffuse
+    from .meshes import box
+    from .scene import Object
+    cx, cz = (float(c) for c in center)
+    lo_y = -depth - 2.0 * thickness
+    wt, ft = np.eye(4), np.eye(4)
+    wt[:3, 3] = (cx, lo_y / 2.0, cz)
+    ft[:3, 3] = (cx, -depth - thickness / 2.0, cz)
+    w = Object(box((size, -lo_y, size)), water or Water(surface), wt, name="water")
+    f = Object(box((size, thickness, size)), floor or Diffuse((0.55, 0.78, 0.82)), ft, name="pool floor", inside=w)
+    return [w, f]
+
+
+# ----------------------------------------------------------------------------- the facade
+
 class WaterCaustics:
-    """Caustic irradiance on a pool floor under a wavy water surface.
+    """Caustic irradiance on a pool floor under a wavy water surface: a facade over the planner.
+
+    It builds the pool scene (:meth:`scene`: the water and the floor inside it, lit by ``light``)
+    and runs its caustics pass through :meth:`glfx.renderer.Renderer.run`, reading the floor's
+    caustic map; ``method``, ``grid``, ``area``, ``photons`` and ``seed`` become the render
+    options ``caustics``, ``caustics_grid``, ``caustics_area``, ``caustics_photons`` and
+    ``caustics_seed``. The same map lights the floor when the scene is rendered from a camera
+    (``glfx.render(wc.scene(), ...)``), and ``glfx plan pool`` explains its passes.
 
     Parameters
     ----------
@@ -609,19 +802,12 @@ class WaterCaustics:
         self.light = Light() if light is None else light
         if not isinstance(self.light, Light):
             raise TypeError(f"WaterCaustics light must be a glfx.Light; got {type(self.light).__name__}")
-        if self.light.direction[1] >= -math.cos(math.radians(85.0)):
-            raise ValueError(f"WaterCaustics light direction {self.light.direction} must travel downward, at most "
-                             "85 degrees from the zenith (y < -0.087): grazing light crosses many patches")
+        check_light(self.light.direction, "WaterCaustics")
         self.grid = _count("grid", grid, 2, 2048, "cells per patch side")
         self.ior = _positive_number("ior", ior, "the water's refractive index; air is 1")
         if self.ior < 1.0:
             raise ValueError(f"WaterCaustics ior must be >= 1 (water is denser than the air above it); got {ior!r}")
-        s = np.broadcast_to(_f64(sigma), (3,)).copy() if np.ndim(sigma) in (0, 1) and np.size(sigma) in (1, 3) \
-            else None
-        if s is None or not np.all(np.isfinite(s)) or np.any(s < 0):
-            raise ValueError(f"WaterCaustics sigma must be a number or 3 numbers >= 0 (absorption per world unit); "
-                             f"got {sigma!r}")
-        self.sigma = s
+        self.sigma = _sigma3(sigma, "WaterCaustics")
         if method not in METHODS:
             raise ValueError(f"WaterCaustics method must be one of {', '.join(METHODS)}; got {method!r}")
         if area not in AREAS:
@@ -655,71 +841,55 @@ class WaterCaustics:
         half = self.size / 2
         return float(self.center[0] - half), float(self.center[1] - half), self.size
 
-    def reach(self) -> float:
-        """Bound on the horizontal distance light travels from the surface to the floor.
+    def pool(self, time=0.0) -> Pool:
+        """The caustics problem this facade describes, at ``time``."""
+        return Pool(self.surface, self.depth, self.patch, self.light.direction, self.light.color, self.ior,
+                    tuple(self.sigma), float(time), self.sun_radius, self.halo_radius, self.max_ratio)
 
-        The refracted ray lies on the arc between the light and -N, so its angle from the
-        vertical is at most ``min(max(tau, theta_l), theta_l + g(theta_l + tau))`` with tau the
-        largest normal tilt and ``g(theta) = theta - asin(sin(theta) / n)`` the bending.
-        """
-        down = math.acos(min(1.0, -self.light.direction[1]))
-        tau = math.atan(self.surface.max_slope())
-        t = min(down + tau, math.pi / 2)
-        bend = t - math.asin(math.sin(t) / self.ior)
-        angle = min(max(tau, down), down + bend)
-        return (self.depth + self.surface.max_height()) * math.tan(angle)
+    def reach(self) -> float:
+        """Bound on the horizontal distance light travels from the surface to the floor (:meth:`Pool.reach`)."""
+        return self.pool().reach()
 
     def source_region(self, cells: int):
-        """``(x_min, z_min, side, cells)``: the surface region whose light can land on the patch,
-        on a lattice of ``cells`` per patch side (extended by whole cells)."""
-        h = self.size / cells
-        ext = int(math.ceil(self.reach() / h - 1e-9))
-        if ext > 4 * cells:
-            raise ValueError(f"light can travel {self.reach():.3g} world units sideways, more than 4 patch "
-                             "widths: lower the waves' slope or the depth, or raise the sun")
-        x0, z0, _ = self.patch
-        return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
+        """The surface region whose light can land on the patch (:meth:`Pool.source_region`)."""
+        return self.pool().source_region(cells)
 
-    def _mesh_region(self, width, height):
-        """The mesh's source region: :meth:`source_region` widened by one pixel (a splat reaches
-        one pixel past its centroid) and shifted by an irrational fraction of a cell, so grid
-        vertices do not sit on pixel centres: a point-sampled vertex picks one of its triangles
-        by angle, not area, which biases the flux."""
-        sx, sz, side, cells = self.source_region(self.grid)
-        h = side / cells
-        pad = int(math.ceil(self.size / min(width, height) / h))
-        return (sx - (pad + MESH_OFFSET[0]) * h, sz - (pad + MESH_OFFSET[1]) * h, side + (2 * pad + 1) * h,
-                cells + 2 * pad + 1)
+    # ---- the scene and its plan
+    def scene(self, time=0.0, camera=None):
+        """The pool as a :class:`glfx.Scene`: the water (:class:`Water`) and the floor inside it,
+        lit by this facade's light, seen by ``camera`` (default: from above the patch)."""
+        from .scene import Camera, Environment, Scene
+        water = Water(self.surface, self.ior, self.sigma, time, self.sun_radius, self.halo_radius, self.max_ratio)
+        cx, cz = self.center
+        cam = camera or Camera(eye=(cx, 0.9 * self.size, cz + 1.1 * self.size), target=(cx, -self.depth, cz),
+                               fov_y=45.0)
+        return Scene(camera=cam, environment=Environment.procedural("sky"), lights=[self.light],
+                     objects=pool_objects(self.surface, self.depth, self.size, self.center, water))
 
-    # ---- what runs
+    def options(self, area=None, map_size=0) -> dict:
+        """The render options this facade stands for (``map_size=0``: the map is the frame)."""
+        opts = {"caustics": self.method, "caustics_grid": self.grid, "caustics_area": area or self.area,
+                "caustics_seed": self.seed, "caustics_map_size": map_size}
+        if self.photons is not None:
+            opts["caustics_photons"] = self.photons
+        return opts
+
     def plan(self):
-        """The passes :meth:`render` runs, as :class:`glfx.planner.Pass` records."""
-        from .planner import Pass
-        n = self.grid
-        defines = {"WATER_WAVE_COUNT": len(self.surface)}
-        if self.method == "gsc":
-            return [Pass("gsc_sun", "texture", f"bake the sun texture: disc {self.sun_radius} deg, halo "
-                         f"{self.halo_radius} deg ({SUN_TEXELS} texels of gsc_sun)", writes=("sun",)),
-                    Pass("gsc_floor", "caustics", f"floor grid {n}x{n}: vertical ray up to the wave, refract in "
-                         "reverse (eta = n), angle to the vertical -> sun texture; no focusing, not energy "
-                         "conserving", defines=defines, reads=("sun",), writes=("caustic_map",),
-                         params={"program": ("programs/caustics_gsc.vert", "programs/caustics_gsc.frag")})]
-        if self.method == "mesh":
-            cells = self.source_region(n)[3]
-            how = ("fragment shader: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area" if self.area == "derivatives"
-                   else "geometry shader: A0/A1 = source / landing triangle area, a landing triangle "
-                   "under a pixel splatted bilinearly over 2 x 2 pixels, worth exactly its flux")
-            geom = ("programs/caustics_mesh.geom",) if self.area == "geometry" else ()
-            return [Pass("caustic_mesh", "caustics",
-                         f"wave grid of {cells}x{cells} cells and a pixel's margin ({n} per patch side, widened by "
-                         f"the light's reach {self.reach():.3g}): refract the light at each vertex, hit "
-                         f"the floor, additive ONE+ONE into RGBA32F; {how}, clamped at {self.max_ratio:.3g}",
-                         defines={**defines, f"CAUSTIC_AREA_{self.area.upper()}": True}, writes=("caustic_map",),
-                         params={"program": ("programs/caustics_mesh.vert", "programs/caustics_mesh.frag") + geom})]
-        return [Pass("photon_trace", "numpy", "float64: M^2 jittered photons through the analytic surface, "
-                     "refracted, attenuated and landed on the floor", writes=("photons",)),
-                Pass("photon_histogram", "numpy", "bin the photons on the floor, normalised by ray density "
-                     "(E = sum of photon flux / bin area)", reads=("photons",), writes=("caustic_map",))]
+        """The caustics passes :meth:`render` runs (the floor's, from the pool scene's plan)."""
+        from .planner import plan as make_plan
+        return [p for p in make_plan(self.scene(), **self.options()).passes if p.name.startswith("caustics")]
+
+    def _map(self, width, height, time, area=None):
+        """The floor's caustic map (H, W, 4) float32 through the one road: RGB irradiance, and in
+        alpha the sheets that cover each pixel centre (mesh method, point-sampled)."""
+        from .planner import plan as make_plan
+        from .renderer import default_renderer
+        width = _count("width", width, 1, 4096, "pixels")
+        height = _count("height", height, 1, 4096, "pixels")
+        if isinstance(time, bool) or not isinstance(time, numbers.Real) or not math.isfinite(time):
+            raise ValueError(f"WaterCaustics time must be a finite number of seconds; got {time!r}")
+        plan = make_plan(self.scene(float(time)), **self.options(area))
+        return default_renderer(self.ctx).run(plan, width, height, read=FLOOR_MAP)[FLOOR_MAP]
 
     def render(self, width, height, time=0.0, box=1):
         """Caustic irradiance on the floor patch seen from straight above.
@@ -736,14 +906,9 @@ class WaterCaustics:
         -------
         ndarray (H, W, 3) float32, linear irradiance (units of ``light.color``), row 0 at z_min.
         """
-        width = _count("width", width, 1, 4096, "pixels")
-        height = _count("height", height, 1, 4096, "pixels")
-        if isinstance(time, bool) or not isinstance(time, numbers.Real) or not math.isfinite(time):
-            raise ValueError(f"WaterCaustics time must be a finite number of seconds; got {time!r}")
-        if self.method == "photons":
-            img = self._photons(width, height, float(time))
-        else:
-            img = self._raster(width, height, float(time))[..., :3]
+        if box != 1:
+            box_filter(np.zeros((1, 1)), box)        # a bad box size fails before the render
+        img = self._map(width, height, time)[..., :3]
         if box != 1:
             img = box_filter(img, box, self.periodic)
         bad = ~np.isfinite(img)
@@ -763,8 +928,7 @@ class WaterCaustics:
         """
         if self.method != "mesh":
             raise ValueError(f"sheet_count needs method='mesh'; this WaterCaustics uses {self.method!r}")
-        return self._raster(_count("width", width, 1, 4096, "pixels"),
-                            _count("height", height, 1, 4096, "pixels"), float(time), "derivatives")[..., 3].copy()
+        return self._map(width, height, time, "derivatives")[..., 3].copy()
 
     def transmitted_flux(self, time=0.0, samples=512):
         """Power entering the water over the patch, ``E0 A mean((1 - F)(-l . N~))``, by float64
@@ -780,8 +944,8 @@ class WaterCaustics:
         x0, z0, L = self.patch
         u = (np.arange(n) + 0.5) / n * L
         x, z = np.meshgrid(x0 + u, z0 + u)
-        _, gx, gz = _surface(x, z, time, self.surface.waves, height=False)
-        w = caustic_weight(np.asarray(self.light.direction), _normal(gx, gz), self.ior, 0.0, 0.0)
+        _, gx, gz = wave_state(x, z, time, self.surface.waves, height=False)
+        w = caustic_weight(np.asarray(self.light.direction), water_normal_from_gradient(gx, gz), self.ior, 0.0, 0.0)
         return w.mean(axis=(0, 1)) * np.asarray(self.light.color) * L * L
 
     def floor_image(self, width, height, camera=None, time=0.0, albedo=None, ambient=0.15, map_size=128, box=1):
@@ -831,96 +995,19 @@ class WaterCaustics:
         p = eye + np.where(np.isfinite(t), t, 0.0)[..., None] * d
         u, v = (p[..., 0] - x0) / L, (p[..., 2] - z0) / L
         hit = np.isfinite(t) & (self.periodic | ((u >= 0) & (u < 1) & (v >= 0) & (v < 1)))
-        light = _bilinear(E, u, v) + ambient * np.asarray(self.light.color)
-        base = _bilinear(_albedo(albedo), u, v) if albedo is not None else pool_tiles(u, v)
+        light = patch_bilinear(E, u, v) + ambient * np.asarray(self.light.color)
+        base = patch_bilinear(_albedo(albedo), u, v) if albedo is not None else pool_tiles(u, v)
         radiance = base / np.pi * light * np.exp(-np.minimum(self.sigma * np.where(hit, t, 0.0)[..., None], 80.0))
         water = ambient * np.asarray(self.light.color) * np.array([0.05, 0.16, 0.2]) / np.pi
         img = np.where(hit[..., None], radiance, water)
         return img.reshape(h, 2, w, 2, 3).mean(axis=(1, 3)).astype(np.float32)
 
-    # ---- photons (the float64 reference)
-    def _photons(self, width, height, time):
-        M = self.photons or 8 * max(width, height)
-        sx, sz, side, cells = self.source_region(M)
-        h = side / cells
-        x_min, z_min, L = self.patch
-        ld = np.asarray(self.light.direction)
-        acc = np.zeros((3, height * width))
-        rng = np.random.default_rng(self.seed)
-        rows = max(1, (1 << 18) // cells)
-        for i0 in range(0, cells, rows):
-            i = np.arange(i0, min(cells, i0 + rows))[:, None]
-            j = np.arange(cells)[None, :]
-            x = (sx + (j + rng.random((len(i), cells))) * h).ravel()
-            z = (sz + (i + rng.random((len(i), cells))) * h).ravel()
-            y, gx, gz = _surface(x, z, time, self.surface.waves)
-            N = _normal(gx, gz)
-            S = np.stack([x, y, z], axis=-1)
-            X = refract_to_floor(S, N, ld, 1.0 / self.ior, -self.depth)
-            w = caustic_weight(ld, N, self.ior, self.sigma, np.linalg.norm(X - S, axis=-1))
-            col = np.floor((X[:, 0] - x_min) / L * width).astype(np.int64)
-            row = np.floor((X[:, 2] - z_min) / L * height).astype(np.int64)
-            keep = (col >= 0) & (col < width) & (row >= 0) & (row < height)
-            idx = row[keep] * width + col[keep]
-            for c in range(3):
-                acc[c] += np.bincount(idx, weights=w[keep, c], minlength=height * width)
-        scale = np.asarray(self.light.color)[:, None] * (h * h) / (L * L / (width * height))
-        return (acc * scale).T.reshape(height, width, 3)
 
-    # ---- GL
-    def _raster(self, width, height, time, area=None):
-        from . import context
-        from .renderer import set_uniform
-        ctx = context.get(self.ctx)
-        with context.use(ctx):
-            cache = _gpu_cache(ctx)
-            tgt = cache.get(("target", width, height), lambda: _target(ctx, width, height))
-            prog, uniforms, region = self._program(ctx, width, height, time, area or self.area)
-            vao = cache.get(("grid", region[3]), lambda: _Grid(ctx, region[3])).vao(prog)
-            tgt[1].use()
-            ctx.viewport = (0, 0, width, height)
-            tgt[1].clear(0.0, 0.0, 0.0, 0.0)
-            ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)   # folded triangles face away: keep them
-            if self.method == "mesh":
-                ctx.enable(ctx.BLEND)
-                ctx.blend_func = ctx.ONE, ctx.ONE
-            else:
-                ctx.disable(ctx.BLEND)
-                cache.get(("sun", self.sun_radius, self.halo_radius), lambda: _sun_texture(ctx, self)).use(0)
-            for k, v in uniforms.items():
-                if k in prog:
-                    set_uniform(prog, k, v)
-            vao.render()
-            ctx.disable(ctx.BLEND)
-            ctx.blend_func = ctx.DEFAULT_BLENDING
-            data = np.frombuffer(tgt[0].read(), np.float32).reshape(height, width, 4)
-        return np.ascontiguousarray(data[::-1])
-
-    def _program(self, ctx, width, height, time, area):
-        from . import shaderlib
-        x0, z0, L = self.patch
-        common = {"u_time": time, "u_n_water": self.ior, "u_light_color": np.asarray(self.light.color)}
-        defines = self.surface.defines()
-        if self.method == "gsc":
-            prog = shaderlib.program(ctx, "programs/caustics_gsc.vert", "programs/caustics_gsc.frag", defines=defines)
-            region = (x0, z0, L, self.grid)
-            return prog, {**common, "u_source": (x0, z0, L, L), "u_sun": 0,
-                          "u_sun_max_angle": _sun_max_angle(self), "u_sun_texels": float(SUN_TEXELS)}, region
-        defines[f"CAUSTIC_AREA_{area.upper()}"] = True
-        geom = "programs/caustics_mesh.geom" if area == "geometry" else None
-        prog = shaderlib.program(ctx, "programs/caustics_mesh.vert", "programs/caustics_mesh.frag", geom, defines)
-        region = self._mesh_region(width, height)
-        return prog, {**common, "u_source": (region[0], region[1], region[2], region[2]), "u_patch": (x0, z0, L),
-                      "u_light_dir": np.asarray(self.light.direction), "u_floor_y": -self.depth,
-                      "u_sigma": self.sigma, "u_pixel_area": L * L / (width * height),
-                      "u_pixel_ndc": (2.0 / width, 2.0 / height), "u_max_ratio": self.max_ratio}, region
+FLOOR_MAP = "caustics[1]"
+"""The resource the facade reads: the caustic map of its scene's floor (object 1)."""
 
 
-MESH_OFFSET = (0.3819660112501051, 0.6180339887498949)
-"""Shift of the mesh's source lattice, in cells (the golden ratio's fractional parts)."""
-
-
-def _bilinear(img, u, v):
+def patch_bilinear(img, u, v):
     """Bilinear, wrapped sample of an (h, w, 3) image at patch coordinates (u, v) in [0, 1)."""
     h, w = img.shape[:2]
     x, y = u * w - 0.5, v * h - 0.5
@@ -952,63 +1039,3 @@ def pool_tiles(u, v, tiles=8):
     fu, fv = np.mod(_f64(u) * tiles, 1.0), np.mod(_f64(v) * tiles, 1.0)
     grout = (np.minimum(fu, 1 - fu) < 0.03) | (np.minimum(fv, 1 - fv) < 0.03)
     return np.where(grout[..., None], np.array([0.22, 0.25, 0.25]), np.array([0.55, 0.78, 0.82]))
-
-
-SUN_TEXELS = 256
-"""Texels of GSC's sun texture, covering angles 0 to 1.25 x the halo radius."""
-
-
-def _sun_max_angle(c):
-    return 1.25 * math.radians(c.halo_radius)
-
-
-def _sun_texture(ctx, c):
-    a = np.linspace(0.0, _sun_max_angle(c), SUN_TEXELS)
-    texels = gsc_sun(a, math.radians(c.sun_radius), math.radians(c.halo_radius)).astype(np.float32)
-    tex = ctx.texture((SUN_TEXELS, 1), 1, texels.tobytes(), dtype="f4")
-    tex.filter = (ctx.LINEAR, ctx.LINEAR)
-    tex.repeat_x = tex.repeat_y = False
-    return tex
-
-
-class _Grid:
-    """A (cells + 1)^2 vertex grid over [0, 1]^2 (attribute ``in_uv``), two triangles per cell,
-    with one vertex array per program that draws it."""
-
-    def __init__(self, ctx, cells):
-        u = np.arange(cells + 1, dtype=np.float64) / cells
-        uu, vv = np.meshgrid(u, u)
-        n = cells + 1
-        k = np.arange(cells * n).reshape(cells, n)[:, :cells].ravel()
-        tris = np.stack([k, k + 1, k + n, k + 1, k + n + 1, k + n], axis=1).astype(np.int32)
-        self.ctx = ctx
-        self.vbo = ctx.buffer(np.stack([uu, vv], -1).astype("f4").tobytes())
-        self.ibo = ctx.buffer(tris.tobytes())
-        self.vaos: dict = {}
-
-    def vao(self, prog):
-        if id(prog) not in self.vaos:
-            self.vaos[id(prog)] = self.ctx.vertex_array(prog, [(self.vbo, "2f", "in_uv")], index_buffer=self.ibo)
-        return self.vaos[id(prog)]
-
-    def release(self):
-        for v in self.vaos.values():
-            v.release()
-        self.vbo.release()
-        self.ibo.release()
-
-
-def _target(ctx, width, height):
-    tex = ctx.texture((width, height), 4, dtype="f4")
-    tex.filter = (ctx.NEAREST, ctx.NEAREST)
-    return tex, ctx.framebuffer([tex])
-
-
-_caches: dict = {}
-
-
-def _gpu_cache(ctx):
-    from .renderer import GpuCache
-    if id(ctx) not in _caches:
-        _caches[id(ctx)] = GpuCache(ctx, limit=24)
-    return _caches[id(ctx)]

@@ -53,6 +53,7 @@ CHECKED_BY_IMAGE = {
     "shade_glass_vertex": "tests/test_refraction.py: per vertex against per fragment",
     "shade_mirror": "tests/test_envmap.py: dynamic cube map in a mirror; tests/test_planner.py",
     "shade_diffuse": "tests/test_envmap.py: dynamic cube map sees a diffuse box",
+    "caustic_irradiance": "tests/test_caustics.py: a pool floor rendered through the planner is lit by its map",
     "shade_translucent": "tests/test_sss.py: rungs against their float64 twins",
     "light_depth_in": "tests/test_sss.py: depth-map path is the sphere chord",
     "light_path": "tests/test_sss.py: depth-map path is the sphere chord",

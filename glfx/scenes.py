@@ -13,6 +13,7 @@ wine_glass      a wine glass of absorbing, wine-coloured glass (Beer-Lambert)
 prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection)
 mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
 torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
+pool            a pool floor inside wavy water, lit by the sun (caustics)
 =============== =======================================================================
 """
 from __future__ import annotations
@@ -89,6 +90,13 @@ def _torus():
                  objects=[Object(mesh("torus", major=0.8, minor=0.3), amber, rot, name="amber torus")])
 
 
+def _pool():
+    from .caustics import WaterCaustics, WaterSurface
+    from .scene import Light
+    return WaterCaustics(WaterSurface.pool(1.0), 1.0, light=Light(direction=(0.1, -1.0, 0.05), color=(3.0, 3.0, 3.0))
+                         ).scene()
+
+
 BUILTINS = {
     "empty": lambda: Scene(camera=Camera(), environment=Environment.procedural("studio"), objects=[]),
     "sphere": _sphere,
@@ -96,6 +104,7 @@ BUILTINS = {
     "prism": _prism,
     "mirror_diffuse": _mirror_diffuse,
     "torus": _torus,
+    "pool": _pool,
 }
 
 
@@ -111,7 +120,7 @@ def builtin(name: str) -> Scene:
     ----------
     name : str
         One of :func:`names` (``"empty"``, ``"sphere"``, ``"wine_glass"``, ``"prism"``,
-        ``"mirror_diffuse"``, ``"torus"``).
+        ``"mirror_diffuse"``, ``"torus"``, ``"pool"``).
 
     Returns
     -------

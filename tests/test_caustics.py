@@ -256,12 +256,59 @@ def test_non_periodic_surface_matches_photons(gl):
 # ----------------------------------------------------------------------------- API, plans, compositing
 
 def test_plans_name_their_passes():
+    """The facade's passes are the pool scene's caustics passes, planned like every other effect."""
     names = {m: [p.name for p in C.WaterCaustics(POOL, 1.0, method=m).plan()] for m in C.METHODS}
-    assert names == {"gsc": ["gsc_sun", "gsc_floor"], "mesh": ["caustic_mesh"],
-                     "photons": ["photon_trace", "photon_histogram"]}
+    assert names == {"gsc": ["caustics-sun[1]", "caustics[1]"], "mesh": ["caustics[1]"],
+                     "photons": ["caustics[1]"]}
+    kinds = {m: [p.kind for p in C.WaterCaustics(POOL, 1.0, method=m).plan()] for m in C.METHODS}
+    assert kinds == {"gsc": ["caustics-sun", "caustics-gsc"], "mesh": ["caustics-mesh"],
+                     "photons": ["caustics-photons"]}
     geo = C.WaterCaustics(POOL, 1.0, area="geometry").plan()[0]
     assert geo.defines.get("CAUSTIC_AREA_GEOMETRY") and "caustics_mesh.geom" in geo.params["program"][-1]
     assert "no focusing" in C.WaterCaustics(POOL, 1.0, method="gsc").plan()[1].reason
+    assert "photons" in C.WaterCaustics(POOL, 1.0, method="photons").plan()[0].reason
+
+
+def test_a_pool_scene_plans_its_caustics():
+    """glfx.plan explains a caustics scene pass by pass: the floor inside the water gets a caustic
+    map and reads it; without a light, or out of the water, it gets none."""
+    pool = glfx.scenes.builtin("pool")
+    p = glfx.plan(pool)
+    assert "caustics[1]" in p.names() and p.passes[p.names().index("caustics[1]")].kind == "caustics-mesh"
+    floor = [q for q in p.find("surface") if q.object == 1][0]
+    assert floor.defines.get("USE_CAUSTICS") and "caustics[1]" in floor.reads
+    assert floor.params["textures"]["u_caustics"] == "caustics[1]"
+    text = p.explain()
+    assert "caustics[1]" in text and "wave grid" in text
+    assert "caustics-sun[1]" in glfx.plan(pool, caustics="gsc").names()
+    dark = glfx.Scene(camera=pool.camera, environment=pool.environment, objects=pool.objects)   # no light
+    assert not any(n.startswith("caustics") for n in glfx.plan(dark).names())
+    assert any("caustics='gsc' changes nothing" in n for n in glfx.plan(glfx.scenes.builtin("sphere"), caustics="gsc").notes)
+
+
+def test_pool_floor_render_is_lit_by_its_caustic_map(gl):
+    """The receiver's surface pass adds albedo / pi x E from the same map the facade reads:
+    a camera under clear water looking down at the floor, against the map sampled in numpy."""
+    wc = C.WaterCaustics(POOL, 1.0, sigma=0.0)
+    cam = glfx.Camera(eye=(0.05, -0.55, 0.0), target=(0.05, -1.0, 0.0), up=(0.0, 0.0, -1.0), fov_y=40.0)
+    scene = wc.scene(camera=cam)
+    scene = glfx.Scene(camera=cam, environment=glfx.Environment.procedural("white"), objects=scene.objects,
+                       lights=scene.lights)
+    size, W = 128, 48
+    img = glfx.render(scene, W, W, envmap="procedural", dynamic_cube="off", caustics_map_size=size)
+    from glfx.passes.gbuffer import render_gbuffer
+    gb = render_gbuffer(scene, W, W)
+    E = wc.render(size, size)
+    x0, z0, L = wc.patch
+    u, v = (gb["position"][..., 0] - x0) / L, (gb["position"][..., 2] - z0) / L
+    floor = gb["mask"] & (np.abs(gb["position"][..., 1] + 1.0) < 1e-4) & (u > 0.05) & (u < 0.95) & (v > 0.05) & (v < 0.95)
+    assert floor.sum() > 0.8 * W * W                      # the camera sees the floor
+    albedo = np.asarray(scene.objects[1].material.color)
+    want = albedo * (1.0 + C.patch_bilinear(E.astype(np.float64), u, v) / np.pi)
+    err = np.abs(img[floor] - want[floor]) / want[floor]
+    assert np.percentile(err, 99) < 0.02, float(np.percentile(err, 99))
+    caustic = img[floor][:, 1] - albedo[1]
+    assert caustic.max() > 3.0 * np.median(caustic) > 0.0   # bright lines: the map is really there
 
 
 def test_floor_image_lights_the_tiles(gl):

@@ -149,3 +149,13 @@ def folds():
         exposure=1.0)
 def pool_floor():
     return WaterCaustics(surface(), DEPTH, grid=128).floor_image(256, 160, box=3)
+
+
+@figure(LESSON, "pool_scene", title="The pool through the planner",
+        caption="glfx.render of the built-in 'pool' scene: the floor inside the water reads its caustic "
+                "map (caustics='mesh') in its surface pass, and the water sees the lit floor through its "
+                "dynamic cube map. `glfx plan pool` lists the passes.", order=60)
+def pool_scene():
+    from ..renderer import render
+    from ..scenes import builtin
+    return render(builtin("pool"), 224, 168)

@@ -48,7 +48,7 @@ void main() {
 #elif defined(MATERIAL_TRANSLUCENT)
     c = shade_translucent(v_world, I, N);
 #else
-    c = shade_diffuse(entering ? N : -N);
+    c = shade_diffuse(v_world, entering ? N : -N);
 #endif
 #if defined(MATERIAL_GLASS)
     frag_color = vec4(c, refraction_coverage());     // alpha 0: an image-space exit fell back
