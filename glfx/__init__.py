@@ -1,12 +1,16 @@
 """glfx: teach real-time transmittance effects, one slide at a time.
 
-The public names of CONVENTIONS.md live here; everything heavy is imported lazily.
+The public names of CONVENTIONS.md live here; everything heavy is imported lazily. This is the
+package's entry: Python runs it before any module of glfx, so it is where the student edition is
+applied (``GLFX_STUDENT_DIR``, at the bottom), and no module of the library imports the grader to
+do it. ``glfx slides`` (:mod:`glfx.slides`) maps every slide to its code.
 """
 from __future__ import annotations
 
 import importlib
+import os
 
-__version__ = "0.1.0"
+from .version import __version__  # noqa: F401  (re-exported)
 
 _LAZY = {
     "render": ("glfx.renderer", "render"),
@@ -47,3 +51,12 @@ def __getattr__(name):
 
 def __dir__():
     return __all__
+
+
+# The student edition: GLFX_STUDENT_DIR names a folder of assignment files whose chunks replace
+# glfx's in every program this process compiles, so the lessons and the glfx command render with
+# them (glfx.grading.edition; a problem is a warning, never an import error). Applied here, at the
+# package's entry, before any of its modules runs.
+if os.environ.get("GLFX_STUDENT_DIR"):
+    from .grading import edition as _edition
+    _edition.apply_from_env()

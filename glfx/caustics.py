@@ -419,6 +419,23 @@ class WaterSurface:
         return cls([], [], [])
 
     @classmethod
+    def from_waves(cls, waves):
+        """A surface from its :attr:`waves` rows ``(A, k_x, k_z, omega, phase)`` (a scene file's form).
+
+        Parameters
+        ----------
+        waves : (K, 5) float
+            Amplitude (world units, >= 0), wave vector (radians per world unit, not zero),
+            angular frequency (radians / s) and phase (radians) of each wave.
+        """
+        w = _f64(waves).reshape(-1, 5) if np.size(waves) else np.zeros((0, 5))
+        k = np.hypot(w[:, 1], w[:, 2])
+        if np.any(k == 0):
+            raise ValueError("WaterSurface.from_waves: a wave vector (k_x, k_z) is zero")
+        return cls(w[:, 0], 2 * np.pi / k if len(w) else [], w[:, 1:3] if len(w) else [], w[:, 4],
+                   w[:, 3] / k if len(w) else None)
+
+    @classmethod
     def tiled(cls, size, modes, amplitudes, phases=None, speeds=None):
         """Waves that tile a square patch of side ``size``: wave i makes ``modes[i] = (m, n)``
         whole cycles across it along x and z (so the patch is periodic).
@@ -731,8 +748,13 @@ def pool_objects(surface, depth, size=1.0, center=(0.0, 0.0), water=None, floor=
     wt, ft = np.eye(4), np.eye(4)
     wt[:3, 3] = (cx, lo_y / 2.0, cz)
     ft[:3, 3] = (cx, -depth - thickness / 2.0, cz)
-    w = Object(box((size, -lo_y, size)), water or Water(surface), wt, name="water")
-    f = Object(box((size, thickness, size)), floor or Diffuse((0.55, 0.78, 0.82)), ft, name="pool floor", inside=w)
+    meshes = []
+    for extents in ((size, -lo_y, size), (size, thickness, size)):
+        m = box(extents)
+        m.metadata["glfx_mesh"] = {"name": "box", "size": [float(x) for x in extents]}   # a scene file names it
+        meshes.append(m)
+    w = Object(meshes[0], water or Water(surface), wt, name="water")
+    f = Object(meshes[1], floor or Diffuse((0.55, 0.78, 0.82)), ft, name="pool floor", inside=w)
     return [w, f]
 
 

@@ -1,4 +1,4 @@
-"""The ``glfx`` command line: tour | render | plan | bench | view | doctor | check | grade | assignment.
+"""The ``glfx`` command line: tour | render | plan | bench | view | slides | doctor | check | grade | assignment.
 
 Every subcommand is headless (EGL, no window). Exit codes: 0 success, 1 failure (a render or a
 capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
@@ -175,6 +175,22 @@ def cmd_bench(a):
     return 0
 
 
+def cmd_slides(a):
+    from . import slides
+    if a.slide:
+        try:
+            print(slides.describe(slides.get(a.slide)))
+        except KeyError as e:
+            raise UsageError(e.args[0]) from None
+    else:
+        print(slides.text())
+    gone = slides.missing()
+    if gone and a.check:
+        print(f"{len(gone)} path(s) of the map are missing: {', '.join(gone)}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_view(a):
     from .imageio import READERS
     p = Path(a.input)
@@ -318,6 +334,12 @@ def build_parser() -> argparse.ArgumentParser:
     _option_arg(p)
     _tone_args(p)
     p.set_defaults(fn=cmd_view)
+
+    p = sub.add_parser("slides", help="the lecture as a map: each slide's chunks, twins, effect, options, "
+                       "reference, ladder, figures, lesson, assignment and tests")
+    p.add_argument("slide", nargs="?", help="one slide (envmap, refraction, fresnel, ...; default: all)")
+    p.add_argument("--check", action="store_true", help="exit 1 when a path of the map is missing")
+    p.set_defaults(fn=cmd_slides)
 
     p = sub.add_parser("doctor", help="check the OpenGL context and every capability the lessons need")
     p.set_defaults(fn=cmd_doctor)

@@ -139,7 +139,11 @@ class Pass:
 
     def describe(self) -> str:
         d = " ".join(f"{k}={v}" if v is not True else k for k, v in sorted(self.defines.items()))
-        return f"{self.name:<22} {self.reason}" + (f"\n{'':<22}   defines: {d}" if d else "")
+        out = f"{self.name:<22} {self.reason}" + (f"\n{'':<22}   defines: {d}" if d else "")
+        for q in self.params.get("faces", ()):          # a dynamic cube map's planned face passes
+            qd = " ".join(f"{k}={v}" if v is not True else k for k, v in sorted(q.defines.items()))
+            out += f"\n{'':<22}   draws {q.name}" + (f": {qd}" if qd else "")
+        return out
 
 
 @dataclass

@@ -18,6 +18,10 @@
     mesh_params = { radius = 1.0 }
     transform = { translate = [0, 0, 0], rotate = [0, 30, 0], scale = 1.0 }   # or { matrix = [[...], ...] }
     material = { type = "glass", ior = 1.5, absorption_color = "#ffb070", absorption_depth = 0.5 }
+    inside = 0                 # optional: index of an earlier object whose medium surrounds this one
+
+    # water: material = { type = "water", surface = { pool = 1.0 }, sigma = [0.34, 0.057, 0.0092] }
+    #        (surface: { pool = SIZE, scale = 1.0 } or { waves = [[A, k_x, k_z, omega, phase], ...] })
 
     [[lights]]                 # only effects lit by a light read them (caustics, subsurface)
     direction = [0, -1, 0]     # the way the light travels
@@ -47,7 +51,8 @@ TRANSLUCENT_KEYS = ("albedo", "sigma_a", "sigma_s", "g", "ior", "wrap", "scatter
                     "distortion", "power", "scale", "ambient")
 MATERIAL_KEYS = {"glass": {"ior", "absorption_color", "absorption_depth", "abbe", "name"},
                  "mirror": {"color"}, "diffuse": {"color"},
-                 "translucent": set(TRANSLUCENT_KEYS) | {"name"}}
+                 "translucent": set(TRANSLUCENT_KEYS) | {"name"},
+                 "water": {"surface", "ior", "sigma", "time", "sun_radius", "halo_radius", "max_ratio", "name"}}
 ENV_KINDS = ("procedural", "latlong", "cube", "sphere")
 
 
@@ -127,7 +132,9 @@ def scene_from_dict(data: dict, base=".", where="<scene>"):
     objs = data.get("objects", [])
     if not isinstance(objs, list):
         w.fail("objects", "must be an array of tables ([[objects]])")
-    objects = [_object(w, f"objects[{i}]", o, base) for i, o in enumerate(objs)]
+    objects = []
+    for i, o in enumerate(objs):
+        objects.append(_object(w, f"objects[{i}]", o, base, objects))
     lights = data.get("lights", [])
     if not isinstance(lights, list):
         w.fail("lights", "must be an array of tables ([[lights]])")
@@ -180,13 +187,18 @@ def _resolve(w, key, value, base):
     return p
 
 
-def _object(w, key, o, base):
+def _object(w, key, o, base, earlier=()):
     from .scene import Object
-    w.table(o, key, {"name", "mesh", "mesh_params", "transform", "material"}, required=("mesh", "material"))
+    w.table(o, key, {"name", "mesh", "mesh_params", "transform", "material", "inside"}, required=("mesh", "material"))
     m = _mesh(w, key, o["mesh"], o.get("mesh_params", {}), base)
     mat = _material(w, f"{key}.material", o["material"])
     t = _transform(w, f"{key}.transform", o.get("transform", {}))
-    return w.call(key, Object, m, mat, t, name=str(o.get("name", "")))
+    inside = o.get("inside")
+    if inside is not None:
+        if isinstance(inside, bool) or not isinstance(inside, int) or not 0 <= inside < len(earlier):
+            w.fail(f"{key}.inside", f"must be the index of an earlier object (0 to {len(earlier) - 1}); got {inside!r}")
+        inside = earlier[inside]
+    return w.call(key, Object, m, mat, t, name=str(o.get("name", "")), inside=inside)
 
 
 def _mesh(w, key, name, params, base):
@@ -222,8 +234,23 @@ def _material(w, key, m):
     for k, v in args.items():
         if isinstance(v, list):
             args[k] = tuple(v)
+    if typ == "water":
+        from .caustics import Water
+        args["surface"] = _surface(w, f"{key}.surface", m.get("surface"))
+        return w.call(key, Water, **args)
     cls = {"glass": Glass, "mirror": Mirror, "diffuse": Diffuse, "translucent": Translucent}[typ]
     return w.call(key, cls, **args)
+
+
+def _surface(w, key, v):
+    from .caustics import WaterSurface
+    if not isinstance(v, dict):
+        w.fail(key, "must be a table: { pool = 1.0 } or { waves = [[A, k_x, k_z, omega, phase], ...] }")
+    if "pool" in v:
+        w.table(v, key, {"pool", "scale"})
+        return w.call(key, WaterSurface.pool, v["pool"], v.get("scale", 1.0))
+    w.table(v, key, {"waves"}, required=("waves",))
+    return w.call(key, WaterSurface.from_waves, v["waves"])
 
 
 def _matrix(w, key, v, shape):
@@ -285,7 +312,7 @@ def save_scene(scene, path, options=None):
     cam = scene.camera
     doc = {"camera": {"eye": list(cam.eye), "target": list(cam.target), "up": list(cam.up), "fov_y": cam.fov_y},
            "environment": _env_entry(scene.environment, path),
-           "objects": [_object_entry(o, i, path) for i, o in enumerate(scene.objects)]}
+           "objects": [_object_entry(o, i, path, scene.objects) for i, o in enumerate(scene.objects)]}
     if scene.lights:
         doc["lights"] = [{"direction": list(li.direction), "color": list(li.color)} for li in scene.lights]
     if options:
@@ -302,9 +329,11 @@ def _env_entry(env, path):
     return {env.kind: f.name}
 
 
-def _object_entry(o, i, path):
+def _object_entry(o, i, path, objects=()):
     src = o.mesh.metadata.get("glfx_mesh", {})
     e = {"name": o.name} if o.name else {}
+    if o.inside is not None:
+        e["inside"] = next(k for k, x in enumerate(objects) if x is o.inside)
     if "name" in src:
         e["mesh"] = src["name"]
         params = {k: v for k, v in src.items() if k != "name"}
@@ -320,8 +349,13 @@ def _object_entry(o, i, path):
 
 
 def _material_entry(m):
+    from .caustics import Water
     from .materials import Glass
     from .materials import Translucent
+    if isinstance(m, Water):
+        return {"type": "water", "name": m.name, "surface": {"waves": m.surface.waves.tolist()}, "ior": m.ior,
+                "sigma": [float(x) for x in m.water_sigma], "time": m.time, "sun_radius": m.sun_radius,
+                "halo_radius": m.halo_radius, "max_ratio": m.max_ratio}
     if isinstance(m, Translucent):
         d = {"type": "translucent", "name": m.name}
         for k in TRANSLUCENT_KEYS:

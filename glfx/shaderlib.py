@@ -430,12 +430,3 @@ def _parse_functions(names) -> dict[str, FunctionSig]:
                 continue
             found.setdefault(m.group("name"), FunctionSig(m.group("name"), name, m.group("ret"), tuple(params)))
     return found
-
-
-# ----------------------------------------------------------------------------- student edition
-
-# GLFX_STUDENT_DIR names a folder of assignment files (glfx.grading.edition): they replace
-# glfx's chunks in every program this process compiles, so the lessons render with them.
-if os.environ.get("GLFX_STUDENT_DIR"):
-    from .grading import edition as _edition  # noqa: E402  (needs this module complete)
-    _edition.apply_from_env()

@@ -140,9 +140,15 @@ float fresnel_schlick(float cos_i, float n1, float n2) {
 
 
 def _exact_only(a):
+    """The reference chunk without its fresnel_schlick (the function's body, braces matched)."""
     text = reference_text(a)
     head = text.index("float fresnel_schlick(")
-    end = text.index("#if defined(FRESNEL_EXACT)")
+    end, depth = text.index("{", head), 0
+    while True:
+        depth += {"{": 1, "}": -1}.get(text[end], 0)
+        end += 1
+        if depth == 0:
+            break
     return text[:head] + text[end:]
 
 

@@ -222,3 +222,53 @@ def test_vertex_and_fragment_shading_agree_up_to_interpolation(gl):
             lat_b = glfx.render(scene, 96, 96, shading="vertex")
             assert metrics.ssim(lat_a, lat_b) > 0.99
     assert rmse[0] > rmse[1] > rmse[2], f"per-vertex error must fall with tessellation: {rmse}"
+
+
+# ----------------------------------------------------------------------------- the medium around an object
+
+def _nested(inner_ior=1.333, inside=True, outer=None):
+    outer_obj = glfx.Object(meshes.box(1.6), outer or glfx.Glass(ior=1.333), name="water cube")
+    inner = glfx.Object(meshes.sphere(0.45, 3), glfx.Glass(ior=inner_ior), name="ball",
+                        inside=outer_obj if inside else None)
+    return glfx.Scene(camera=glfx.Camera(eye=(0.3, 0.5, 4.0), fov_y=35.0), objects=[outer_obj, inner])
+
+
+def test_object_inside_is_validated():
+    water = glfx.Object(meshes.box(1.6), glfx.Glass(ior=1.333))
+    ball = glfx.Object(meshes.sphere(0.45, 2), glfx.Glass(), inside=water)
+    with pytest.raises(TypeError, match="inside"):
+        glfx.Object(meshes.sphere(0.45, 2), glfx.Glass(), inside="water")
+    with pytest.raises(ValueError, match="not in this scene"):
+        glfx.Scene(objects=[ball])
+    wall = glfx.Object(meshes.box(1.6), glfx.Diffuse())
+    with pytest.raises(ValueError, match="transmissive"):
+        glfx.Scene(objects=[wall, glfx.Object(meshes.sphere(0.45, 2), glfx.Glass(), inside=wall)])
+    far = glfx.Object(meshes.sphere(0.45, 2), glfx.Glass(), glfx.scenes.translate(3.0, 0, 0), inside=water)
+    with pytest.raises(ValueError, match="containment"):
+        glfx.Scene(objects=[water, far])
+    a = glfx.Object(meshes.box(1.0), glfx.Glass())
+    b = glfx.Object(meshes.box(1.0), glfx.Glass(), inside=a)
+    a.inside = b                                  # set after the fact: the scene finds the cycle
+    with pytest.raises(ValueError, match="cycle"):
+        glfx.Scene(objects=[a, b])
+    s = glfx.Scene(objects=[water, ball])
+    assert (s.container(0), s.container(1)) == (None, 0)
+    assert (s.outside_ior(0), s.outside_ior(1)) == (1.0, pytest.approx(1.333))
+
+
+def test_outside_index_reaches_the_surface_pass():
+    p = glfx.plan(_nested(inner_ior=1.5))
+    u = {q.object: q.params["u_ior_outside"] for q in p.find("surface")}
+    assert u == {0: 1.0, 1: pytest.approx(1.333)}
+
+
+def test_tracer_refracts_with_the_index_around_the_object(gl):
+    """An index-matched ball inside the water vanishes in the traced render (n1 = n2 at its
+    surface); the same ball taken to be in air (no ``inside``) refracts visibly."""
+    opts = dict(refraction="traced", trace_depth=16, envmap="procedural", dynamic_cube="off")
+    cube_only = glfx.Scene(camera=_nested().camera, objects=[_nested().objects[0]])
+    alone = glfx.render(cube_only, 48, 48, **opts)
+    matched = glfx.render(_nested(inside=True), 48, 48, **opts)
+    in_air = glfx.render(_nested(inside=False), 48, 48, **opts)
+    assert metrics.rmse(matched, alone) < 0.02 * float(np.mean(alone))
+    assert metrics.rmse(in_air, alone) > 10 * metrics.rmse(matched, alone)

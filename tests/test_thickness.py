@@ -360,9 +360,10 @@ def test_ladders_build_and_measure(gl):
 
 def test_lesson_figures_render(gl):
     from glfx import tour
-    from glfx.figures import transmittance
-    figs = [f for f in tour.FIGURES.values() if f.lesson == transmittance.LESSON]
-    assert len(figs) >= 4
+    from glfx.figures import absorption, thickness
+    assert absorption.LESSON == thickness.LESSON
+    figs = [f for f in tour.FIGURES.values() if f.lesson == thickness.LESSON]
+    assert len(figs) >= 5
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

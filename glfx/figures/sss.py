@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import metrics, optics, render, sss
+from .. import metrics, optics, sss
+from ..renderer import render
 from ..ladders.sss import CAMERA, LIGHT, ladder_scene
 from ..passes.sss import light_path_map
 from ..scene import Light

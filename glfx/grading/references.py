@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import compose, registry, spec
-from .. import __version__
+from ..version import __version__
 
 #: A student edition (``glfx assignment edition``) has scaffolds for chunks: it cannot make references.
 STUDENT_EDITION = (Path(__file__).resolve().parent.parent / "data" / "STUDENT_EDITION").exists()

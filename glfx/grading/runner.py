@@ -90,12 +90,12 @@ def run_function(job) -> np.ndarray:
 
 def run_scene(job) -> np.ndarray:
     """Render the job's scene with its options."""
-    import glfx
+    from ..renderer import render
     scene = scenes.build(job["scene"], **job["scene_params"])
     w, h = job["size"]
     if callable(scene):                      # not a Scene: a caustic map (glfx.grading.scenes)
         return np.asarray(scene(w, h, **job["options"]), np.float32)
-    return np.asarray(glfx.render(scene, width=w, height=h, **job["options"]), np.float32)
+    return np.asarray(render(scene, width=w, height=h, **job["options"]), np.float32)
 
 
 def run_compile_chunk(job) -> None:

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-import glfx
-from glfx.bench import Rung, ladder
+from ..bench import Rung, ladder
+from ..renderer import render
 
 #: map kind -> (option that sets its resolution, sizes of the full ladder, sizes with quick=True)
 SIZES = {
@@ -34,13 +34,13 @@ SUPERSAMPLE = 4
 
 def supersampled(scene, width, height, k, **options):
     """The exact procedural render with k x k rays per pixel, box-filtered: (H, W, 3) float32."""
-    big = glfx.render(scene, width * k, height * k, envmap="procedural", **options).astype(np.float64)
+    big = render(scene, width * k, height * k, envmap="procedural", **options).astype(np.float64)
     return big.reshape(height, k, width, k, 3).mean((1, 3)).astype(np.float32)
 
 
 def glass_sphere_scene():
     """A glass sphere (n = 1.5) in the studio, seen by the default camera."""
-    from glfx.scenes import glass_sphere
+    from ..scenes import glass_sphere
     return glass_sphere()
 
 

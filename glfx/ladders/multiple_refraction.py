@@ -20,12 +20,12 @@ def torus_scene():
     """A glass torus (n = 1.5, major 0.7, minor 0.3) tilted toward a camera above it, in the studio."""
     import trimesh
 
-    import glfx
-    from glfx import meshes
+    from .. import meshes
+    from ..materials import Glass
+    from ..scene import Camera, Environment, Object, Scene
     tilt = trimesh.transformations.rotation_matrix(np.radians(20.0), [1.0, 0.0, 0.0])
-    return glfx.Scene(camera=glfx.Camera(eye=(0.0, 1.5, 3.5), fov_y=35.0),
-                      environment=glfx.Environment.procedural("studio"),
-                      objects=[glfx.Object(meshes.torus(), glfx.Glass(ior=1.5), transform=tilt)])
+    return Scene(camera=Camera(eye=(0.0, 1.5, 3.5), fov_y=35.0), environment=Environment.procedural("studio"),
+                 objects=[Object(meshes.torus(), Glass(ior=1.5), transform=tilt)])
 
 
 @ladder("refraction", title="Multiple refractions (single, Wyman, Oliveira & Brauwers, Davis & Wyman, "

@@ -170,14 +170,15 @@ def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
 
 
 def object_table(scene) -> np.ndarray:
-    """(2K, 4) float32 rows per object: (ior at the d line, kind, 0, 0), (sigma or colour, 0)."""
+    """(2K, 4) float32 rows per object: (ior at the d line, kind, index of the medium around it, 0),
+    (sigma or colour, 0)."""
     rows = np.zeros((len(scene.objects), 2, 4), np.float32)
     for k, o in enumerate(scene.objects):
         m = o.material
         kind = next((v for cls, v in KINDS.items() if isinstance(m, cls)), None)
         if kind is None:
             raise ValueError(f"the traced mode cannot trace object {k}'s material {type(m).__name__}")
-        rows[k, 0, :2] = (m.ior_d if kind == 0 else 1.0, kind)
+        rows[k, 0, :3] = (m.ior_d if kind == 0 else 1.0, kind, scene.outside_ior(k))
         rows[k, 1, :3] = m.sigma() if kind == 0 else m.color
     return rows.reshape(-1, 4)
 

@@ -19,7 +19,7 @@ import numpy as np
 import trimesh
 
 from .rays import fresnel_exact, normalize, reflect, refract
-from .thickness import _as_rays, _mesh_scale, candidate_hits
+from .thickness import as_rays, mesh_scale, candidate_hits
 
 __all__ = ["first_hits", "trace_glass"]
 
@@ -145,7 +145,7 @@ def _bounce(mesh, rays, out, env, ior, sigma, normals, crease_cos, last):
         return None
     Ns = _shading_normals(mesh, tri, P, normals, crease_cos)
     Ng_inc, R, r, tdir = _interact(rays.direction, Ng, Ns, ior)
-    return _children(rays, P, Ng_inc, 1e-7 * _mesh_scale(mesh), R, r, tdir)
+    return _children(rays, P, Ng_inc, 1e-7 * mesh_scale(mesh), R, r, tdir)
 
 
 def _trace_one_ior(mesh, ior, origins, dirs, env, sigma, max_depth, normals, min_weight, crease_cos):
@@ -209,7 +209,7 @@ def trace_glass(mesh, ior, origins, dirs, env, sigma=(0.0, 0.0, 0.0), max_depth=
         raise ValueError(f"need ior > 0 and finite sigma >= 0, got ior={ior.tolist()}, sigma={sigma.tolist()}")
     if int(max_depth) < 0:
         raise ValueError(f"max_depth must be >= 0, got {max_depth}")
-    origins, dirs, shape = _as_rays(origins, dirs)
+    origins, dirs, shape = as_rays(origins, dirs)
     crease_cos = np.cos(np.radians(float(crease_angle)))
     args = (origins, dirs, env, sigma, int(max_depth), normals, float(min_weight), crease_cos)
     if np.all(ior == ior[0]):

@@ -18,7 +18,7 @@ white environment gives exactly 1.
 import numpy as np
 
 from .rays import camera_rays, fresnel_exact, normalize, reflect, refract
-from .thickness import _as_rays
+from .thickness import as_rays
 
 __all__ = ["glass_sphere", "sphere_image", "sphere_exit_direction", "descartes_deviation",
            "wyman_distance_error"]
@@ -131,7 +131,7 @@ def glass_sphere(origins, dirs, env, centre=(0.0, 0.0, 0.0), radius=1.0, ior=1.5
     ndarray, shape (..., 3), float64
         Linear RGB radiance; rays that miss return ``env(dir)``.
     """
-    origins, dirs, shape = _as_rays(origins, dirs)
+    origins, dirs, shape = as_rays(origins, dirs)
     centre = np.asarray(centre, dtype=np.float64).reshape(3)
     sigma = np.broadcast_to(np.asarray(sigma, dtype=np.float64), (3,))
     ior = np.broadcast_to(np.asarray(ior, dtype=np.float64), (3,))
@@ -196,7 +196,7 @@ def sphere_exit_direction(origins, dirs, centre=(0.0, 0.0, 0.0), radius=1.0, n=1
         Unit exit directions; rays that miss keep their direction.
     """
     _check_sphere(radius, n)
-    origins, dirs, shape = _as_rays(origins, dirs)
+    origins, dirs, shape = as_rays(origins, dirs)
     centre = np.asarray(centre, dtype=np.float64).reshape(3)
     out = dirs.copy()
     hit, P, _, _, T = _enter(origins, dirs, centre, float(radius), float(n))

@@ -17,7 +17,7 @@ from .rays import camera_rays
 __all__ = ["ray_hits", "raycast_thickness", "raycast_layers", "thickness_image", "sphere_chord"]
 
 
-def _as_rays(origins, dirs):
+def as_rays(origins, dirs):
     """Broadcast origins and unit-normalised directions to flat (N, 3) float64 arrays."""
     origins, dirs = np.broadcast_arrays(np.asarray(origins, dtype=np.float64),
                                         np.asarray(dirs, dtype=np.float64))
@@ -30,7 +30,7 @@ def _as_rays(origins, dirs):
     return np.ascontiguousarray(origins.reshape(-1, 3)), flat_d / length, dirs.shape[:-1]
 
 
-def _mesh_scale(mesh):
+def mesh_scale(mesh):
     """Largest bounding-box extent of ``mesh`` (1.0 for a degenerate box)."""
     return float(np.ptp(mesh.vertices, axis=0).max()) or 1.0
 
@@ -135,9 +135,9 @@ def ray_hits(mesh, origins, dirs, tol=1e-9):
     sign : ndarray, (h,) int
         -1 where the ray enters the solid, +1 where it leaves.
     """
-    origins, dirs, _ = _as_rays(origins, dirs)
+    origins, dirs, _ = as_rays(origins, dirs)
     ray, t, sign = _all_hits(mesh, origins, dirs)
-    return _merge_duplicates(ray, t, sign, tol * _mesh_scale(mesh))
+    return _merge_duplicates(ray, t, sign, tol * mesh_scale(mesh))
 
 
 def raycast_thickness(mesh, origins, dirs, tol=1e-9):
@@ -162,8 +162,8 @@ def raycast_thickness(mesh, origins, dirs, tol=1e-9):
     ndarray, shape (...), float64
         Inside length, world units, >= 0; 0 for rays that miss.
     """
-    origins, dirs, shape = _as_rays(origins, dirs)
-    ray, t, sign = _merge_duplicates(*_all_hits(mesh, origins, dirs), tol * _mesh_scale(mesh))
+    origins, dirs, shape = as_rays(origins, dirs)
+    ray, t, sign = _merge_duplicates(*_all_hits(mesh, origins, dirs), tol * mesh_scale(mesh))
     n = len(origins)
     depth_change = -sign
     start_inside = -np.bincount(ray, weights=depth_change, minlength=n)
@@ -213,8 +213,8 @@ def raycast_layers(mesh, origins, dirs, max_layers=8, tol=1e-9):
     """
     if int(max_layers) < 1:
         raise ValueError(f"max_layers must be >= 1, got {max_layers}")
-    origins, dirs, shape = _as_rays(origins, dirs)
-    ray, t, _ = _merge_duplicates(*_all_hits(mesh, origins, dirs), tol * _mesh_scale(mesh))
+    origins, dirs, shape = as_rays(origins, dirs)
+    ray, t, _ = _merge_duplicates(*_all_hits(mesh, origins, dirs), tol * mesh_scale(mesh))
     layers = np.full((len(origins), int(max_layers)), np.nan)
     rank = np.arange(len(ray)) - np.searchsorted(ray, ray)
     kept = rank < max_layers

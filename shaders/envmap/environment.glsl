@@ -1,8 +1,8 @@
 // Environment dispatcher: exactly one ENVMAP_TYPE_* is defined by the planner.
 //   vec3 environment(vec3 d)          radiance along world direction d (fragment shaders)
 //   vec3 environment_lod(vec3 d, l)   the same at an explicit mip level (any stage)
-// The mapping chunks are included unconditionally: chunks are included once per stage, so one
-// first met inside a disabled #if branch would be missing from the branch that is enabled.
+// The mapping chunks (the twins of glfx.envmap) are included for every kind; each lookup only in
+// its own branch.
 #include "common/constants.glsl"
 #include "common/camera.glsl"
 #include "envmap/latlong.glsl"

@@ -3,7 +3,7 @@
 // R2 = fresnel(dot(T, N_out), n_inside, n_outside), and R2 = 1 under total internal reflection.
 // exit_normal flips -N_out when an interpolated normal faces away from T, so that refract()
 // always gets a normal on T's side (GLSL's convention); TIR returns reflect(), never vec3(0).
-#include "optics/fresnel.glsl"
+#include "optics/fresnel_select.glsl"
 
 vec3 exit_normal(vec3 T, vec3 N_out) {
     return faceforward(-N_out, T, -N_out);

@@ -6,9 +6,11 @@
 // white environment gives exactly 1. The stronger branch is followed; the weaker waits on a stack
 // of TRACE_STACK rays (when it is full the weaker goes straight to the environment).
 // Each ray reads the environment at its exact direction (mip level 0): a point-sampled reference.
-// Inside or outside is decided by the geometric normal (dot(d, Ng) > 0 leaves the object hit);
-// objects must not nest or overlap, and the space between them is air (n = 1). Mirrors reflect
-// with their colour; diffuse objects end a path with the surface pass's diffuse shading.
+// Inside or outside is decided by the geometric normal (dot(d, Ng) > 0 leaves the object hit), and
+// an interface refracts with the object's index and the index of the medium around it (the
+// table's third column: glfx.Scene.outside_ior, air unless the object is inside another one);
+// objects must not overlap. Mirrors reflect with their colour; diffuse objects end a path with
+// the surface pass's diffuse shading.
 #include "multiple_refraction/bvh.glsl"
 #ifndef TRACE_DEPTH
 #define TRACE_DEPTH 8
@@ -19,7 +21,7 @@
 #ifndef TRACE_MIN_WEIGHT
 #define TRACE_MIN_WEIGHT 1e-4
 #endif
-// per object row k: trace_objects[2k] = (ior, kind, 0, 0), trace_objects[2k+1] = (sigma or colour, 0)
+// per object row k: trace_objects[2k] = (ior, kind, outside ior, 0), trace_objects[2k+1] = (sigma or colour, 0)
 layout(std430, binding = 7) readonly buffer TraceObjects { vec4 trace_objects[]; };
 uniform int u_trace_self;         // the row of the object being shaded
 uniform float u_trace_epsilon;    // spawn offset along the geometric normal, world units
@@ -100,10 +102,10 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1);
         return true;
     }
-    float n = row == 2 * u_trace_self ? g_trace_self_ior : m0.x;
+    float n = row == 2 * u_trace_self ? g_trace_self_ior : m0.x, n_out = m0.z;
     float R;
     vec3 dr, dt;
-    trace_split(r.d, Ng_inc, Ns_inc, leaving ? n : 1.0, leaving ? 1.0 : n, R, dr, dt);
+    trace_split(r.d, Ng_inc, Ns_inc, leaving ? n : n_out, leaving ? n_out : n, R, dr, dt);
     TraceRay refl = TraceRay(P + u_trace_epsilon * Ng_inc, dr, r.w * R, r.depth + 1);
     TraceRay refr = TraceRay(P - u_trace_epsilon * Ng_inc, dt, r.w * (1.0 - R), r.depth + 1);
     bool reflection_stronger = R >= 0.5;
@@ -148,9 +150,16 @@ vec3 trace_eye_weight(vec3 P) {
     return exp(-min(trace_objects[2 * u_trace_self + 1].xyz * trace_eye_segment(P), vec3(80.0)));
 }
 
+// This dispersion sample's index of the shaded object, from the surface pass's eta = n1 / n2 and
+// the index around the object (entering: n1 is the outside; leaving: n2 is).
+float trace_sample_ior(float eta) {
+    float n_out = trace_objects[2 * u_trace_self].z;
+    return gl_FrontFacing ? n_out / eta : eta * n_out;
+}
+
 // Absorption is applied segment by segment above, so glass.glsl gets path_length = 0.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
-    g_trace_self_ior = gl_FrontFacing ? 1.0 / eta : eta;
+    g_trace_self_ior = trace_sample_ior(eta);
     path_length = 0.0;
     return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1));
 }
@@ -161,7 +170,7 @@ vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
-    g_trace_self_ior = gl_FrontFacing ? 1.0 / eta : eta;
+    g_trace_self_ior = trace_sample_ior(eta);
     vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1), path_length);
     path_length += trace_eye_segment(P);
     return e;

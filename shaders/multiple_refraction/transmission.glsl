@@ -13,8 +13,7 @@
 #include "thickness/thickness.glsl"
 float g_refraction_coverage = 1.0;
 float refraction_coverage() { return g_refraction_coverage; }
-// Chunks shared by several modes are included here, outside the #if chain: a chunk is included
-// once per stage, so one first met inside a disabled branch would be missing from the enabled one.
+// The heightfield layers are shared by the image-space modes (wyman, two-interface, davis-wyman).
 #include "multiple_refraction/heightfield.glsl"
 
 #if defined(REFRACTION_SINGLE)

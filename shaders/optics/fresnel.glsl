@@ -33,9 +33,3 @@ float fresnel_schlick(float cos_i, float n1, float n2) {
     float x2 = x * x;
     return r0 + (1.0 - r0) * x2 * x2 * x;
 }
-
-#if defined(FRESNEL_EXACT)
-float fresnel(float cos_i, float n1, float n2) { return fresnel_exact(cos_i, n1, n2); }
-#elif defined(FRESNEL_SCHLICK)
-float fresnel(float cos_i, float n1, float n2) { return fresnel_schlick(cos_i, n1, n2); }
-#endif

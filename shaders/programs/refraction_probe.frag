@@ -4,7 +4,7 @@
 //   layer 0: exit direction (xyz), length of the path inside (w)
 //   layer 1: coverage (1, or 0 where an image-space exit fell back), glass (1), TIR at entry (1)
 #include "common/camera.glsl"
-#include "optics/fresnel.glsl"
+#include "optics/fresnel_select.glsl"
 #include "multiple_refraction/transmission.glsl"
 in vec3 v_world;
 in vec3 v_normal;

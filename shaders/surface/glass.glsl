@@ -7,7 +7,7 @@
 // radiance measured in the outside medium, where the environment is too, so along every path the
 // factors of its crossings cancel in pairs and only Fresnel weights remain (PHYSICS.md statement 6).
 // A camera inside the glass records the same quantity: (n_out/n_in)^2 times the radiance in the glass.
-#include "optics/fresnel.glsl"
+#include "optics/fresnel_select.glsl"
 #include "optics/refract_bec97.glsl"
 #include "optics/beer_lambert.glsl"
 #include "multiple_refraction/transmission.glsl"

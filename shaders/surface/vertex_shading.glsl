@@ -4,7 +4,7 @@
 // refraction (any sample order works). Cheap, but TIR borders and high curvature are smeared
 // (PHYSICS.md 2, rung 2).
 #if defined(GLFX_STAGE_VERTEX)
-#include "optics/fresnel.glsl"
+#include "optics/fresnel_select.glsl"
 #include "optics/refract_bec97.glsl"
 uniform float u_ior_inside[NUM_SAMPLES];
 uniform float u_ior_outside;

@@ -1,37 +1,18 @@
-"""Figures of lesson 05, transmittance: Beer-Lambert with a colour at depth, and thickness.
-
-Slides "Basic Transmittance" and "Transmittance" (two passes, depth peeling) and the k-buffer
-reference (Bavoil et al. 2007), whose figure pairs a high and a low absorption coefficient.
+"""Tour figures of lesson 05 (transmittance), thickness: two passes against depth peeling and the
+k-buffer, the peeled layers, the slide's convexity assumption and how peeling converges (slide
+"Transmittance", statement 8; Everitt 2001, Bavoil et al. 2007). Absorption's figure is
+glfx/figures/absorption.py.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .. import render, scenes
+from ..renderer import render
 from ..ladders.thickness import ladder_scene
-from ..materials import Glass
 from ..passes.thickness import thickness_map
-from ..scene import Object, Scene
 from ..tour import figure
 
 LESSON = "05_transmittance"
-
-
-def _with_glass(scene, glass):
-    o = scene.objects[0]
-    return Scene(camera=scene.camera, environment=scene.environment,
-                 objects=[Object(o.mesh, glass, o.transform, o.name)])
-
-
-@figure(LESSON, "absorption_high_low", title="High and low absorption",
-        caption="The amber torus with the same colour reached at depth 0.05 (left, high absorption "
-                "coefficient) and at depth 1.5 (right, low): T = color^(d / depth) per channel, "
-                "multiplied into the refracted light, with Fresnel reflection on top.", order=10)
-def absorption_high_low():
-    base = scenes.builtin("torus")
-    imgs = [render(_with_glass(base, Glass(ior=1.5, absorption_color="#ffb070", absorption_depth=depth)),
-                   128, 128, thickness="additive") for depth in (0.05, 1.5)]
-    return np.concatenate(imgs, axis=1)
 
 
 def _imshow(ax, img, title, cmap="magma", vmax=None):

@@ -1,0 +1,72 @@
+"""Tour figures of lesson 03 (Fresnel): reflectance against angle, Schlick's error, exact and Schlick
+on a sphere. Plots from the float64 twins (:mod:`glfx.fresnel`); images are renders of a unit
+glass sphere in the procedural studio environment. Shared helpers: :mod:`glfx.figures.refraction`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import optics
+from ..materials import Glass
+from ..renderer import render
+from ..tour import figure
+from .refraction import N_GLASS, pyplot, side_by_side, sphere
+
+
+# ----------------------------------------------------------------------------- 03 Fresnel
+
+@figure("03_fresnel", "reflectance", title="Reflectance against angle",
+        caption="Exact unpolarised Fresnel (with R_s and R_p) and Schlick, air to glass and glass to air. "
+                "R_p vanishes at Brewster's angle; from inside, R = 1 beyond the critical angle.", order=10)
+def reflectance():
+    plt = pyplot()
+    deg = np.linspace(0.0, 90.0, 901)
+    ci = np.cos(np.radians(deg))
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.0), sharey=True)
+    for ax, (n1, n2) in zip(axes, ((1.0, N_GLASS), (N_GLASS, 1.0))):
+        ax.plot(deg, optics.fresnel_exact(ci, n1, n2), "k", label="exact")
+        ax.plot(deg, optics.fresnel_schlick(ci, n1, n2), "tab:orange", ls="--", label="Schlick")
+        ax.plot(deg, optics.fresnel_s(ci, n1, n2), "tab:blue", lw=0.8, label="R_s")
+        ax.plot(deg, optics.fresnel_p(ci, n1, n2), "tab:green", lw=0.8, label="R_p")
+        brewster = np.degrees(optics.brewster_angle(n1, n2))
+        ax.axvline(brewster, color="tab:green", ls=":", lw=0.8, label=f"Brewster {brewster:.1f} deg")
+        if n1 > n2:
+            critical = np.degrees(optics.critical_angle(n1, n2))
+            ax.axvline(critical, color="tab:red", ls=":", lw=0.8, label=f"critical {critical:.1f} deg")
+        ax.set(xlabel="angle of incidence (deg)", title=f"n1 = {n1:g} to n2 = {n2:g}")
+        ax.legend(fontsize=7, loc="center left")
+    axes[0].set_ylabel("reflectance R")
+    fig.tight_layout()
+    return fig
+
+
+@figure("03_fresnel", "schlick_error", title="Schlick's error",
+        caption="Schlick minus exact. Corrected Schlick (cos theta_t inside the denser medium) stays within "
+                "0.036; using cos theta_i inside is off by up to 0.96 (just beyond the critical angle).", order=20)
+def schlick_error():
+    plt = pyplot()
+    deg = np.linspace(0.0, 90.0, 901)
+    ci = np.cos(np.radians(deg))
+    r0 = float(optics.fresnel_r0(1.0, N_GLASS))
+    fig, ax = plt.subplots(figsize=(5.0, 3.0))
+    ax.plot(deg, optics.fresnel_schlick(ci, 1.0, N_GLASS) - optics.fresnel_exact(ci, 1.0, N_GLASS),
+            label="air to glass")
+    ax.plot(deg, optics.fresnel_schlick(ci, N_GLASS, 1.0) - optics.fresnel_exact(ci, N_GLASS, 1.0),
+            label="glass to air, cos theta_t")
+    ax.plot(deg, r0 + (1 - r0) * (1 - ci) ** 5 - optics.fresnel_exact(ci, N_GLASS, 1.0), ls=":",
+            label="glass to air, cos theta_i (wrong)")
+    ax.set(xlabel="angle of incidence (deg)", ylabel="Schlick - exact", ylim=(-1.0, 0.1),
+           title=f"Schlick minus exact Fresnel, n = {N_GLASS:g}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+@figure("03_fresnel", "sphere_exact_schlick", title="Exact, Schlick and their difference",
+        caption="Same sphere with fresnel='exact' (left) and 'schlick' (middle); right: |exact - schlick| x 20, "
+                "which lives at the rim, where R rises fastest.", order=30)
+def sphere_exact_schlick():
+    scene = sphere(Glass(ior=N_GLASS))
+    exact = render(scene, 128, 128, envmap="procedural")
+    schlick = render(scene, 128, 128, envmap="procedural", fresnel="schlick")
+    return side_by_side(exact, schlick, np.abs(exact - schlick) * 20.0)
