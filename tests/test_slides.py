@@ -75,6 +75,15 @@ def test_a_stem_names_its_modules():
         assert s.tests[0] in (f"tests/test_{s.key}.py", "tests/test_optics.py"), s.tests
 
 
+def test_a_ladder_of_one_slide_lives_in_its_module():
+    ladders = bench.load_ladders()
+    keys = _all("ladders")
+    for s in slides.SLIDES:
+        for k in s.ladders:
+            if keys.count(k) == 1:
+                assert ladders[k].build.__module__ == f"glfx.ladders.{s.key}", (s.key, k)
+
+
 def test_get_names_the_known_slides():
     assert slides.get("fresnel").lesson == "03_fresnel"
     with pytest.raises(KeyError, match="envmap"):

@@ -347,8 +347,8 @@ def test_absorption_only_removes_light_and_oracle_render_agrees(gl, oracle):
 # ----------------------------------------------------------------------------- bench and tour
 
 def test_ladders_build_and_measure(gl):
-    from glfx.ladders import thickness as lad
-    for build in (lad.build_thickness, lad.build_transmittance):
+    from glfx.ladders import absorption, thickness as lad
+    for build in (lad.build_thickness, absorption.build_transmittance):
         ref, rungs = build(32, 32, True)
         assert ref.shape == (32, 32, 3) and np.all(np.isfinite(ref))
         names = [r.name for r in rungs]

@@ -9,9 +9,8 @@ visibly fail.
 - ``thickness``: each rung's thickness map against the float64 ray-cast oracle on the same
   mesh, as grey images scaled by the oracle's largest thickness (so RMSE is a fraction of it).
   Timed: the thickness pass alone, read back.
-- ``transmittance``: each rung's full render against the same render with the oracle thickness
-  uploaded (:func:`glfx.passes.thickness.render_with_thickness`), so the colour error is the
-  thickness approximation's alone. Timed: the whole frame, which shows how peeling grows with K.
+The ``transmittance`` ladder (the colour these thicknesses give through Beer-Lambert) is
+glfx/ladders/absorption.py.
 """
 from __future__ import annotations
 
@@ -21,7 +20,7 @@ import numpy as np
 
 from .. import scenes
 from ..bench import Rung, ladder
-from ..passes.thickness import raycast_thickness_map, render_with_thickness, thickness_map
+from ..passes.thickness import raycast_thickness_map, thickness_map
 from ..scene import Camera, Scene
 
 RUNGS = [("two-pass", {"thickness": "two-pass"})] + \
@@ -38,12 +37,12 @@ def ladder_scene() -> Scene:
 
 
 @functools.lru_cache(maxsize=4)
-def _exact(width, height):
+def exact_thickness(width, height):
     """The ray-cast thickness of :func:`ladder_scene` (seconds at 128 x 128: computed once)."""
     return raycast_thickness_map(ladder_scene(), 0, width, height)
 
 
-def _rungs(quick):
+def rungs(quick):
     return [(n, o) for n, o in RUNGS if not quick or n in QUICK]
 
 
@@ -55,7 +54,7 @@ def _grey(d, scale):
 def build_thickness(width, height, quick):
     """Reference: the ray-cast thickness; rungs: each mode's thickness map (grey, / max)."""
     scene = ladder_scene()
-    exact = _exact(width, height)
+    exact = exact_thickness(width, height)
     scale = float(exact.max())
 
     def rung(opts):
@@ -65,12 +64,4 @@ def build_thickness(width, height, quick):
             return _grey(r.thickness, scale)
         return render
     note = f"thickness / {scale:.4f} world units"
-    return _grey(exact, scale), [Rung(n, render=rung(o), note=note) for n, o in _rungs(quick)]
-
-
-@ladder("transmittance", title="Beer-Lambert colour through the wine glass vs exact thickness", order=41)
-def build_transmittance(width, height, quick):
-    """Reference: the render with the ray-cast thickness; rungs: full renders per mode."""
-    scene = ladder_scene()
-    reference = render_with_thickness(scene, {0: _exact(width, height)}, width, height)
-    return reference, [Rung(n, scene, o) for n, o in _rungs(quick)]
+    return _grey(exact, scale), [Rung(n, render=rung(o), note=note) for n, o in rungs(quick)]
