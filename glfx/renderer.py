@@ -194,7 +194,7 @@ class Frame:
             raise GlfxError(f"no executor registered for pass kind {p.kind!r} (pass {p.name})")
         fn(self, p)
 
-    def read(self, name) -> np.ndarray:
+    def read(self, name, copy=True) -> np.ndarray:
         """Resource ``name`` of this frame as numpy, row 0 at the top.
 
         A render target or texture gives (H, W, C) (float32 for float textures); a list of them
@@ -204,7 +204,7 @@ class Frame:
         if name not in self.res:
             have = ", ".join(sorted(self.res)) or "none"
             raise GlfxError(f"this frame has no resource {name!r} (it has {have}): the plan does not write it")
-        return read_resource(self, self.res[name])
+        return read_resource(self, self.res[name], copy)
 
     def mesh(self, index):
         obj = self.scene.objects[index]
@@ -233,19 +233,21 @@ class Frame:
                 set_uniform(prog, k, v)
 
 
-def read_texture(tex) -> np.ndarray:
-    """A 2-D texture's level 0 as (H, W, C), row 0 at the top (GL row 0 is the bottom)."""
+def read_texture(tex, copy=True) -> np.ndarray:
+    """A 2-D texture's level 0 as (H, W, C), row 0 at the top (GL row 0 is the bottom); with
+    ``copy=False``, a read-only flipped view of the bytes read."""
     dtype = {"f4": np.float32, "f1": np.uint8, "u4": np.uint32, "i4": np.int32}.get(tex.dtype, np.float32)
     w, h = tex.size
-    return np.ascontiguousarray(np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)[::-1])
+    a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)[::-1]
+    return np.ascontiguousarray(a) if copy else a
 
 
-def read_resource(frame, r):
+def read_resource(frame, r, copy=True):
     if hasattr(r, "read_back"):
         return r.read_back(frame)
     if isinstance(r, (list, tuple)):
         return np.stack([read_resource(frame, x) for x in r])
-    return read_texture(r["tex"] if isinstance(r, dict) else r)
+    return read_texture(r["tex"] if isinstance(r, dict) else r, copy)
 
 
 def needed(passes, read) -> list:
@@ -287,8 +289,8 @@ class Renderer:
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
         p = plan if plan is not None else make_plan(scene, **options)
-        img = self.run(p, width, height, timings=timings)["color"]
-        return self._checked(np.ascontiguousarray(img[..., :3]), p.scene)
+        img = self._run(p, width, height, ("color",), timings, copy=False)["color"]
+        return self._checked(np.ascontiguousarray(img[..., :3]), p.scene)      # one copy of the read-back
 
     def run(self, plan, width, height, *, read=("color",), timings=False) -> dict:
         """Run ``plan`` at ``width`` x ``height`` and read back the resources named in ``read``.
@@ -322,15 +324,17 @@ class Renderer:
         averaged with a box filter) or a live view's progressive accumulation loops over
         :meth:`_sample` with the offsets and averages what it returns.
         """
+        return self._run(plan, width, height, (read,) if isinstance(read, str) else tuple(read), timings)
+
+    def _run(self, plan, width, height, names, timings, copy=True):
         width, height = self.check_size(width, height)
-        names = (read,) if isinstance(read, str) else tuple(read)
         passes = needed(plan.passes, names)
         with context.use(self.ctx):
-            out = self._sample(plan, passes, width, height, names, timings)
+            out = self._sample(plan, passes, width, height, names, timings, copy)
             self.cache.trim()
         return out
 
-    def _sample(self, plan, passes, width, height, names, timings):
+    def _sample(self, plan, passes, width, height, names, timings, copy=True):
         """One sample of a frame: run ``passes`` on a fresh :class:`Frame`, read ``names``."""
         frame = Frame(self, plan.scene, plan, width, height)
         for ps in passes:
@@ -344,7 +348,7 @@ class Renderer:
             else:
                 frame.execute(ps)
         self.last_frame = frame
-        return {name: frame.read(name) for name in names}
+        return {name: frame.read(name, copy) for name in names}
 
     def check_size(self, width, height):
         """``(width, height)`` as ints, or a ValueError: integers > 0 within the GL maximum."""
