@@ -32,7 +32,7 @@ _LAZY = {
 _SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmap", "planner",
                "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
                "scenes", "scenefile", "tour", "thickness", "multiple_refraction", "caustics", "sss",
-               "refraction", "fresnel", "dispersion", "absorption", "colour", "twin_specs"}
+               "refraction", "fresnel", "dispersion", "absorption", "colour", "twin_specs", "slides"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 

@@ -67,7 +67,7 @@ CHECKED_BY_IMAGE = {
     "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
     "trace_node_span": "tests/test_multiple_refraction.py: BVH partitions; traced vs reference.trace_glass",
     "trace_max": "tests/test_multiple_refraction.py: traced vs reference.trace_glass",
-    "trace_sample_ior": "tests/test_multiple_refraction.py: traced matches the analytic sphere (and inside water)",
+    "trace_sample_ior": "tests/test_refraction.py: an index-matched ball inside water vanishes when traced",
     "trace_environment": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",

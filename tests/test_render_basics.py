@@ -44,3 +44,23 @@ def test_an_entirely_black_render_is_not_silent(gl):
     with pytest.warns(RuntimeWarning, match="entirely black.*environment is black"):
         img = glfx.render(scene, 16, 16)
     assert not img.any()
+
+
+def test_run_reads_resources_and_runs_only_the_passes_they_need(gl):
+    """Renderer.run is the one way a plan runs: it returns the resources asked for (row 0 at the top)
+    and runs only the passes that produce them."""
+    from glfx.renderer import Renderer
+    scene = glfx.scenes.builtin("wine_glass")
+    plan = glfx.plan(scene, thickness="peel", peel_layers=3)
+    r = Renderer()
+    out = r.run(plan, 40, 32, read=["thickness[0]", "thickness-layers[0]"])
+    assert out["thickness[0]"].shape == (32, 40, 2) and out["thickness-layers[0]"].shape == (3, 32, 40, 1)
+    assert out["thickness[0]"][..., 0].max() > 0.1
+    assert "color" not in r.last_frame.res                     # no background, no surface pass ran
+    full = r.run(plan, 40, 32)                                  # default: the colour target
+    assert full["color"].shape == (32, 40, 4) and "thickness[0]" in r.last_frame.res
+    np.testing.assert_array_equal(full["color"][..., :3], r.render(scene, 40, 32, thickness="peel", peel_layers=3))
+    with pytest.raises(glfx.GlfxError, match="no resource 'caustics\\[0\\]'"):
+        r.run(plan, 8, 8, read="caustics[0]")
+    with pytest.raises(ValueError, match="width"):
+        r.run(plan, 0, 8)

@@ -1,8 +1,9 @@
 """A debug G-buffer: linear eye depth, world normals and world positions of a scene's meshes.
 
-Not part of any plan: :func:`render_gbuffer` draws every object's front-most surface with the
-same vertex stage, camera and mesh buffers as the surface pass, so the buffers show exactly
-what the rasteriser covers. Tests hold it against pyrender's depth (tests/test_pyrender_crosscheck.py)
+Not part of a render's plan: :func:`render_gbuffer` runs a plan of one ``gbuffer`` pass through
+:meth:`glfx.renderer.Renderer.run`, which draws every object's front-most surface with the same
+vertex stage, camera and mesh buffers as the surface pass, so the buffers show exactly what the
+rasteriser covers. Tests hold it against pyrender's depth (tests/test_pyrender_crosscheck.py)
 and against the camera rays of CONVENTIONS.md (tests/test_camera.py).
 """
 from __future__ import annotations
