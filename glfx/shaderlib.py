@@ -30,14 +30,114 @@ SHADER_ROOT = Path(__file__).resolve().parent / "shaders"
 if not SHADER_ROOT.is_dir():  # running from a checkout where the link was not made
     SHADER_ROOT = Path(__file__).resolve().parent.parent / "shaders"
 
-_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*(?://.*)?$')
+_INCLUDE = re.compile(r'^[ \t]*#[ \t]*include\b[ \t]*(.*?)[ \t]*$')
+_QUOTED = re.compile(r'^"([^"]*)"$')
+_DIRECTIVE = re.compile(r"^[ \t]*#[ \t]*([A-Za-z_]\w*)")
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _IF = re.compile(r"^\s*#\s*if(n?def)?\b")
 _ENDIF = re.compile(r"^\s*#\s*endif\b")
-_overrides: dict[str, tuple[str, str]] = {}  # chunk name -> (display name, source text)
+_CHUNK_PART = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+#: Directives a sealed source (a student's file) may never contain: they renumber lines, change
+#: the language or talk to the driver (see :func:`override`).
+SEALED_FORBIDDEN = ("line", "pragma", "extension", "version")
 
 
-# ----------------------------------------------------------------------------- sources
+@dataclass(frozen=True)
+class _Override:
+    display: str
+    text: str
+    includes: frozenset | None = None   # None: trusted; else the only chunks it may include
+
+
+_overrides: dict[str, _Override] = {}  # chunk name -> its replacement
+
+
+# ----------------------------------------------------------------------------- reading source text
+
+BOM = "\ufeff"
+#: Every line break that some editor, tool or ``str.splitlines()`` honours; each becomes ``\n``.
+_BREAKS = re.compile("\r\n|[\r\n\v\f\x1c\x1d\x1e\x85\u2028\u2029]")
+_ODD = re.compile("[\r\v\f\x1c\x1d\x1e\x85\u2028\u2029]")
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/|/\*", re.S)
+
+
+def normalise_source(text: str) -> str:
+    r"""The one reading of GLSL source text that every later step sees.
+
+    A leading byte-order mark is dropped; every line break (``\r\n``, ``\r``, vertical tab, form
+    feed, the file/group/record separators, NEL, U+2028, U+2029) becomes ``\n``; a backslash just
+    before a line break joins the two lines (GLSL 4.20 section 3.1: before comments are removed),
+    and a blank line is kept for each line joined, so every later line keeps its number; the text
+    ends in ``\n``. The include scanner, the grader's checks and the driver all receive this
+    text, so no line break or continuation can mean one thing to one of them and another to the
+    next. Idempotent; glfx's own chunks come back unchanged.
+    """
+    if text.startswith(BOM):
+        text = text[1:]
+    if _ODD.search(text):
+        text = _BREAKS.sub("\n", text)
+    if not text.endswith("\n"):
+        text += "\n"
+    if "\\\n" not in text:
+        return text
+    out, joined = [], []
+    for line in text.split("\n")[:-1]:
+        if line.endswith("\\"):
+            joined.append(line[:-1])
+            continue
+        out.append("".join(joined) + line)
+        out.extend([""] * len(joined))
+        joined = []
+    if joined:                                    # a continuation on the last line joins nothing
+        out.append("".join(joined))
+        out.extend([""] * (len(joined) - 1))
+    return "\n".join(out) + "\n"
+
+
+def mask_comments(text: str) -> tuple[str, int | None]:
+    """``text`` with every comment replaced by spaces (line breaks kept, so offsets and line
+    numbers stay valid), and the 1-based line of a ``/*`` never closed (else None).
+
+    Comments are found as the GLSL lexer finds them in :func:`normalise_source`'s text: ``//`` to
+    the end of the line, ``/* ... */`` across lines, whichever starts first; one inside the
+    other is part of it.
+    """
+    out, last = [], 0
+    for m in _COMMENT.finditer(text):
+        out.append(text[last:m.start()])
+        if m.group(0) == "/*":                    # never closed: a comment to the end of the text
+            out.append(re.sub(r"[^\n]", " ", text[m.start():]))
+            return "".join(out), text.count("\n", 0, m.start()) + 1
+        out.append(re.sub(r"[^\n]", " ", m.group(0)))
+        last = m.end()
+    out.append(text[last:])
+    return "".join(out), None
+
+
+def check_chunk_name(name: str) -> str:
+    """``name`` if it is a canonical chunk name (``"family/file.glsl"`` under ``shaders/``), else an
+    :class:`~glfx.errors.IncludeError`. No leading ``/``, no ``.``, ``..`` or empty part, no
+    backslash: letters, digits, ``_``, ``-`` and ``.`` only, so each chunk has exactly one name."""
+    if not isinstance(name, str) or not all(_CHUNK_PART.fullmatch(p) for p in name.split("/")):
+        raise IncludeError(f"{name!r} is not a chunk name: a chunk is named by its path under shaders/, such as "
+                           "\"common/constants.glsl\" (no leading /, no ./ or .., only letters, digits, _ - .)",
+                           chunk=str(name))
+    return name
+
+
+def chunk_path(name: str) -> Path:
+    """The file of chunk ``name``, which must lie under :data:`SHADER_ROOT` once links are resolved."""
+    check_chunk_name(name)
+    root = SHADER_ROOT.resolve()
+    path = (SHADER_ROOT / name).resolve()
+    if root not in path.parents:
+        raise IncludeError(f"shader chunk {name!r} resolves outside {SHADER_ROOT}", chunk=name)
+    if not path.is_file():
+        near = [n for n in chunk_names() if Path(n).name == Path(name).name]
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise IncludeError(f"no shader chunk {name!r} under {SHADER_ROOT}{hint}", chunk=name)
+    return path
+
 
 def chunk_names() -> list[str]:
     """All chunk and stage files under ``shaders/``, as include names."""
@@ -49,31 +149,45 @@ def chunk_names() -> list[str]:
 def source(name: str) -> tuple[str, str]:
     """``(display name, text)`` of chunk ``name``, honouring overrides."""
     if name in _overrides:
-        return _overrides[name]
-    path = SHADER_ROOT / name
-    if not path.is_file():
-        near = [n for n in chunk_names() if Path(n).name == Path(name).name]
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise IncludeError(f"no shader chunk {name!r} under {SHADER_ROOT}{hint}", chunk=name)
-    return name, path.read_text()
+        o = _overrides[name]
+        return o.display, o.text
+    return name, chunk_path(name).read_text()
 
 
-def override(name: str, replacement, display: str | None = None) -> None:
+def sealed(name: str) -> frozenset | None:
+    """The chunks the override of ``name`` may include, if it is sealed (see :func:`override`)."""
+    o = _overrides.get(name)
+    return o.includes if o is not None else None
+
+
+def override(name: str, replacement, display: str | None = None, *, includes=None) -> None:
     """Replace chunk ``name`` by a file (``pathlib.Path`` or a path string ending in a GLSL
     extension) or by GLSL source text, for every program compiled afterwards.
 
     ``display`` names the replacement in compile errors (default: the file's path, or
-    ``<override of NAME>`` for source text); the grader passes the student's file path when
-    it hands in source text composed from that file."""
+    ``<override of NAME>`` for source text); the grader passes the student's file name when
+    it hands in source text composed from that file.
+
+    ``includes`` seals the replacement (a student's file): the chunk names it may ``#include``,
+    enforced where includes are resolved. A sealed replacement includes nothing else, never
+    ``name`` itself, holds none of the directives in :data:`SEALED_FORBIDDEN`, and reaches the
+    driver without its comments, so the driver compiles exactly the text that was checked.
+    ``None`` (the default) trusts it as glfx's own chunks are trusted."""
+    name = check_chunk_name(name)
     source(name)  # the chunk must exist: a typo must not silently do nothing
     if isinstance(replacement, Path) or (isinstance(replacement, str) and "\n" not in replacement
                                          and Path(replacement).suffix in {".glsl", ".vert", ".frag"}):
         p = Path(replacement)
         if not p.is_file():
             raise FileNotFoundError(f"override for {name!r}: no file {p}")
-        _overrides[name] = (display or str(p), p.read_text())
+        display, text = display or str(p), p.read_text()
     else:
-        _overrides[name] = (display or f"<override of {name}>", str(replacement))
+        display, text = display or f"<override of {name}>", str(replacement)
+    if includes is not None:
+        includes = frozenset(check_chunk_name(i) for i in includes)
+        if name in includes:
+            raise ValueError(f"a sealed override of {name!r} may not include {name!r} itself")
+    _overrides[name] = _Override(display, text, includes)
 
 
 def clear_overrides(name: str | None = None) -> None:
@@ -143,11 +257,36 @@ def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
 
     def walk(chunk_name, chain, body=None):
         display, src = (chunk_name, body) if body is not None else source(chunk_name)
+        allowed = None if body is not None else sealed(chunk_name)
+        src = normalise_source(src)
+        code, open_at = mask_comments(src)
         out.chunks.append(display)
-        for i, line in enumerate(src.splitlines(), 1):
-            m = _INCLUDE.match(line)
+        if allowed is not None and open_at is not None:
+            raise ShaderError(f"{display}:{open_at}: this /* comment is never closed", chunk=display, line=open_at)
+        for i, (line, bare) in enumerate(zip(src.split("\n")[:-1], code.split("\n")[:-1]), 1):
+            if allowed is not None:           # sealed: the driver gets exactly the text checked here
+                line = bare.rstrip()
+                d = _DIRECTIVE.match(bare)
+                if d and d.group(1) in SEALED_FORBIDDEN:
+                    raise ShaderError(f"{display}:{i}: #{d.group(1)} is not allowed in {display}", chunk=display,
+                                      line=i, source_line=line.strip())
+            m = _INCLUDE.match(bare)
             if m:
-                inc = m.group(1)
+                q = _QUOTED.match(m.group(1))
+                if q is None and allowed is None:
+                    emit(line, display, i)        # not ours to resolve: the driver reports it
+                    continue
+                inc = q.group(1) if q else m.group(1)
+                try:
+                    if q is None:
+                        raise IncludeError("only #include \"family/file.glsl\" is understood")
+                    check_chunk_name(inc)
+                    if allowed is not None and inc not in allowed:
+                        raise IncludeError(f"{display} may include only "
+                                           f"{', '.join(sorted(allowed)) or 'no chunk at all'}")
+                except IncludeError as e:
+                    raise IncludeError(f"{display}:{i}: #include {m.group(1)} is not allowed: {e}", chunk=display,
+                                       line=i, source_line=line.strip()) from None
                 if inc in chain:
                     raise IncludeError("include cycle: " + " -> ".join(chain + [inc]),
                                        chunk=display, line=i, source_line=line)
@@ -169,9 +308,9 @@ def expand(name: str, defines=None, *, text: str | None = None) -> Expanded:
                     raise
                 emit("#endif", display, i)
                 continue
-            depth[0] += 1 if _IF.match(line) else -1 if _ENDIF.match(line) else 0
+            depth[0] += 1 if _IF.match(bare) else -1 if _ENDIF.match(bare) else 0
             emit(line, display, i)
-            if _VERSION.match(line) and len(chain) == 1:
+            if _VERSION.match(bare) and len(chain) == 1:
                 for d in format_defines(defines):
                     emit(d, "<defines>", 0)
 
@@ -190,8 +329,11 @@ _LOG_LINE = [re.compile(r"^\s*(\d+):(\d+)\((\d+)\):\s*(.*)$"),   # Mesa:   0:12(
              re.compile(r"^\s*ERROR:\s*(\d+):(\d+):\s*(.*)$")]     # AMD/ANGLE
 
 
-def _map_log(log: str, stages: dict[str, Expanded]):
-    """Rewrite driver log lines to name chunk files; return (mapped log, first error info)."""
+def _map_log(log: str, stages: dict[str, Expanded], entries=None):
+    """Rewrite driver log lines to name chunk files; return (mapped log, first error info).
+
+    ``entries``, a list, receives ``(chunk, line, message, source line)`` of every located log
+    line, so a caller can show some of them without quoting the others."""
     mapped, first = [], None
     current = None
     for raw in log.splitlines():
@@ -213,6 +355,8 @@ def _map_log(log: str, stages: dict[str, Expanded]):
             if chunk is not None:
                 entry = f"{chunk}:{ln}: {loc[1]}\n    {text.strip()}"
                 mapped.append(entry)
+                if entries is not None:
+                    entries.append((chunk, ln, loc[1], text.strip()))
                 if first is None and "error" in loc[1].lower():
                     first = (chunk, ln, text.strip(), loc[1])
                 continue
@@ -335,14 +479,18 @@ def compute(ctx, name: str, defines=None):
 
 
 def _shader_error(text: str, stages) -> ShaderError:
-    log, first = _map_log(text, stages)
+    entries: list = []
+    log, first = _map_log(text, stages, entries)
     kind = "link" if "link" in text.lower() and first is None else "compile"
     if first:
         chunk, ln, src, msg = first
         head = f"GLSL {kind} error in {chunk}, line {ln}: {msg}\n    {ln} | {src}"
         head += _previous_line_hint(stages, chunk, ln, msg)
-        return ShaderError(head + "\n\nfull log:\n" + log, chunk=chunk, line=ln, source_line=src, log=log)
-    return ShaderError(f"GLSL {kind} error:\n{log}", log=log)
+        err = ShaderError(head + "\n\nfull log:\n" + log, chunk=chunk, line=ln, source_line=src, log=log)
+    else:
+        err = ShaderError(f"GLSL {kind} error:\n{log}", log=log)
+    err.entries = entries      # (chunk, line, message, source line) of each located log line
+    return err
 
 
 def _previous_line_hint(stages, chunk, ln, msg) -> str:

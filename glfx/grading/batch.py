@@ -30,20 +30,22 @@ def submissions(root) -> list:
 
 def _grade_one(grader, sub: Path, results_dir: Path) -> dict:
     t0 = time.perf_counter()
+    died = 0
     try:
         report = grader.grade(sub)
         data = gradescope.results(report)
-        peak = (report.parent_peak_mb, report.child_peak_mb)
+        peak, died = (report.parent_peak_mb, report.child_peak_mb), report.children_died
     except Exception as e:  # noqa: BLE001 - one broken grading must not stop the batch
         data, peak = gradescope.failure(f"{type(e).__name__}: {e}", grader.assignment.name), (0.0, 0.0)
     gradescope.write(results_dir / f"{sub.name}.json", data)
-    return {"submission": sub.name, "score": data["score"],
+    return {"submission": sub.name, "score": gradescope.total_score(data),
             "max_score": sum(t["max_score"] for t in data["tests"]), "latency_s": round(time.perf_counter() - t0, 3),
-            "worker_peak_mb": round(peak[0], 1), "child_peak_mb": round(peak[1], 1)}
+            "worker_peak_mb": round(peak[0], 1), "child_peak_mb": round(peak[1], 1), "children_died": died}
 
 
-def _worker(assignment, sources, timeout_s, todo, done, results_dir):
-    grader = Grader(assignment, sources, timeout_s=timeout_s)
+def _worker(assignment, sources, timeout_s, todo, done, results_dir, memory_mb):
+    from .sandbox import Sandbox
+    grader = Grader(assignment, sources, timeout_s=timeout_s, sandbox=Sandbox(memory_mb=memory_mb))
     grader.sandbox.warm()                     # latency is then the submission's own
     while True:
         item = todo.get()
@@ -67,7 +69,8 @@ def _collect(done, workers, n, progress):
     return rows
 
 
-def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=None, progress=None) -> dict:
+def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=None, progress=None,
+                memory_mb=None) -> dict:
     """Grade every submission folder in ``root`` with ``jobs`` workers.
 
     Parameters
@@ -86,6 +89,9 @@ def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=
         Per-test time limit in seconds, overriding the test files.
     progress : callable, optional
         Called with each submission's row as it finishes.
+    memory_mb : int, optional
+        Memory for all the workers together (default: ``[grading] memory_mb`` per worker, as if
+        each graded on its own machine); each worker's sandbox gets an equal share.
 
     Returns
     -------
@@ -99,11 +105,14 @@ def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=
     results_dir = Path(results_dir)
     results_dir.mkdir(parents=True, exist_ok=True)
     Grader(assignment, sources)                    # prepares every expected result once
+    from . import spec
+    n = min(jobs, len(subs))
+    memory_mb = memory_mb or spec.load_settings(sources.public).memory_mb * n   # each worker: one machine's worth
     ctx = mp.get_context("spawn")
     todo, done = ctx.Queue(), ctx.Queue()
     t0 = time.perf_counter()
-    workers = [ctx.Process(target=_worker, args=(assignment, sources, timeout_s, todo, done, str(results_dir)))
-               for _ in range(min(jobs, len(subs)))]
+    workers = [ctx.Process(target=_worker, args=(assignment, sources, timeout_s, todo, done, str(results_dir),
+                                                 memory_mb // n)) for _ in range(n)]
     for w in workers:
         w.start()
     for s in subs:
@@ -117,9 +126,10 @@ def grade_batch(assignment, root, jobs: int, results_dir, sources, *, timeout_s=
         data = gradescope.failure("the grading worker died", assignment)
         gradescope.write(results_dir / f"{s}.json", data)
         rows.append({"submission": s, "score": 0.0, "max_score": 0.0, "latency_s": None,
-                     "worker_peak_mb": None, "child_peak_mb": None})
+                     "worker_peak_mb": None, "child_peak_mb": None, "children_died": None, "worker_died": True})
     rows.sort(key=lambda r: r["submission"])
     summary = {"assignment": assignment, "jobs": jobs, "wall_s": round(time.perf_counter() - t0, 3),
-               "submissions": rows}
+               "children_died": sum(r.get("children_died") or 0 for r in rows),
+               "workers_died": sum(1 for r in rows if r.get("worker_died")), "submissions": rows}
     (results_dir / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

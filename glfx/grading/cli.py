@@ -136,7 +136,8 @@ def _batch(args, a) -> int:
     lat = sorted(r["latency_s"] for r in summary["submissions"] if r["latency_s"] is not None)
     if lat:
         print(f"{len(lat)} submissions in {summary['wall_s']:.1f} s with {args.jobs} job(s); latency per "
-              f"submission: median {lat[len(lat) // 2]:.2f} s, max {lat[-1]:.2f} s. Results in {out}")
+              f"submission: median {lat[len(lat) // 2]:.2f} s, max {lat[-1]:.2f} s; test processes that died: "
+              f"{summary['children_died']}; grading workers that died: {summary['workers_died']}. Results in {out}")
     return 0
 
 
@@ -145,14 +146,20 @@ def _grade_one(args, a) -> int:
     if args.results:
         gradescope.write(args.results, gradescope.failure("grading did not finish (time or memory limit of the "
                                                           "grading machine)", a.name))
+    def visible_done(partial):              # written before any test not visible runs
+        if args.results:
+            gradescope.write(args.results, gradescope.results(partial))
     try:
-        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout, detail=True).grade(args.submission)
+        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout, detail=True).grade(args.submission,
+                                                                                        on_visible=visible_done)
         data, code = gradescope.results(rep), 0
+        print(f"graded in {rep.execution_time:.1f} s; test processes that died: {rep.children_died}; peak memory: "
+              f"grader {rep.parent_peak_mb:.0f} MB, largest test {rep.child_peak_mb:.0f} MB", file=sys.stderr)
     except Exception as e:  # noqa: BLE001 - results.json must be written whatever happened
         data, code = gradescope.failure(f"{type(e).__name__}: {e}", a.name), 1
     if args.results:
         gradescope.write(args.results, data)
-        print(f"{data['score']:g} points -> {args.results}")
+        print(f"{gradescope.total_score(data):g} points -> {args.results}")
     else:
         import json
         print(json.dumps(data, indent=1))
@@ -204,7 +211,18 @@ def export(name, folder, *, force=False, expected=True) -> list:
         written.append(dst)
     if expected:
         src = gr.sources(a, student_dir=folder, include_hidden=False)
-        written += references.build(a, src.cases(), src.data, Sandbox())
+        if references.STUDENT_EDITION:              # no reference chunks here: the edition ships them
+            shipped = references.shipped_root() / a.name
+            src.data.mkdir(parents=True, exist_ok=True)
+            for case in src.cases():
+                f = references.path_for(shipped, case)
+                if not f.is_file():
+                    raise FileNotFoundError(f"this student edition lacks the expected results of {case.name!r} "
+                                            f"({f}); ask the lecturer for an edition built from the same tests")
+                shutil.copy(f, references.path_for(src.data, case))
+                written.append(references.path_for(src.data, case))
+        else:
+            written += references.build(a, src.cases(), src.data, Sandbox())
     return written
 
 

@@ -56,6 +56,21 @@ def latlong_dir_no_offset(uv):
     return envmaps.latlong_dir(np.stack([uv[..., 0] + 0.5, uv[..., 1]], -1))
 
 
+def latlong_uv_degrees(d):
+    """atan's radians divided as if they were degrees: u = 0.5 + atan(x, -z) / 360, v = atan(r, y) / 180."""
+    d = _f(d)
+    r = np.hypot(d[..., 0], d[..., 2])
+    u = np.where(r < 1e-12, 0.5, 0.5 + np.arctan2(d[..., 0], -d[..., 2]) / 360.0)
+    return np.stack([u, np.arctan2(r, d[..., 1]) / 180.0], -1)
+
+
+def latlong_dir_degrees(uv):
+    """Angles in degrees fed to sin and cos: phi = 360 (u - 0.5), theta = 180 v."""
+    uv = _f(uv)
+    phi, theta = 360.0 * (uv[..., 0] - 0.5), 180.0 * uv[..., 1]
+    return np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], -1)
+
+
 # ----------------------------------------------------------------------------- refraction
 
 def refract_bec97_slide_k(L, N, n):
@@ -88,6 +103,22 @@ def refract_bec97_no_tir(L, N, n):
     return (w - k)[..., None] * N - n[..., None] * L
 
 
+def refract_bec97_tir_clamped(L, N, n):
+    """k = sqrt(max(radicand, 0)): total internal reflection clamped to a grazing direction."""
+    L, N, n = _f(L), _f(N), _f(n)
+    w = n * np.sum(L * N, -1)
+    k = np.sqrt(np.maximum(1.0 + (w - n) * (w + n), 0.0))
+    return (w - k)[..., None] * N - n[..., None] * L
+
+
+def refract_bec97_slide_normalised(L, N, n):
+    """The slide's k (extra factor n), then normalize(): unit length, wrong direction."""
+    t = optics.refract_bec97_slide(L, N, n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        norm = np.linalg.norm(t, axis=-1, keepdims=True)
+        return np.where(norm > 0.0, t / np.where(norm > 0.0, norm, 1.0), 0.0)
+
+
 # ----------------------------------------------------------------------------- Fresnel
 
 def _r0(n1, n2):
@@ -117,6 +148,26 @@ def fresnel_schlick_r0_not_squared(cos_i, n1, n2):
     c = np.where(n1 > n2, np.sqrt(np.maximum(k, 0.0)), ci)
     r = r0 + (1.0 - r0) * (1.0 - c) ** 5
     return np.where((n1 > n2) & (k <= 0.0), 1.0, r)
+
+
+def fresnel_schlick_theta_t_entering(cos_i, n1, n2):
+    """Schlick with cos(theta_t) in both directions (entering the denser medium too)."""
+    ci = np.clip(_f(cos_i), 0.0, 1.0)
+    n1, n2 = np.broadcast_arrays(_f(n1), _f(n2))
+    r0 = _r0(n1, n2)
+    k = 1.0 - (n1 / n2) ** 2 * (1.0 - ci * ci)
+    c = np.sqrt(np.maximum(k, 0.0))
+    r = r0 + (1.0 - r0) * (1.0 - c) ** 5
+    r = np.where(k <= 0.0, 1.0, r)
+    return np.where(np.abs(n1 - n2) < 1e-6, 0.0, r)
+
+
+def fresnel_schlick_no_matched_case(cos_i, n1, n2):
+    """Schlick, right everywhere except equal indices: (1 - c)^5 where there is no interface."""
+    ci = np.clip(_f(cos_i), 0.0, 1.0)
+    n1, n2 = np.broadcast_arrays(_f(n1), _f(n2))
+    right = optics.fresnel_schlick(ci, n1, n2)
+    return np.where(np.abs(n1 - n2) < 1e-6, (1.0 - ci) ** 5, right)
 
 
 def _rs_rp(cos_i, n1, n2):

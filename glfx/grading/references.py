@@ -4,7 +4,13 @@ the test, glfx's reference chunk and the glfx version stay the same.
 
 Public expected results go beside the scaffold (``glfx assignment export``); hidden ones only
 into the grading bundle (``glfx grade --package``); ``glfx check`` and a lecturer's local
-``glfx grade`` compute missing ones into a cache folder.
+``glfx grade`` compute missing ones into a cache folder. A student edition ships the public
+ones (``glfx/data/expected/<name>/``), since it has neither the reference chunks nor the twins.
+
+A function test's file also holds the output of every known mistake of its function over the
+same inputs (``mistake__<twin name>``), so hints need no mistake code where the file is used.
+A scene's expected image is rendered with glfx's own chunk of the assignment and the stand-ins
+of every other assignment (:func:`glfx.grading.compose.standins`), as the submission's is.
 """
 from __future__ import annotations
 
@@ -26,10 +32,11 @@ _PARAM = re.compile(r"^\s*(?:in\s+|const\s+)*([A-Za-z_]\w*)\s+([A-Za-z_]\w*)\s*$
 
 
 def reference_signature(assignment, function: str):
-    """``(return type, [(type, name), ...])`` of ``function`` in glfx's own chunk."""
-    heads = compose.signatures(compose.reference_source(assignment.chunk))
+    """``(return type, [(type, name), ...])`` of assigned ``function`` as the scaffold declares it."""
+    heads = compose.scaffold_signatures(assignment)
     if function not in heads:
-        raise spec.SpecError(f"assignment {assignment.name}: glfx's {assignment.chunk} defines no {function}()")
+        raise spec.SpecError(f"assignment {assignment.name}: {function}() is not one of its functions "
+                             f"({', '.join(assignment.functions)})")
     head = heads[function]
     ret = head.split()[0]
     inner = head[head.index("(") + 1:head.rindex(")")].strip()
@@ -48,14 +55,24 @@ def cache_root() -> Path:
     return Path(base) / "grading"
 
 
+def shipped_root() -> Path:
+    """Where a student edition keeps the public tests' expected results."""
+    return Path(__file__).resolve().parent.parent / "data" / "expected"
+
+
 def expected_key(assignment, test) -> str:
     """Hash of everything an expected result depends on."""
     h = hashlib.sha1()
-    scoring_only = ("points", "visibility", "timeout_s", "memory_mb", "name")
+    scoring_only = ("points", "visibility", "timeout_s", "memory_mb", "name", "functions", "bands", "ssim_bands")
     fields = {k: v for k, v in vars(test).items() if k not in scoring_only}
     h.update(repr(sorted(fields.items())).encode())
     h.update(compose.reference_source(assignment.chunk).encode())
-    h.update(__version__.encode())
+    if test.kind == "scene":
+        h.update(repr(sorted(compose.standins(assignment.name).items())).encode())
+    else:
+        h.update(repr([(m.twin, m.message) for m in assignment.mistakes_of(test.function)]).encode())
+        h.update((Path(__file__).parent / "mistakes.py").read_bytes())
+    h.update(f"{__version__} slack 1".encode())
     return h.hexdigest()[:20]
 
 
@@ -75,20 +92,58 @@ def load(data_dir, assignment, test, *, check_key=True) -> dict | None:
     return data
 
 
+def sensitivity(fn, args, expected, wrap=(), rho=1e-6) -> np.ndarray:
+    """Per row, how far the exact answer moves when any one input component changes by
+    ``rho * max(|x|, 1)`` (a test's ``input_tolerance``): the part of an error that reflects the
+    inputs' precision, not the formula. A row's error counts beyond it
+    (:func:`glfx.grading.scoring.score_function`). It is ``rho`` times the derivative where the
+    answer is smooth, and large only next to a singular point (the critical angle, a pole)."""
+    from .scoring import _wrapped_error
+    slack = np.zeros(len(expected))
+    for i, a in enumerate(args):
+        a = np.asarray(a, np.float64)
+        for j in range(a.shape[-1] if a.ndim > 1 else 1):
+            for sign in (-1.0, 1.0):
+                b = a.copy()
+                if a.ndim > 1:
+                    b[:, j] += sign * rho * np.maximum(np.abs(a[:, j]), 1.0)
+                else:
+                    b += sign * rho * np.maximum(np.abs(a), 1.0)
+                try:
+                    moved = np.asarray(fn(*args[:i], b, *args[i + 1:]), np.float64).reshape(expected.shape)
+                except (ValueError, FloatingPointError):   # moved out of the twin's domain: no slack that way
+                    continue
+                d = _wrapped_error(np.nan_to_num(moved, nan=0.0), np.nan_to_num(expected, nan=0.0), wrap)
+                slack = np.maximum(slack, np.where(np.isfinite(d), d, 0.0))
+    return slack
+
+
 def function_expected(assignment, test) -> dict:
-    """Inputs and twin outputs of a function test (no GL needed)."""
+    """Inputs, twin outputs, their sensitivity to the inputs and the known mistakes' outputs of
+    a function test (no GL needed)."""
     ret, params = reference_signature(assignment, test.function)
     inputs = spec.make_inputs(test, params)
     fn = registry.twin(test.function)
+    args = [inputs[p] for _, p in params]
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
-        expected = np.asarray(fn(*[inputs[p] for _, p in params]), np.float64)
-    return {**{f"in_{k}": v for k, v in inputs.items()}, "expected": expected}
+        expected = np.asarray(fn(*args), np.float64)
+        out = {**{f"in_{k}": v for k, v in inputs.items()}, "expected": expected,
+               "slack": sensitivity(fn, args, expected, test.wrap, test.input_tolerance)}
+        for m in assignment.mistakes_of(test.function):
+            try:
+                out[f"mistake__{m.twin}"] = np.asarray(m.fn()(*args), np.float64).reshape(expected.shape)
+            except (ValueError, TypeError, LookupError):
+                continue
+    return out
 
 
-def scene_job(test, composition=None) -> dict:
+def scene_job(test, composition=None, assignment=None) -> dict:
+    """The child job that renders ``test``: ``composition`` (a student's) or glfx's own chunk of
+    ``assignment``, with stand-ins for every other assignment."""
+    name = assignment.name if assignment is not None else getattr(composition, "assignment", "")
     return {"kind": "scene", "composition": composition, "scene": test.scene, "scene_params": test.params,
-            "options": test.options, "size": test.size}
+            "options": test.options, "size": test.size, "standins": compose.standins(name) if name else {}}
 
 
 def build(assignment, tests, data_dir, sandbox, *, force=False, reuse=None) -> list:
@@ -128,7 +183,7 @@ def build(assignment, tests, data_dir, sandbox, *, force=False, reuse=None) -> l
         if t.kind == "function":
             data = function_expected(assignment, t)
         else:
-            out = sandbox.run(scene_job(t), timeout_s=max(t.timeout_s, 60.0), memory_mb=max(t.memory_mb, 2048))
+            out = sandbox.run(scene_job(t, None, assignment), timeout_s=max(t.timeout_s, 60.0))
             if out.status != "ok":
                 raise RuntimeError(f"reference render of test {t.name!r} failed ({out.status}): {out.message}")
             if not np.all(np.isfinite(out.value)):

@@ -1,11 +1,14 @@
 """What runs inside a test's child process: limits first, then one function test or one render.
 
-:func:`child_main` is the child's entry point (see :mod:`glfx.grading.sandbox`). It caps its
-own address space, CPU time and file size, turns core dumps off, sends stdout and stderr to
-``/dev/null`` (so nothing a driver prints reaches a student or the results), asks llvmpipe to
-render on this thread only, applies the student's composed chunk, runs the job and sends one
-pickled dict back. Any Python exception becomes a message; a crash or a hang is seen by the
-parent as a dead or silent child.
+:func:`child_main` is the child's entry point (see :mod:`glfx.grading.sandbox`). It caps the
+memory it may still allocate (``RLIMIT_DATA``: every private writable mapping, the heap, the
+driver's and the compiler's allocations) at the allowance the sandbox sized from the
+platform's memory, with an address-space backstop; it caps CPU time and file size, turns core
+dumps off, sends stdout and stderr to ``/dev/null`` (so nothing a driver prints reaches a
+student or the results), asks llvmpipe to render on this thread only, installs the chunks of
+the job (the student's sealed composition, and stand-ins for every other assignment), runs
+the job and sends one pickled dict back. Any Python exception becomes a message; a crash or a
+hang is seen by the parent as a dead or silent child.
 """
 from __future__ import annotations
 
@@ -36,9 +39,32 @@ def _limit(which, value):
     resource.setrlimit(which, (value, hard))
 
 
-def apply_limits(memory_mb: int, cpu_s: float) -> None:
-    """Address space, CPU seconds, file size and core dumps of this process."""
-    _limit(resource.RLIMIT_AS, int(memory_mb) << 20)
+AS_SLACK_MB = 768   # address space for the GL driver's libraries (file mappings; not counted as memory used)
+
+
+def vm_status(pid="self") -> dict:
+    """``{field: MiB}`` of /proc/PID/status (VmData, VmSize, VmRSS, VmHWM, RssAnon, RssFile)."""
+    out = {}
+    try:
+        for line in open(f"/proc/{pid}/status"):
+            key = line.split(":", 1)[0]
+            if key.startswith(("Vm", "Rss")) and line.rstrip().endswith("kB"):
+                out[key] = int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return out
+
+
+def apply_limits(memory_mb: float, cpu_s: float) -> None:
+    """Memory still allowed (MiB of new private memory), CPU seconds, file size and core dumps.
+
+    ``RLIMIT_DATA`` bounds the private writable mappings (heap, anonymous mmap) at what this
+    process has now plus ``memory_mb``; the address space at the same plus :data:`AS_SLACK_MB`
+    for the driver's libraries."""
+    st = vm_status()
+    data, size = st.get("VmData", 0.0), st.get("VmSize", 0.0)
+    _limit(resource.RLIMIT_DATA, int((data + memory_mb) * (1 << 20)))
+    _limit(resource.RLIMIT_AS, int((size + memory_mb + AS_SLACK_MB) * (1 << 20)))
     _limit(resource.RLIMIT_CPU, int(cpu_s) + 1)
     _limit(resource.RLIMIT_FSIZE, 16 << 20)
     _limit(resource.RLIMIT_CORE, 0)
@@ -88,6 +114,14 @@ def run_function(job) -> np.ndarray:
     return np.asarray(glsl.evaluate(job["function"], **arrays), np.float32)
 
 
+def run_functions(job) -> dict:
+    """Several function tests of one composition in one process (the calibration of the bands)."""
+    out = {}
+    for t in job["tests"]:
+        out[t["id"]] = run_function({**t, "composition": job["composition"]})
+    return out
+
+
 def run_scene(job) -> np.ndarray:
     """Render the job's scene with its options."""
     import glfx
@@ -98,11 +132,25 @@ def run_scene(job) -> np.ndarray:
     return np.asarray(glfx.render(scene, width=w, height=h, **job["options"]), np.float32)
 
 
+def compile_check_source(comp, signatures) -> str:
+    """A vertex stage that includes the composed chunk and calls every assigned function on
+    inputs (not constants, so nothing is folded away): a function only declared, or one that
+    calls what the chunk does not define, fails to link here, before any test runs."""
+    decl, calls = [], []
+    for k, (f, (ret, params)) in enumerate(sorted(signatures.items())):
+        args = []
+        for j, (typ, _) in enumerate(params):
+            decl.append(f"in {typ} glfx_in_{k}_{j};")
+            args.append(f"glfx_in_{k}_{j}")
+        calls.append(f"    glfx_check += float(length({f}({', '.join(args)})));")
+    return "\n".join(["#version 430 core", f'#include "{comp.chunk}"', *decl, "void main() {",
+                      "    float glfx_check = 0.0;", *calls, "    gl_Position = vec4(glfx_check);", "}"]) + "\n"
+
+
 def run_compile_chunk(job) -> None:
-    """Compile the composed chunk alone (nothing is executed, so an endless loop cannot hang it)."""
+    """Compile and link the composed chunk alone (nothing is executed, so an endless loop cannot hang it)."""
     from .. import context
-    text = f'#version 430 core\n#include "{job["composition"].chunk}"\nvoid main() {{ gl_Position = vec4(0.0); }}\n'
-    stage = shaderlib.expand("<compile check>", text=text)
+    stage = shaderlib.expand("<compile check>", text=compile_check_source(job["composition"], job["signatures"]))
     shaderlib.compile_stages(context.get(), {"vertex": stage})
 
 
@@ -110,7 +158,27 @@ def run_noop(job) -> None:
     """Nothing: starting one child warms the fork server up."""
 
 
-RUNNERS = {"function": run_function, "scene": run_scene, "compile_chunk": run_compile_chunk, "noop": run_noop}
+def run_baseline(job) -> None:
+    """Make the GL context and compile one trivial program: what every test child holds anyway."""
+    from .. import context
+    stage = shaderlib.expand("<baseline>", text="#version 430 core\nvoid main() { gl_Position = vec4(0.0); }\n")
+    shaderlib.compile_stages(context.get(), {"vertex": stage})
+
+
+RUNNERS = {"function": run_function, "functions": run_functions, "scene": run_scene, "compile_chunk": run_compile_chunk, "noop": run_noop,
+           "baseline": run_baseline}
+
+
+def install(job) -> None:
+    """The job's chunks: stand-ins for the other assignments, the student's sealed composition
+    (or, for a reference, glfx's own chunk) for its own. Any earlier override is dropped first,
+    so a student edition or a lesson's override cannot leak into a test."""
+    shaderlib.clear_overrides()
+    for chunk, text in job.get("standins", {}).items():
+        shaderlib.override(chunk, text, display=f"glfx's stand-in for {chunk}")
+    comp = job.get("composition")
+    if comp is not None:
+        comp.install()
 
 
 def run_job(job) -> dict:
@@ -118,9 +186,7 @@ def run_job(job) -> dict:
     comp = job.get("composition")
     t0 = time.perf_counter()
     try:
-        shaderlib.clear_overrides()              # a student edition must not leak into references
-        if comp is not None:
-            shaderlib.override(comp.chunk, comp.text, display=comp.display)
+        install(job)
         value = RUNNERS[job["kind"]](job)
         out = {"status": "ok", "value": value}
     except ShaderError as e:
@@ -140,6 +206,7 @@ def run_job(job) -> dict:
         out["message"] = out["message"][:MAX_MESSAGE]
     out["wall_s"] = time.perf_counter() - t0
     out["peak_rss_mb"] = peak_rss_mb()
+    out["vm"] = vm_status()
     return out
 
 

@@ -4,6 +4,14 @@ Children come from a multiprocessing fork server that has imported glfx once (no
 is ever made there), so a child starts in milliseconds, makes its own EGL context, runs one
 job (:func:`glfx.grading.runner.child_main`) and exits. Whatever the child does (an endless
 shader loop, a driver crash, running out of memory) the parent gets an :class:`Outcome`.
+
+Memory: the grading process, its fork server and the one child running at a time share the
+platform's memory (``[grading] memory_mb``, 768 MB on Gradescope). Before the first job the
+sandbox measures what the three hold (resident sets, counted in full even where pages are
+shared, so the sum is an upper bound) and what a child needs to make its GL context; every
+child may then allocate only what is left, less a margin (:meth:`Sandbox.child_allowance_mb`),
+enforced in the child by ``RLIMIT_DATA``. A macro bomb or a huge array then fails inside its
+own child, and the child's death is counted (:attr:`Sandbox.deaths`).
 """
 from __future__ import annotations
 
@@ -12,8 +20,11 @@ import pickle
 import time
 from dataclasses import dataclass
 
-MAX_RESULT_BYTES = 64 << 20
+MAX_RESULT_BYTES = 16 << 20
 _PRELOAD = ["glfx.grading.runner"]
+MARGIN_MB = 48            # kept free under the budget: the grading process's own growth, page tables
+MIN_CHILD_MB = 96         # below this no test can run: the budget is too small for the platform
+DIED = ("crash", "memory", "timeout")
 
 
 @dataclass
@@ -32,12 +43,15 @@ class Outcome:
         Wall-clock seconds from starting the child to its end (or its kill).
     peak_rss_mb : float
         The child's peak resident memory when it reported it, else 0.
+    vm : dict
+        The child's memory figures at its end (:func:`glfx.grading.runner.vm_status`).
     """
     status: str
     value: object = None
     message: str = ""
     wall_s: float = 0.0
     peak_rss_mb: float = 0.0
+    vm: dict = None
 
 
 class Sandbox:
@@ -49,22 +63,66 @@ class Sandbox:
         How children start; ``spawn`` is slower (each child imports glfx) but works everywhere.
     silence : bool, default True
         Send the children's stdout and stderr to /dev/null.
+    memory_mb : int, optional
+        The memory this grading process tree may use (default: Gradescope's 768 MB); each child's
+        allowance is sized from it.
     """
 
-    def __init__(self, method: str = "forkserver", silence: bool = True):
+    def __init__(self, method: str = "forkserver", silence: bool = True, memory_mb: int | None = None):
+        from .spec import PLATFORM_MEMORY_MB
         if method not in mp.get_all_start_methods():
             method = "spawn"
+        self.method = method
         self.ctx = mp.get_context(method)
         if method == "forkserver":
             self.ctx.set_forkserver_preload(_PRELOAD)
         self.silence = silence
+        self.budget_mb = float(memory_mb or PLATFORM_MEMORY_MB)
         self.children_peak_mb = 0.0
+        self.deaths: dict = {}              # outcome status -> count of children that died so
+        self._baseline = None               # what a child holds once its GL context exists
+
+    # ---- memory
+    def server_pid(self):
+        """The fork server's process id (None before it starts, or without a fork server)."""
+        if self.method != "forkserver":
+            return None
+        from multiprocessing import forkserver
+        return getattr(forkserver._forkserver, "_forkserver_pid", None)
+
+    def measure(self) -> dict:
+        """Resident memory, MiB, of this process (its peak), the fork server and a fresh child
+        with its GL context made (measured once by running one), and the child allowance."""
+        from .runner import vm_status
+        if self._baseline is None:
+            out = self._spawn({"kind": "baseline"}, timeout_s=120.0, memory_mb=max(self.budget_mb, 512.0))
+            if out.status != "ok":
+                raise RuntimeError(f"the grading sandbox cannot start a test process ({out.status}): {out.message}")
+            self._baseline = out.vm
+        me = vm_status()
+        server = vm_status(self.server_pid()) if self.server_pid() else {}
+        return {"parent_mb": max(me.get("VmHWM", 0.0), me.get("VmRSS", 0.0)), "server_mb": server.get("VmRSS", 0.0),
+                "child_base_mb": self._baseline.get("VmRSS", 0.0), "margin_mb": MARGIN_MB,
+                "budget_mb": self.budget_mb}
+
+    def child_allowance_mb(self) -> float:
+        """New memory a child may allocate: the budget less this process, the fork server, a child's
+        own baseline and the margin. A RuntimeError when that leaves less than :data:`MIN_CHILD_MB`."""
+        m = self.measure()
+        left = m["budget_mb"] - m["parent_mb"] - m["server_mb"] - m["child_base_mb"] - MARGIN_MB
+        if left < MIN_CHILD_MB:
+            raise RuntimeError(f"[grading] memory_mb = {self.budget_mb:g} leaves {left:.0f} MB for a test process "
+                               f"(grader {m['parent_mb']:.0f} MB, fork server {m['server_mb']:.0f} MB, a child's GL "
+                               f"context {m['child_base_mb']:.0f} MB): at least {MIN_CHILD_MB} MB are needed")
+        return left
 
     def warm(self) -> float:
         """Start the fork server now (it imports glfx once); returns the seconds it took."""
-        return self.run({"kind": "noop"}, timeout_s=120.0, memory_mb=2048).wall_s
+        out = self._spawn({"kind": "noop"}, timeout_s=120.0, memory_mb=1024)
+        self.measure()
+        return out.wall_s
 
-    def run(self, job: dict, timeout_s: float, memory_mb: int) -> Outcome:
+    def run(self, job: dict, timeout_s: float, memory_mb: float | None = None) -> Outcome:
         """Run ``job`` in a fresh child; at most ``timeout_s`` seconds of wall clock.
 
         Parameters
@@ -74,9 +132,24 @@ class Sandbox:
         timeout_s : float
             Wall-clock limit in seconds, > 0; the child is killed when it passes. Its CPU time
             is limited to one second more.
-        memory_mb : int
-            Address-space limit of the child, MiB (llvmpipe needs about 600).
+        memory_mb : float, optional
+            Lower the child's memory allowance to this (MiB); it never exceeds
+            :meth:`child_allowance_mb`.
         """
+        allowance = self.child_allowance_mb()
+        if memory_mb:
+            allowance = min(allowance, float(memory_mb))
+        out = self._spawn(job, timeout_s, allowance)
+        if out.status in DIED:
+            self.deaths[out.status] = self.deaths.get(out.status, 0) + 1
+        return out
+
+    @property
+    def children_died(self) -> int:
+        """How many children were killed or died (time, memory, crash) so far."""
+        return sum(self.deaths.values())
+
+    def _spawn(self, job: dict, timeout_s: float, memory_mb: float) -> Outcome:
         from .runner import child_main
         job = {**job, "memory_mb": memory_mb, "cpu_s": timeout_s + 1, "silence": self.silence}
         recv, send = self.ctx.Pipe(duplex=False)
@@ -106,7 +179,7 @@ class Sandbox:
             return Outcome("crash", message=_crash_message(proc.exitcode), wall_s=time.perf_counter() - t0)
         self.children_peak_mb = max(self.children_peak_mb, out.get("peak_rss_mb", 0.0))
         return Outcome(out["status"], out.get("value"), out.get("message", ""), time.perf_counter() - t0,
-                       out.get("peak_rss_mb", 0.0))
+                       out.get("peak_rss_mb", 0.0), out.get("vm") or {})
 
 
 def _crash_message(code) -> str:

@@ -19,6 +19,10 @@ water_caustics   not a Scene: a caustic map of :class:`glfx.caustics.WaterCausti
 
 A builder returns a :class:`glfx.Scene`, rendered by ``glfx.render(scene, **options)``, or a
 callable ``(width, height, **options) -> image`` for what is not a Scene (caustic maps).
+
+Absorbing glass takes its coefficient directly (``sigma``, per channel, 1 / world unit): a
+colour at a depth would go through ``absorption_sigma``, which is an assignment, so the scene
+would depend on it (and on its twin, which a student edition does not have).
 """
 from __future__ import annotations
 
@@ -51,6 +55,28 @@ def coded_pattern(height: int = 64) -> np.ndarray:
     return img.astype(np.float32)
 
 
+class _Absorbing(Glass):
+    """A glass whose absorption coefficient is given, not derived from a colour."""
+
+    def __init__(self, ior, sigma):
+        sigma = np.asarray(sigma, np.float64)
+        if sigma.shape != (3,) or not np.all(np.isfinite(sigma)) or np.any(sigma < 0):
+            raise ValueError(f"sigma must be three finite coefficients >= 0 (1 / world unit); got {sigma.tolist()}")
+        super().__init__(ior=ior, absorption_color=(0.5, 0.5, 0.5))
+        self._sigma = sigma
+
+    def sigma(self) -> np.ndarray:
+        return self._sigma.copy()
+
+
+def _glass(ior, sigma, absorption_color, absorption_depth):
+    ior = ior if not isinstance(ior, list) else tuple(ior)
+    if sigma is not None:
+        return _Absorbing(ior, sigma)
+    return Glass(ior=ior, absorption_color=None if absorption_color is None else tuple(absorption_color),
+                 absorption_depth=absorption_depth)
+
+
 def _camera(eye, target, fov_y):
     return Camera(eye=tuple(eye), target=tuple(target), up=(0.0, 1.0, 0.0), fov_y=float(fov_y))
 
@@ -67,21 +93,18 @@ def mirror_sphere(eye=(0.0, 0.0, 3.0), fov_y=45.0, pattern=64):
                  objects=[Object(meshes.sphere(1.0, 3), Mirror((1.0, 1.0, 1.0)))])
 
 
-def glass_sphere(ior=1.5, absorption_color=None, absorption_depth=1.0, eye=(0.0, 0.0, 4.0), fov_y=35.0,
-                 environment="studio"):
-    """A unit glass sphere in a procedural environment."""
-    glass = Glass(ior=ior if not isinstance(ior, list) else tuple(ior),
-                  absorption_color=None if absorption_color is None else tuple(absorption_color),
-                  absorption_depth=absorption_depth)
+def glass_sphere(ior=1.5, sigma=None, eye=(0.0, 0.0, 4.0), fov_y=35.0, environment="studio",
+                 absorption_color=None, absorption_depth=1.0):
+    """A unit glass sphere in a procedural environment; absorbing with ``sigma`` (per channel)."""
+    glass = _glass(ior, sigma, absorption_color, absorption_depth)
     return Scene(camera=_camera(eye, (0.0, 0.0, 0.0), fov_y), environment=Environment.procedural(environment),
                  objects=[Object(meshes.sphere(1.0, 3), glass)])
 
 
-def glass_box(ior=1.5, absorption_color=(0.3, 0.6, 0.9), absorption_depth=0.5, eye=(1.6, 1.2, 3.2), fov_y=35.0,
-              environment="studio"):
-    """A rotated glass cube of side 1.4 in a procedural environment."""
-    glass = Glass(ior=ior, absorption_color=None if absorption_color is None else tuple(absorption_color),
-                  absorption_depth=absorption_depth)
+def glass_box(ior=1.5, sigma=None, eye=(1.6, 1.2, 3.2), fov_y=35.0, environment="studio", absorption_color=None,
+              absorption_depth=1.0):
+    """A rotated glass cube of side 1.4 in a procedural environment; absorbing with ``sigma``."""
+    glass = _glass(ior, sigma, absorption_color, absorption_depth)
     return Scene(camera=_camera(eye, (0.0, 0.0, 0.0), fov_y), environment=Environment.procedural(environment),
                  objects=[Object(meshes.box((1.4, 1.4, 1.4)), glass)])
 

@@ -1,10 +1,15 @@
 """Scores from error bands (function tests) and SSIM bands (scene tests), with messages.
 
-A function test's score is its points times the fraction of the first band whose error bound
-holds the largest error over all rows; a scene test's, the first SSIM band it reaches. NaN or
-infinite results score 0. When a result misses, the message says by how much, and, if it
-matches a known mistake (:mod:`glfx.grading.mistakes`), what the mistake is. Messages of
-hidden tests never quote inputs or expected values.
+A function test's score is its points times the mean over its rows of each row's band
+fraction: an error confined to part of the domain loses part of the points. A row's error is
+counted beyond the exact answer's own sensitivity to its float32 inputs
+(:func:`glfx.grading.references.sensitivity`), which is negligible except next to a singular
+point such as the critical angle, where every float32 formulation differs from float64. A NaN or infinite
+row earns nothing. A scene test earns the fraction of the first SSIM band it reaches. A test
+of a function the student has not touched (its body is still the scaffold's placeholder)
+earns 0. When a result misses, the message says by how much, and, if it matches a known
+mistake (:mod:`glfx.grading.mistakes`, whose outputs are stored beside the expected ones),
+what the mistake is. Messages of hidden tests never quote inputs or expected values.
 """
 from __future__ import annotations
 
@@ -86,30 +91,38 @@ def _row_text(data, row, got, exp):
 
 
 def hint(assignment, case, data, got) -> str:
-    """The message of the first known mistake the results match, or ''."""
+    """The message of the first known mistake the results match, or ''.
+
+    The mistakes' outputs over the test's inputs come with the expected data (``mistake__NAME``)."""
     exp = data["expected"]
     tol = max(10 * case.full_tolerance, 1e-4)
     flat = got.reshape(len(got), -1)
     if len(got) > 1 and np.all(flat == flat[:1]):
-        return ("Hint: your function returns the same value for every input: is it still the scaffold's "
-                "placeholder? A loop that never ends does this too: the compiler drops the code after it.")
-    from .references import reference_signature
-    inputs = [data[f"in_{p}"] for _, p in reference_signature(assignment, case.function)[1]]
+        return ("Hint: your function returns the same value for every input: a constant cannot be right "
+                "here. A loop that never ends does this too: the compiler drops the code after it.")
     wrong = _wrapped_error(np.nan_to_num(got, nan=1e30), exp, case.wrap) > tol    # the rows a hint must explain
     if not wrong.any():
         return ""
     for m in assignment.mistakes_of(case.function):
+        key = f"mistake__{m.twin}"
+        if key not in data:
+            continue
+        want = np.asarray(data[key], np.float64).reshape(exp.shape)
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
-            try:
-                want = np.asarray(m.twin(*inputs), np.float64).reshape(exp.shape)
-            except (ValueError, TypeError):
-                continue
             both_nan = (~np.isfinite(want) & ~np.isfinite(got)).reshape(len(got), -1).all(-1)
             near = _wrapped_error(np.nan_to_num(got, nan=-1e30), np.nan_to_num(want, nan=1e30), case.wrap) <= tol
         if (both_nan | near)[wrong].mean() >= 0.9:
             return "Hint: " + m.message
     return ""
+
+
+def untouched(case, functions) -> Result:
+    """0 points for a test of a function still as the scaffold left it."""
+    names = ", ".join(f"{f}()" for f in functions)
+    return Result(case.name, case.id, case.kind, 0.0, case.points,
+                  f"0 points: {names} {'is' if len(functions) == 1 else 'are'} still the scaffold's placeholder "
+                  "(the TODO): write the function first.", case.visibility, 0.0, "placeholder")
 
 
 def score_function(assignment, case, data, outcome, *, detail: bool) -> Result:
@@ -125,27 +138,28 @@ def score_function(assignment, case, data, outcome, *, detail: bool) -> Result:
         return r
     rows = got.reshape(len(got), -1)
     bad = ~np.isfinite(rows).all(-1)
-    if bad.any():
-        first = int(np.argmax(bad))
-        r.output = (f"0 points: {int(bad.sum())} of {len(got)} results are NaN or infinite"
-                    + (f" (first {_row_text(data, first, got, exp)})" if detail else "") + ". A NaN usually "
-                    "comes from sqrt or log of a negative number, 0/0, or normalize(vec3(0)).")
-        h = hint(assignment, case, data, got)
-        r.output += ("\n" + h) if h else ""
-        return r
-    err = _wrapped_error(got, exp, case.wrap)
+    slack = np.asarray(data["slack"], np.float64) if "slack" in data else 0.0
+    with np.errstate(invalid="ignore"):
+        raw = _wrapped_error(np.where(np.isfinite(got), got, 0.0), exp, case.wrap)
+        err = np.where(bad, np.inf, np.maximum(raw - slack, 0.0))
+    frac = float(case.row_fractions(err).mean())
     worst = float(err.max())
-    frac = case.band_fraction(worst)
     r.score, r.measured = _points(case, frac), worst
     tol = case.full_tolerance
     inside = int((err <= tol).sum())
-    head = f"{r.score:g}/{case.points:g} points: largest error {worst:.3g} (full marks need <= {tol:g}); " \
-           f"{inside} of {len(got)} rows within it."
+    head = f"{r.score:g}/{case.points:g} points: {inside} of {len(got)} rows within {tol:g} (full marks)"
+    head += f", largest error {worst:.3g}." if np.isfinite(worst) else "."
+    if bad.any():
+        first = int(np.argmax(bad))
+        head += (f" {int(bad.sum())} of {len(got)} results are NaN or infinite and earn nothing"
+                 + (f" (first {_row_text(data, first, got, exp)})" if detail else "") + ": a NaN usually "
+                 "comes from sqrt or log of a negative number, 0/0, or normalize(vec3(0)).")
     if frac < 1.0:
         bands = ", ".join(f"<= {t:g}: {f:.0%}" for t, f in case.bands)
-        head += f" Bands: {bands}."
-        if detail:
-            head += f"\nWorst row {_row_text(data, int(err.argmax()), got, exp)}."
+        head += f" Each row earns the band its error falls in ({bands}; beyond: 0)."
+        if detail and np.isfinite(err).any():
+            worst_row = int(np.where(np.isfinite(err), err, -1.0).argmax())
+            head += f"\nWorst row {_row_text(data, worst_row, got, exp)}."
         h = hint(assignment, case, data, got)
         head += ("\n" + h) if h else ""
     r.output = head

@@ -1,10 +1,14 @@
 """Test files of an assignment (TOML): what each test runs and how it is scored.
 
-A test file has an optional ``[defaults]`` table and a list of ``[[test]]`` tables::
+A test file has an optional ``[grading]`` table (the public file only), an optional
+``[defaults]`` table and a list of ``[[test]]`` tables::
+
+    [grading]
+    memory_mb = 768         # the grading machine's memory: the whole process tree stays below it
+    forbid = ["refract"]    # identifiers a submission may not use (refused with a message)
 
     [defaults]
     timeout_s = 10          # wall-clock limit of each test's child process, seconds
-    memory_mb = 1536        # address-space limit of each child, MiB
     visibility = "visible"  # Gradescope: visible | hidden | after_due_date | after_published
 
     [[test]]
@@ -18,6 +22,7 @@ A test file has an optional ``[defaults]`` table and a list of ``[[test]]`` tabl
     inputs.n1 = 1.0
     inputs.n2 = 1.5
     bands = [[4e-5, 1.0], [1e-3, 0.5], [1e-2, 0.2]]   # [max error, fraction of the points]
+    input_tolerance = 1e-3               # see below (default 1e-6)
 
     [[test]]
     name = "glass sphere, Schlick"
@@ -28,6 +33,16 @@ A test file has an optional ``[defaults]`` table and a list of ``[[test]]`` tabl
     size = [64, 64]
     points = 3
     ssim_bands = [[0.995, 1.0], [0.97, 0.5], [0.9, 0.2]]  # [lowest SSIM, fraction]
+    functions = ["fresnel_schlick"]      # the assigned functions it exercises (default: all)
+
+A function test's score is the mean over its rows of each row's band (partial credit per
+row); a scene test's, the band its SSIM reaches. A row's error counts beyond how far the exact
+answer moves when an input moves by ``input_tolerance`` (relative; absolute below 1): 1e-6,
+float32's rounding of the inputs, by default; a test whose correct formulations go through
+``acos``, ``asin`` or ``atan`` uses 1e-3, since GLSL leaves the precision of the drivers'
+inverse trigonometry open (llvmpipe's ``asin`` is off by up to 3.9e-4 rad). A test of a function still as the scaffold
+left it scores 0. Each test child's memory is sized from ``[grading] memory_mb`` (a test's own
+``memory_mb`` can only lower it).
 
 Input descriptors (``inputs.NAME``): a number, or a list as long as the parameter's vector, is
 the same on every row; ``{values = [...]}`` / ``{rows = [[...], ...]}`` give one scalar / vector
@@ -53,7 +68,8 @@ else:  # pragma: no cover
 
 VISIBILITIES = ("visible", "hidden", "after_due_date", "after_published")
 KINDS = ("function", "scene")
-DEFAULTS = {"timeout_s": 10.0, "memory_mb": 1536, "visibility": "visible"}
+DEFAULTS = {"timeout_s": 10.0, "memory_mb": 0, "visibility": "visible"}
+PLATFORM_MEMORY_MB = 768          # Gradescope's default memory for an autograder
 _VEC = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
 
@@ -78,20 +94,30 @@ class Case:
     seed: int = 0
     bands: list = field(default_factory=list)
     wrap: list = field(default_factory=list)
+    input_tolerance: float = 1e-6
     scene: str = ""
     params: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
     size: tuple = (64, 64)
     ssim_bands: list = field(default_factory=list)
     exposure: float = 0.0
+    functions: tuple = ()
 
     def band_fraction(self, value: float) -> float:
-        """Fraction of the points earned by a max error (function) or an SSIM (scene)."""
+        """Fraction of the points earned by an error (function) or an SSIM (scene)."""
         if not np.isfinite(value):
             return 0.0
         if self.kind == "function":
             return next((f for tol, f in self.bands if value <= tol), 0.0)
         return next((f for lo, f in self.ssim_bands if value >= lo), 0.0)
+
+    def row_fractions(self, errors) -> np.ndarray:
+        """Per-row fractions of a function test: each row's error against the bands (NaN: 0)."""
+        err = np.asarray(errors, np.float64)
+        out = np.zeros(err.shape)
+        for tol, f in reversed(self.bands):
+            out = np.where(err <= tol, f, out)
+        return np.where(np.isfinite(err), out, 0.0)
 
     @property
     def full_tolerance(self) -> float:
@@ -129,15 +155,16 @@ def _common(where, t, defaults, hidden, index):
     points = float(t.get("points", 1.0))
     timeout = float(t.get("timeout_s", defaults["timeout_s"]))
     memory = int(t.get("memory_mb", defaults["memory_mb"]))
-    if points < 0 or not (0 < timeout <= 600) or not (256 <= memory <= 16384):
-        raise SpecError(f"{where} ({name}): points >= 0, 0 < timeout_s <= 600, 256 <= memory_mb <= 16384")
+    if points < 0 or not (0 < timeout <= 600) or not (memory == 0 or 64 <= memory <= 16384):
+        raise SpecError(f"{where} ({name}): points >= 0, 0 < timeout_s <= 600, memory_mb 0 (sized from [grading] "
+                        "memory_mb) or 64 to 16384")
     tid = f"{'h' if hidden else 'p'}{index:02d}_{_slug(name)}"
     return dict(name=name, kind=kind, points=points, visibility=vis, timeout_s=timeout,
                 memory_mb=memory, hidden=hidden, id=tid)
 
 
-_FUNCTION_KEYS = {"function", "inputs", "samples", "seed", "bands", "wrap"}
-_SCENE_KEYS = {"scene", "params", "options", "size", "ssim_bands", "exposure"}
+_FUNCTION_KEYS = {"function", "inputs", "samples", "seed", "bands", "wrap", "input_tolerance"}
+_SCENE_KEYS = {"scene", "params", "options", "size", "ssim_bands", "exposure", "functions"}
 _COMMON_KEYS = {"name", "kind", "points", "visibility", "timeout_s", "memory_mb"}
 
 
@@ -148,12 +175,15 @@ def _function_test(where, t, base):
     if not isinstance(t.get("function"), str) or not isinstance(t.get("inputs"), dict):
         raise SpecError(f"{where} ({base['name']}): a function test needs function = \"...\" and inputs")
     wrap = [float(x) for x in t.get("wrap", [])]
+    rho = float(t.get("input_tolerance", 1e-6))
+    if not 0.0 <= rho <= 1e-2:
+        raise SpecError(f"{where} ({base['name']}): input_tolerance must be between 0 and 1e-2; got {rho}")
     if not 0 <= int(t.get("samples", 0)) <= 1_000_000:
         raise SpecError(f"{where} ({base['name']}): samples must be between 1 and 1000000")
     return Case(**base, function=t["function"], inputs=dict(t["inputs"]), samples=int(t.get("samples", 0)),
                     seed=int(t.get("seed", 0)),
                     bands=_bands(f"{where} ({base['name']})", t.get("bands"), "bands", True),
-                    wrap=wrap)
+                    wrap=wrap, input_tolerance=rho)
 
 
 def _scene_test(where, t, base):
@@ -162,13 +192,16 @@ def _scene_test(where, t, base):
         raise SpecError(f"{where} ({base['name']}): unknown field(s) {sorted(extra)} for a scene test")
     if not isinstance(t.get("scene"), str):
         raise SpecError(f"{where} ({base['name']}): a scene test needs scene = \"...\"")
+    funcs = t.get("functions", [])
+    if not isinstance(funcs, list) or not all(isinstance(f, str) for f in funcs):
+        raise SpecError(f"{where} ({base['name']}): functions must be a list of assigned function names")
     size = t.get("size", [64, 64])
     if (not isinstance(size, list) or len(size) != 2 or not all(isinstance(s, int) and 8 <= s <= 1024 for s in size)):
         raise SpecError(f"{where} ({base['name']}): size must be [width, height], each 8 to 1024 pixels")
     return Case(**base, scene=t["scene"], params=dict(t.get("params", {})), options=dict(t.get("options", {})),
                     size=(size[0], size[1]),
                     ssim_bands=_bands(f"{where} ({base['name']})", t.get("ssim_bands"), "ssim_bands", False),
-                    exposure=float(t.get("exposure", 0.0)))
+                    exposure=float(t.get("exposure", 0.0)), functions=tuple(funcs))
 
 
 def load(path, *, hidden: bool = False) -> list:
@@ -178,6 +211,12 @@ def load(path, *, hidden: bool = False) -> list:
         data = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise SpecError(f"{path}: cannot read the test file: {e}") from None
+    if hidden and "grading" in data:
+        raise SpecError(f"{path}: [grading] belongs in the public test file (students must know its rules)")
+    extra = set(data) - {"grading", "defaults", "test"}
+    if extra:
+        raise SpecError(f"{path}: unknown table(s) {sorted(extra)}; a test file has [grading], [defaults] and [[test]]")
+    _settings(path, data.get("grading", {}))
     defaults = {**DEFAULTS, **data.get("defaults", {})}
     tests = data.get("test", [])
     if not isinstance(tests, list) or not tests:
@@ -191,6 +230,48 @@ def load(path, *, hidden: bool = False) -> list:
     if len(set(ids)) != len(ids):
         raise SpecError(f"{path}: two tests have the same name")
     return out
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The ``[grading]`` table of a public test file.
+
+    Attributes
+    ----------
+    memory_mb : int
+        Memory of the grading machine, MiB (Gradescope's default is 768): the grading process,
+        its fork server and the one test child running at a time stay below it together.
+    forbid : tuple of str
+        Identifiers (GLSL built-ins) a submission may not use.
+    """
+    memory_mb: int = PLATFORM_MEMORY_MB
+    forbid: tuple = ()
+
+
+def _settings(path, table) -> Settings:
+    if not isinstance(table, dict):
+        raise SpecError(f"{path}: [grading] must be a table")
+    extra = set(table) - {"memory_mb", "forbid"}
+    if extra:
+        raise SpecError(f"{path}: unknown field(s) {sorted(extra)} in [grading] (memory_mb, forbid)")
+    mem = table.get("memory_mb", PLATFORM_MEMORY_MB)
+    if not isinstance(mem, int) or not 384 <= mem <= 65536:
+        raise SpecError(f"{path}: [grading] memory_mb must be a whole number of MiB from 384 to 65536; got {mem!r}")
+    forbid = table.get("forbid", [])
+    if not isinstance(forbid, list) or not all(isinstance(f, str) and re.fullmatch(r"[A-Za-z_]\w*", f)
+                                               for f in forbid):
+        raise SpecError(f"{path}: [grading] forbid must be a list of GLSL identifiers, such as [\"refract\"]")
+    return Settings(mem, tuple(forbid))
+
+
+def load_settings(path) -> Settings:
+    """The ``[grading]`` table of a test file (defaults when it has none)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise SpecError(f"{path}: cannot read the test file: {e}") from None
+    return _settings(path, data.get("grading", {}))
 
 
 # ----------------------------------------------------------------------------- inputs
