@@ -1,10 +1,13 @@
 """The assignments, ``glfx check`` and the autograder (glfx.grading).
 
-The reference solution (glfx's own chunk, submitted as the student's file) must score full
-marks on every public and hidden test; each injected fault must score what it should, within
-its time limit, with a message that helps: a compile error, an endless loop, NaN output, eta
-inverted, the slide's Schlick exponent and the slide's k with the extra factor n.
-results.json must be valid whatever the submission does, and hidden tests must not leak.
+The reference solution (glfx's own functions, submitted as a student would) must score full
+marks on every public and hidden test, and the untouched scaffold 0 on every one; each injected
+fault must score what it should, within its time limit, with a message that helps: a compile
+error, an endless loop, NaN output, eta inverted, the slide's Schlick exponent and the slide's k
+with the extra factor n. results.json must be valid whatever the submission does, and hidden
+tests must not leak. (The sandbox's battery of tricks and its memory limits:
+test_grading_sandbox.py; fair scores: test_grading_scores.py; Gradescope and the student
+edition: test_grading_edition.py.)
 """
 import importlib.util
 import json
@@ -25,62 +28,17 @@ from glfx.grading import cli as gcli
 from glfx.grading.grader import Grader, Sources, sources
 from glfx.grading.sandbox import Sandbox
 
-ROOT = Path(__file__).resolve().parent.parent
-VIS = {"visible", "hidden", "after_due_date", "after_published"}
-
-
-@pytest.fixture(scope="session")
-def box(gl, tmp_path_factory):
-    """One fork server for the whole file, and a private cache of expected results."""
-    old = os.environ.get("GLFX_CACHE")
-    os.environ["GLFX_CACHE"] = str(tmp_path_factory.mktemp("grading-cache"))
-    yield Sandbox()
-    if old is None:
-        os.environ.pop("GLFX_CACHE", None)
-    else:
-        os.environ["GLFX_CACHE"] = old
-
-
-def submit(tmp_path, a, text, name="sub"):
-    d = tmp_path / name
-    d.mkdir(parents=True, exist_ok=True)
-    (d / a.student_file).write_text(text)
-    return d
-
-
-def reference_text(a):
-    return (shaderlib.SHADER_ROOT / a.chunk).read_text()
-
-
-def replaced(a, old, new):
-    text = reference_text(a)
-    assert old in text, f"fault injection: {old!r} not in {a.chunk}"
-    return text.replace(old, new)
-
-
-def valid_results(data):
-    """Gradescope's results.json schema, as the autograder promises it."""
-    json.loads(json.dumps(data, allow_nan=False))
-    assert set(data) >= {"score", "execution_time", "tests"}
-    assert abs(data["score"] - sum(t["score"] for t in data["tests"])) < 1e-6
-    for t in data["tests"]:
-        assert set(t) == {"name", "score", "max_score", "status", "output", "output_format", "visibility"}
-        assert t["status"] in ("passed", "failed") and t["visibility"] in VIS and t["output_format"] == "text"
-        assert 0.0 <= t["score"] <= t["max_score"] + 1e-9 and isinstance(t["output"], str)
-
-
-def by_name(report):
-    return {r.name: r for r in report.results}
+from grading_helpers import ROOT, box, by_name, reference_text, replaced, submit, valid_results  # noqa: F401
 
 
 # ----------------------------------------------------------------------------- reference
 
 @pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
-def test_reference_solution_scores_full_marks(box, tmp_path, name):
+def test_reference_scores_full_marks_and_the_scaffold_zero_everywhere(box, tmp_path, name):
     a = registry.get(name)
     src = sources(a)
     assert src.hidden is not None, "the checkout's hidden tests must be found"
-    g = Grader(a, src, sandbox=box, timeout_s=20)
+    g = Grader(a, src, sandbox=box, timeout_s=30)
     rep = g.grade(submit(tmp_path, a, reference_text(a)))
     assert rep.compiled, rep.compile_output
     bad = [f"{r.name}: {r.output}" for r in rep.results if not r.passed]
@@ -88,6 +46,10 @@ def test_reference_solution_scores_full_marks(box, tmp_path, name):
     assert rep.score == rep.max_score > 0
     assert any(c.hidden for c in g.cases) and any(not c.hidden for c in g.cases)
     valid_results(gradescope.results(rep))
+    stub = g.grade(submit(tmp_path, a, a.scaffold.read_text(), name="scaffold"))
+    assert stub.compiled, stub.compile_output
+    assert [r.name for r in stub.results if r.score != 0] == []              # every test, public and hidden
+    assert all(r.outcome == "placeholder" and "placeholder" in r.output for r in stub.results)
 
 
 @pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
@@ -98,17 +60,16 @@ def test_lesson_links_to_its_assignment(name):
 
 
 @pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
-def test_scaffold_declares_the_assigned_functions_and_scores_little(box, tmp_path, name):
+def test_scaffold_declares_the_assigned_functions(name):
     a = registry.get(name)
     text = a.scaffold.read_text()
     assert "TODO" in text
     assert not compose.missing_functions(a, text) and not compose.signature_mismatches(a, text)
     for f in ("README.md", "tests.toml"):
         assert (a.folder / f).is_file()
-    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, timeout_s=20).grade(submit(tmp_path, a, text))
-    assert rep.compiled, rep.compile_output
-    assert rep.score <= 0.15 * rep.max_score
-    assert any("placeholder" in r.output for r in rep.results)
+    assert set(a.standins) == set(a.functions)
+    support_includes = [ln.split('"')[1] for ln in compose.support(a).splitlines() if ln.startswith("#include")]
+    assert set(support_includes) <= set(a.includes)          # the support may include what the student may
 
 
 # ----------------------------------------------------------------------------- faults
@@ -141,9 +102,8 @@ float fresnel_schlick(float cos_i, float n1, float n2) {
 
 def _exact_only(a):
     text = reference_text(a)
-    head = text.index("float fresnel_schlick(")
-    end = text.index("#if defined(FRESNEL_EXACT)")
-    return text[:head] + text[end:]
+    (start, end), = compose.function_spans(text)["fresnel_schlick"]
+    return text[:start] + text[end:]
 
 
 def test_endless_loop_is_killed_and_scores_zero_alone(box, tmp_path):
@@ -201,7 +161,10 @@ def test_slides_schlick_exponent_is_recognised(box, tmp_path):
     res = by_name(rep)
     schlick = [r for r in rep.results
                if r.kind == "function" and "schlick" in r.name and "total internal" not in r.name]
-    assert schlick and all(r.score == 0 and "(1 - R0)^5 cos^5" in r.output for r in schlick)
+    assert schlick and all("(1 - R0)^5 cos^5" in r.output for r in schlick if not r.passed)
+    assert res["fresnel_schlick, air to glass"].score < 0.05 * 2          # wrong on almost every row
+    diamond = res["fresnel_schlick, diamond to air, both sides of the critical angle"]
+    assert 0.3 * 2 < diamond.score < 0.9 * 2                              # right where TIR gives 1: partial credit
     assert all(r.passed for r in rep.results if "exact" in r.name)
     assert res["glass sphere rendered with fresnel='schlick'"].score < 0.5 * 2
     again = Grader(a, sources(a), sandbox=box, only="sphere").grade(submit(tmp_path, a, text, name="again"))
@@ -224,11 +187,14 @@ def test_eta_inverted_is_recognised(box, tmp_path):
 
 def test_slides_k_with_the_extra_factor_n_is_recognised(box, tmp_path):
     a = registry.get("refract")
-    text = replaced(a, "    float k = sqrt(radicand);\n    return (w - k) * N - n * L;\n}\n\nvec3 refract_bec97_slide",
-                    "    float k = n * sqrt(radicand);\n    return (w - k) * N - n * L;\n}\n\nvec3 refract_bec97_slide")
+    text = replaced(a, "    float k = sqrt(radicand);", "    float k = n * sqrt(radicand);")
     rep = Grader(a, sources(a), sandbox=box).grade(submit(tmp_path, a, text))
     refracting = [r for r in rep.results if r.kind == "function" and "total internal" not in r.name]
-    assert all(r.score == 0 for r in refracting)
+    res = by_name(rep)
+    for name in ("air to glass (n = 1/1.5), random normals and angles", "glass to air (n = 1.5) below the critical "
+                 "angle", "air to water, random normals and angles", "air to diamond, near grazing"):
+        assert res[name].score < 0.05 * res[name].max_score, res[name].output      # wrong wherever it refracts
+    assert res["normal incidence and n = 1 (no bending)"].score == 0.5            # right where n = 1: per row
     assert any("extra factor n" in r.output for r in refracting)
     hidden = [r for r in rep.results if r.visibility != "visible"]
     assert hidden and not any("Worst row" in r.output or "expected (" in r.output for r in hidden)
@@ -240,7 +206,8 @@ def test_wrap_without_the_one_plus_w_division_is_recognised(box, tmp_path):
     rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
     res = by_name(rep)
     for name in ("wrap_diffuse, w = 0.5, all of N.L", "wrap_diffuse, random wrap amounts"):
-        assert res[name].score == 0 and "Divide by (1 + w)" in res[name].output, res[name].output
+        assert res[name].score < 0.4 * res[name].max_score and "Divide by (1 + w)" in res[name].output, \
+            res[name].output                                 # the dark side (0) is right: partial credit per row
     assert res["wrap_diffuse, w = 0 is Lambert"].passed                     # w = 0 cannot tell
     scene = res["wax sphere lit from behind and to the side (sss = wrap)"]
     assert scene.score < scene.max_score
@@ -252,7 +219,7 @@ def test_caustics_eta_inverted_is_recognised(box, tmp_path):
     text = replaced(a, "    vec3 T = refract(light_dir, N, eta);", "    vec3 T = refract(light_dir, N, 1.0 / eta);")
     rep = Grader(a, sources(a, include_hidden=False), sandbox=box, detail=True).grade(submit(tmp_path, a, text))
     landing = [r for r in rep.results if r.kind == "function" and "facing away" not in r.name]
-    assert landing and all(r.score == 0 and "eta looks inverted" in r.output for r in landing)
+    assert landing and all(r.score < 0.05 * r.max_score and "eta looks inverted" in r.output for r in landing)
     (scene,) = [r for r in rep.results if r.kind == "scene"]
     assert scene.score == 0 and "SSIM" in scene.output
     valid_results(gradescope.results(rep))
@@ -269,6 +236,7 @@ def test_missing_file_bad_include_and_garbage_still_give_valid_results(box, tmp_
     leak = submit(tmp_path, a, '#include "../../grading/hidden/fresnel/tests.toml"\n' + reference_text(a), "leak")
     rep = g.grade(leak)
     assert not rep.compiled and "not allowed" in rep.compile_output and "seed" not in rep.compile_output
+    assert "fresnel.glsl:1:" in rep.compile_output
     (tmp_path / "bin").mkdir()
     (tmp_path / "bin" / "fresnel.glsl").write_bytes(bytes(range(256)) * 4)
     rep = g.grade(tmp_path / "bin")
@@ -280,12 +248,14 @@ def test_compile_that_runs_out_of_time_scores_zero_without_running_the_tests(box
     from glfx.grading.sandbox import Outcome
 
     class SlowCompiler:                          # a compiler hang (a preprocessor bomb), as the sandbox sees it
-        children_peak_mb, runs = 0.0, []
+        children_peak_mb, children_died, runs = 0.0, 0, []
 
-        def run(self, job, timeout_s, memory_mb):
+        def run(self, job, timeout_s, memory_mb=None):
             self.runs.append(job["kind"])
             return Outcome("timeout", message=f"stopped after {timeout_s:g} s (the time limit)", wall_s=timeout_s)
     a = registry.get("fresnel")
+    from glfx.grading import references
+    references.build(a, spec.load(a.public_tests), sources(a, include_hidden=False).data, box)
     slow = SlowCompiler()
     rep = Grader(a, sources(a, include_hidden=False), sandbox=slow).grade(submit(tmp_path, a, reference_text(a)))
     assert slow.runs == ["compile_chunk"] and not rep.compiled and rep.score == 0
@@ -296,8 +266,10 @@ def test_compile_that_runs_out_of_time_scores_zero_without_running_the_tests(box
 def test_child_memory_limit_gives_an_outcome_not_an_exception(box):
     case = spec.load(registry.get("fresnel").public_tests)[-1]
     from glfx.grading.references import scene_job
-    out = box.run(scene_job(case), timeout_s=20, memory_mb=256)
+    deaths = box.children_died
+    out = box.run(scene_job(case, None, registry.get("fresnel")), timeout_s=20, memory_mb=8)
     assert out.status in ("memory", "crash", "error") and out.message
+    assert box.children_died == deaths + (out.status != "error")
 
 
 # ----------------------------------------------------------------------------- shaderlib, spec
@@ -383,13 +355,21 @@ def test_package_zip_grades_from_the_bundle(box, tmp_path):
         names = set(f.namelist())
         f.extractall(tmp_path / "bundle")
         assert (f.getinfo("run_autograder").external_attr >> 16) & 0o111    # executable
-    assert {"setup.sh", "run_autograder", "grading/public.toml", "grading/hidden.toml"} <= names
+    assert {"setup.sh", "run_autograder", "requirements.txt", "grading/public.toml", "grading/hidden.toml"} <= names
     assert any(n.startswith("grading/data/h") for n in names) and "glfx-src/pyproject.toml" in names
-    assert not any(n.startswith("glfx-src/grading/hidden") or "/hidden/" in n for n in names)
+    assert not any(n.startswith("glfx-src/grading/hidden") or "/hidden/" in n or "/correct/" in n for n in names)
     from glfx.context import INSTALL_HINT
-    apt = (tmp_path / "bundle" / "setup.sh").read_text().split("apt-get install", 1)[1].split("\npython3")[0].split()
+    setup = (tmp_path / "bundle" / "setup.sh").read_text()
+    apt = setup.split("apt-get install", 1)[1].split("\n")[0].split()
     needed = INSTALL_HINT.split("apt-get install -y", 1)[1].split("\n")[0].split()
     assert set(needed) <= set(apt), f"setup.sh lacks {set(needed) - set(apt)} (Mesa's EGL on Gradescope's Ubuntu)"
+    lock = [ln for ln in (tmp_path / "bundle" / "requirements.txt").read_text().splitlines() if not ln.startswith("#")]
+    assert lock == gradescope.requirements_lock() and all("==" in ln for ln in lock)      # pinned, from here
+    names_locked = {ln.split("==")[0].lower() for ln in lock}
+    assert {"numpy", "moderngl", "trimesh", "scikit-image"} <= names_locked
+    assert not names_locked & {"matplotlib", "openexr", "imagecodecs", "pytest", "rtree"}  # not used by grading
+    pip = [ln for ln in setup.splitlines() if "/bin/pip" in ln]
+    assert len(pip) == 1 and "--no-deps" in pip[0] and "requirements.txt" in pip[0]   # the lock and nothing else
     # run_autograder itself, with Gradescope's folders and interpreter mapped into tmp_path
     gs = tmp_path / "autograder"
     submit(gs, a, reference_text(a), name="submission")
@@ -400,7 +380,8 @@ def test_package_zip_grades_from_the_bundle(box, tmp_path):
     data = json.loads(results.read_text())
     valid_results(data)
     assert proc.returncode == 0 and data["tests"][0]["name"] == "Your file compiles", proc.stderr[-2000:]
-    assert data["score"] == sum(t["max_score"] for t in data["tests"]) > 0
+    assert gradescope.total_score(data) == sum(t["max_score"] for t in data["tests"]) > 0
+    assert "test processes that died: 0" in proc.stderr
     assert any(t["visibility"] == "after_due_date" for t in data["tests"])
 
 
@@ -418,8 +399,9 @@ def test_batch_grades_a_folder_with_two_workers(box, tmp_path):
     summary = batch.grade_batch("thickness", root, 2, tmp_path / "results", src)
     rows = {r["submission"]: r for r in summary["submissions"]}
     assert rows["good"]["score"] == rows["good"]["max_score"] == 5
-    assert rows["stub"]["score"] < 5 and rows["broken"]["score"] == 0
-    assert all(r["latency_s"] > 0 for r in rows.values())
+    assert rows["stub"]["score"] == 0 and rows["broken"]["score"] == 0
+    assert all(r["latency_s"] > 0 and r["children_died"] == 0 for r in rows.values())
+    assert summary["children_died"] == 0 and summary["workers_died"] == 0
     for name in rows:
         valid_results(json.loads((tmp_path / "results" / f"{name}.json").read_text()))
 

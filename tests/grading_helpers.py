@@ -1,0 +1,67 @@
+"""Shared by the grading tests (test_grading*.py): one sandbox for the session, submissions,
+glfx's own answers, and the results.json schema."""
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from glfx.grading import compose
+from glfx.grading.sandbox import Sandbox
+
+ROOT = Path(__file__).resolve().parent.parent
+VIS = {"visible", "hidden", "after_due_date", "after_published"}
+
+
+@pytest.fixture(scope="session")
+def box(gl, tmp_path_factory):
+    """One fork server for the whole session and a private cache of expected results. Its memory
+    budget is generous: the grading process is pytest itself here (the limits matching a
+    platform are tested on a real grading process, test_grading_sandbox.py)."""
+    old = os.environ.get("GLFX_CACHE")
+    os.environ["GLFX_CACHE"] = str(tmp_path_factory.mktemp("grading-cache"))
+    yield Sandbox(memory_mb=16384)
+    if old is None:
+        os.environ.pop("GLFX_CACHE", None)
+    else:
+        os.environ["GLFX_CACHE"] = old
+
+
+def submit(tmp_path, a, text, name="sub", filename=None):
+    d = tmp_path / name
+    d.mkdir(parents=True, exist_ok=True)
+    p = d / (filename or a.student_file)
+    if isinstance(text, bytes):
+        p.write_bytes(text)
+    else:
+        p.write_text(text)
+    return d
+
+
+def reference_text(a):
+    """glfx's own answer, as a student would submit it."""
+    return compose.reference_submission(a)
+
+
+def replaced(a, old, new):
+    text = reference_text(a)
+    assert text.count(old) == 1, f"fault injection: {old!r} not (once) in glfx's {a.chunk}"
+    return text.replace(old, new)
+
+
+def by_name(report):
+    return {r.name: r for r in report.results}
+
+
+def valid_results(data):
+    """Gradescope's results.json schema, as the autograder promises it."""
+    json.loads(json.dumps(data, allow_nan=False))
+    assert set(data) >= {"output", "tests", "visibility", "stdout_visibility"}
+    if "score" in data:                      # left out while tests are hidden (Gradescope sums the tests)
+        assert abs(data["score"] - sum(t["score"] for t in data["tests"])) < 1e-6
+    else:
+        assert any(t["visibility"] != "visible" for t in data["tests"])
+    for t in data["tests"]:
+        assert set(t) == {"name", "score", "max_score", "status", "output", "output_format", "visibility"}
+        assert t["status"] in ("passed", "failed") and t["visibility"] in VIS and t["output_format"] == "text"
+        assert 0.0 <= t["score"] <= t["max_score"] + 1e-9 and isinstance(t["output"], str)
