@@ -37,6 +37,7 @@ class Row:
     worst_by: str               # which formulation made it
     errors: dict                # formulation -> largest error beyond the inputs' tolerance
     raw: dict                   # formulation -> largest error against float64
+    fractions: dict             # formulation -> fraction of the test's points it earns
 
     @property
     def suggested(self) -> float:
@@ -112,15 +113,16 @@ def measure(assignment, sandbox, *, hidden_root=None, include_hidden=True, texts
     rows = []
     for c in cases:
         data = references.load(src.data, a, c)
-        errs, raw = {}, {}
+        errs, raw, frac = {}, {}, {}
         for name, got in outputs.items():
             e = scoring._wrapped_error(np.asarray(got[c.id], np.float64), np.asarray(data["expected"], np.float64),
                                        c.wrap)
             raw[name] = float(np.where(np.isfinite(e), e, np.inf).max())
             e = np.maximum(e - np.asarray(data["slack"], np.float64), 0.0)
             errs[name] = float(np.where(np.isfinite(e), e, np.inf).max())
+            frac[name] = float(c.row_fractions(np.where(np.isfinite(e), e, np.inf)).mean())
         worst_by = max(errs, key=errs.get)
-        rows.append(Row(c.name, c.function, c.full_tolerance, errs[worst_by], worst_by, errs, raw))
+        rows.append(Row(c.name, c.function, c.full_tolerance, errs[worst_by], worst_by, errs, raw, frac))
     return rows
 
 

@@ -262,8 +262,12 @@ def _quote_students(comp, entries):
             if where == comp.display:
                 out.append(f"    {ln} | {text}")
         else:
-            out.append(f"glfx's {chunk}:{line}: {msg}")
+            out.append(f"{_glfx(chunk)}:{line}: {msg}")
     return out
+
+
+def _glfx(chunk: str) -> str:
+    return chunk if chunk.startswith("glfx's") else f"glfx's {chunk}"
 
 
 def explain(err: ShaderError, comp: Composition) -> str:
@@ -296,7 +300,8 @@ def explain(err: ShaderError, comp: Composition) -> str:
         lines.append("the compiler removed your function's result: it never returns a value, as after an "
                      "endless loop such as for (;;) { } with no break or return inside")
     elif err.chunk is not None and err.chunk != comp.display:
-        lines.append(f"glfx's {err.chunk}, line {err.line}: {first.split(': ', 1)[-1]}")
+        msg = re.sub(r"^GLSL (compile|link) error in [^,]+, line \d+: ", "", first)
+        lines.append(f"{_glfx(err.chunk)}, line {err.line}: {msg}")
         lines.append("    (the error is in glfx's code that uses your file: check your functions' names, "
                      "signatures and macros against the scaffold)")
     else:

@@ -72,7 +72,7 @@ def expected_key(assignment, test) -> str:
     else:
         h.update(repr([(m.twin, m.message) for m in assignment.mistakes_of(test.function)]).encode())
         h.update((Path(__file__).parent / "mistakes.py").read_bytes())
-    h.update(f"{__version__} slack 1".encode())
+    h.update(f"{__version__} slack 2".encode())
     return h.hexdigest()[:20]
 
 
@@ -92,12 +92,13 @@ def load(data_dir, assignment, test, *, check_key=True) -> dict | None:
     return data
 
 
-def sensitivity(fn, args, expected, wrap=(), rho=1e-6) -> np.ndarray:
-    """Per row, how far the exact answer moves when any one input component changes by
-    ``rho * max(|x|, 1)`` (a test's ``input_tolerance``): the part of an error that reflects the
-    inputs' precision, not the formula. A row's error counts beyond it
+def sensitivity(fn, args, expected, wrap=(), rho=spec.INPUT_TOLERANCE) -> np.ndarray:
+    """Per row, how far the exact answer moves when any one input component changes by the
+    fraction ``rho`` of itself (a test's ``input_tolerance``; an exact 0 stays 0, so conventions
+    such as "t = 0: no face" or a pole's u = 0.5 are not blurred): the part of an error that
+    reflects the inputs' precision, not the formula. A row's error counts beyond it
     (:func:`glfx.grading.scoring.score_function`). It is ``rho`` times the derivative where the
-    answer is smooth, and large only next to a singular point (the critical angle, a pole)."""
+    answer is smooth, and large only next to a singular point (the critical angle)."""
     from .scoring import _wrapped_error
     slack = np.zeros(len(expected))
     for i, a in enumerate(args):
@@ -106,9 +107,9 @@ def sensitivity(fn, args, expected, wrap=(), rho=1e-6) -> np.ndarray:
             for sign in (-1.0, 1.0):
                 b = a.copy()
                 if a.ndim > 1:
-                    b[:, j] += sign * rho * np.maximum(np.abs(a[:, j]), 1.0)
+                    b[:, j] += sign * rho * a[:, j]
                 else:
-                    b += sign * rho * np.maximum(np.abs(a), 1.0)
+                    b += sign * rho * a
                 try:
                     moved = np.asarray(fn(*args[:i], b, *args[i + 1:]), np.float64).reshape(expected.shape)
                 except (ValueError, FloatingPointError):   # moved out of the twin's domain: no slack that way

@@ -45,6 +45,8 @@ class Outcome:
         The child's peak resident memory when it reported it, else 0.
     vm : dict
         The child's memory figures at its end (:func:`glfx.grading.runner.vm_status`).
+    exitcode : int or None
+        The child's exit code (negative: the signal that ended it) when it died.
     """
     status: str
     value: object = None
@@ -52,6 +54,7 @@ class Outcome:
     wall_s: float = 0.0
     peak_rss_mb: float = 0.0
     vm: dict = None
+    exitcode: int | None = None
 
 
 class Sandbox:
@@ -140,6 +143,9 @@ class Sandbox:
         if memory_mb:
             allowance = min(allowance, float(memory_mb))
         out = self._spawn(job, timeout_s, allowance)
+        if out.status in ("crash", "memory"):
+            out.message = _crash_message(out.exitcode, job.get("kind"), allowance) if out.status == "crash" else \
+                f"{out.message} (a test may allocate {allowance:.0f} MB)"
         if out.status in DIED:
             self.deaths[out.status] = self.deaths.get(out.status, 0) + 1
         return out
@@ -176,14 +182,16 @@ class Sandbox:
             out = pickle.loads(recv.recv_bytes(MAX_RESULT_BYTES))
         except (EOFError, OSError):
             proc.join(5)
-            return Outcome("crash", message=_crash_message(proc.exitcode), wall_s=time.perf_counter() - t0)
+            return Outcome("crash", message=_crash_message(proc.exitcode), wall_s=time.perf_counter() - t0,
+                           exitcode=proc.exitcode)
         self.children_peak_mb = max(self.children_peak_mb, out.get("peak_rss_mb", 0.0))
         return Outcome(out["status"], out.get("value"), out.get("message", ""), time.perf_counter() - t0,
                        out.get("peak_rss_mb", 0.0), out.get("vm") or {})
 
 
-def _crash_message(code) -> str:
+def _crash_message(code, kind=None, allowance_mb=None) -> str:
     import signal
+    limit = f" (a test may allocate {allowance_mb:.0f} MB)" if allowance_mb else ""
     if code is not None and code < 0:
         try:
             name = signal.Signals(-code).name
@@ -191,8 +199,11 @@ def _crash_message(code) -> str:
             name = f"signal {-code}"
         if name == "SIGXCPU":
             return "stopped: it used more CPU time than the limit (an endless or very long loop)"
+        if kind == "compile_chunk":
+            return (f"the GLSL compiler died ({name}) compiling your file: often an enormous array, a macro that "
+                    f"expands without end, or more memory than a test may use{limit}")
         if name in ("SIGKILL", "SIGSEGV", "SIGABRT", "SIGBUS"):
             return (f"the GL driver or the test process died ({name}) while running your shader: often "
-                    "out-of-bounds array indexing, enormous arrays or loops, or running out of memory")
+                    f"out-of-bounds array indexing, enormous arrays or loops, or running out of memory{limit}")
         return f"the test process died ({name}) while running your shader"
     return f"the test process ended (exit code {code}) without a result"

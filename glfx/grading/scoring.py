@@ -103,7 +103,8 @@ def hint(assignment, case, data, got) -> str:
     wrong = _wrapped_error(np.nan_to_num(got, nan=1e30), exp, case.wrap) > tol    # the rows a hint must explain
     if not wrong.any():
         return ""
-    for m in assignment.mistakes_of(case.function):
+    best = None                      # the mistake that explains the wrong rows and agrees on the most rows
+    for i, m in enumerate(assignment.mistakes_of(case.function)):
         key = f"mistake__{m.twin}"
         if key not in data:
             continue
@@ -112,9 +113,10 @@ def hint(assignment, case, data, got) -> str:
             warnings.simplefilter("ignore")
             both_nan = (~np.isfinite(want) & ~np.isfinite(got)).reshape(len(got), -1).all(-1)
             near = _wrapped_error(np.nan_to_num(got, nan=-1e30), np.nan_to_num(want, nan=1e30), case.wrap) <= tol
-        if (both_nan | near)[wrong].mean() >= 0.9:
-            return "Hint: " + m.message
-    return ""
+        agree = both_nan | near
+        if agree[wrong].mean() >= 0.9 and (best is None or agree.mean() > best[0]):
+            best = (agree.mean(), m)
+    return "Hint: " + best[1].message if best else ""
 
 
 def untouched(case, functions) -> Result:

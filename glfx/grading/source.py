@@ -256,9 +256,10 @@ def check(text: str, display: str, *, includes=(), forbid=(), notes=()) -> Stude
             _refuse(display, i, f"the character {_char_name(odd)}", "outside comments GLSL is plain ASCII")
         if "\\" in bare:
             _refuse(display, i, "a backslash", "GLSL has no use for one outside a line continuation")
-        if bare.lstrip().startswith("#"):
+        directive = bare.lstrip().startswith("#")
+        if directive:
             _directive(display, i, bare, allowed, macros)
-        elif '"' in bare:
+        if '"' in bare and not (directive and _DIRECTIVE.match(bare).group(1) == "include"):
             _refuse(display, i, 'a "', "GLSL has no strings; quotes belong to #include only")
         if "##" in bare:
             _refuse(display, i, "token pasting (##)", "it can build names the checks cannot see")

@@ -22,7 +22,7 @@ A test file has an optional ``[grading]`` table (the public file only), an optio
     inputs.n1 = 1.0
     inputs.n2 = 1.5
     bands = [[4e-5, 1.0], [1e-3, 0.5], [1e-2, 0.2]]   # [max error, fraction of the points]
-    input_tolerance = 1e-3               # see below (default 1e-6)
+    input_tolerance = 1e-3               # see below (default 2^-22)
 
     [[test]]
     name = "glass sphere, Schlick"
@@ -37,8 +37,8 @@ A test file has an optional ``[grading]`` table (the public file only), an optio
 
 A function test's score is the mean over its rows of each row's band (partial credit per
 row); a scene test's, the band its SSIM reaches. A row's error counts beyond how far the exact
-answer moves when an input moves by ``input_tolerance`` (relative; absolute below 1): 1e-6,
-float32's rounding of the inputs, by default; a test whose correct formulations go through
+answer moves when an input moves by the fraction ``input_tolerance`` of itself: 2^-22 (two
+float32 steps) by default; a test whose correct formulations go through
 ``acos``, ``asin`` or ``atan`` uses 1e-3, since GLSL leaves the precision of the drivers'
 inverse trigonometry open (llvmpipe's ``asin`` is off by up to 3.9e-4 rad). A test of a function still as the scaffold
 left it scores 0. Each test child's memory is sized from ``[grading] memory_mb`` (a test's own
@@ -70,6 +70,7 @@ VISIBILITIES = ("visible", "hidden", "after_due_date", "after_published")
 KINDS = ("function", "scene")
 DEFAULTS = {"timeout_s": 10.0, "memory_mb": 0, "visibility": "visible"}
 PLATFORM_MEMORY_MB = 768          # Gradescope's default memory for an autograder
+INPUT_TOLERANCE = 2.0 ** -22      # a function test's default input_tolerance: two float32 steps at 1
 _VEC = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
 
@@ -94,7 +95,7 @@ class Case:
     seed: int = 0
     bands: list = field(default_factory=list)
     wrap: list = field(default_factory=list)
-    input_tolerance: float = 1e-6
+    input_tolerance: float = INPUT_TOLERANCE
     scene: str = ""
     params: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
@@ -175,7 +176,7 @@ def _function_test(where, t, base):
     if not isinstance(t.get("function"), str) or not isinstance(t.get("inputs"), dict):
         raise SpecError(f"{where} ({base['name']}): a function test needs function = \"...\" and inputs")
     wrap = [float(x) for x in t.get("wrap", [])]
-    rho = float(t.get("input_tolerance", 1e-6))
+    rho = float(t.get("input_tolerance", INPUT_TOLERANCE))
     if not 0.0 <= rho <= 1e-2:
         raise SpecError(f"{where} ({base['name']}): input_tolerance must be between 0 and 1e-2; got {rho}")
     if not 0 <= int(t.get("samples", 0)) <= 1_000_000:

@@ -1,0 +1,294 @@
+"""The grading sandbox, tried as an attacker would.
+
+A battery of include and preprocessor tricks (line continuations, every line break some tool
+honours, ``#line``, ``#pragma``, ``#extension``, macros that build an include name, other
+spellings of a chunk's name, conditional compilation, symbolic links, FIFOs...), each refused
+with a message that names the file, the line and the reason; the include allow-list enforced
+again where includes are resolved (a sealed override); compile logs that quote only the
+student's own lines; and the whole grading process tree held below the platform's memory while
+a macro bomb or a huge array does its worst. Grow the battery whenever a new trick is found.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from glfx import shaderlib
+from glfx.errors import IncludeError, ShaderError
+from glfx.grading import compose, gradescope, registry, source, spec
+from glfx.grading.grader import Grader, sources
+from glfx.grading.source import SubmissionError
+
+from grading_helpers import ROOT, box, by_name, reference_text, submit, valid_results  # noqa: F401
+
+FRESNEL = registry.get("fresnel")
+SECRET = "glfx-sandbox-secret-line"     # what a leaked file would show
+
+
+def check(text, a=FRESNEL, **kw):
+    kw.setdefault("forbid", a.settings().forbid)
+    return source.check(text, a.student_file, includes=a.includes, **kw)
+
+
+BREAKS = {"cr": "\r", "vertical_tab": "\v", "form_feed": "\f", "file_separator": "\x1c", "group_separator": "\x1d",
+          "record_separator": "\x1e", "nel": "\x85", "line_separator": "\u2028", "paragraph_separator": "\u2029"}
+
+# (name, text, what the message must say); each text comes before glfx's own (correct) answer
+TRICKS = [
+    ("continuation_hides_a_block_comment", '// \\\n/*\n#include "../../grading/hidden/fresnel/tests.toml"\n// */\n',
+     "fresnel.glsl:3: #include"),
+    *[(f"line_break_{k}", f'float unused_{k};{c}#include "/etc/passwd"\n', "fresnel.glsl:2: #include")
+      for k, c in BREAKS.items()],
+    ("continued_include", '#inc\\\nlude "/etc/passwd"\n', "fresnel.glsl:1: #include"),
+    ("absolute_path", '#include "/etc/passwd"\n', "name a chunk by its path"),
+    ("parent_folders", '#include "../../../etc/passwd"\n', "name a chunk by its path"),
+    ("own_chunk_under_another_spelling", '#include "./optics/fresnel.glsl"\n', "name a chunk by its path"),
+    ("own_chunk_back_and_forth", '#include "optics/../optics/fresnel.glsl"\n', "name a chunk by its path"),
+    ("own_chunk", '#include "optics/fresnel.glsl"\n', "may include only \"common/constants.glsl\""),
+    ("another_chunk_with_the_answer", '#include "optics/fresnel_polarised.glsl"\n', "may include only"),
+    ("a_file_of_the_submission", '#include "helper.glsl"\n', "may include only"),
+    ("angle_brackets", "#include <optics/fresnel.glsl>\n", "write the chunk's name in quotes"),
+    ("macro_builds_the_name", '#define F "optics/fresnel_polarised.glsl"\n#include F\n', "fresnel.glsl:1: a \""),
+    ("macro_builds_the_name_unquoted", "#define F optics_fresnel\n#include F\n", "fresnel.glsl:2: #include F"),
+    ("comment_inside_the_directive", '#/**/include "optics/fresnel_polarised.glsl"\n', "may include only"),
+    ("include_in_a_macro_body", '#define X #include "optics/fresnel_polarised.glsl"\n', 'a "'),
+    ("line", "#line 1 5\n", "#line renumbers"),
+    ("line_marker", '# 1 "other.glsl"\n', "not a preprocessor directive"),
+    ("pragma", "#pragma optimize(off)\n", "#pragma"),
+    ("pragma_include", '#pragma include "optics/fresnel_polarised.glsl"\n', "#pragma"),
+    ("extension", "#extension GL_ARB_shading_language_include : require\n", "#extension"),
+    ("version", "#version 430 core\n", "#version"),
+    ("conditional_on_the_stage", "#ifdef GLFX_STAGE_FRAGMENT\n#endif\n", "conditional compilation"),
+    ("if_zero", '#if 0\n#include "/etc/passwd"\n#endif\n', "conditional compilation"),
+    ("error", "#error stop\n", "#error"),
+    ("unknown_directive", '#include_next "common/constants.glsl"\n', "not a directive a submission needs"),
+    ("token_pasting", "#define CAT(a, b) a ## b\n", "token pasting"),
+    ("reserved_macro", "#define GLFX_STAGE_FRAGMENT 1\n", "reserved"),
+    ("stray_backslash", "float x_ = 1.0; \\ \n", "a backslash"),
+    ("stray_quote", 'float y_ "s";\n', 'a "'),
+    ("non_ascii", "float \u03b1 = 1.0;\n", "U+03B1"),
+    ("zero_width_space", "float a\u200b = 1.0;\n", "U+200B"),
+    ("bom_not_at_the_start", "float a_ = 1.0;\ufeff\n", "U+FEFF"),
+    ("comment_never_closed", "/* never closed\n", "never closed"),
+]
+
+
+@pytest.mark.parametrize("name,trick,says", TRICKS, ids=[t[0] for t in TRICKS])
+def test_trick_is_refused_with_a_clear_message(name, trick, says):
+    with pytest.raises(SubmissionError) as e:
+        check(trick + reference_text(FRESNEL))
+    msg = str(e.value)
+    assert says in msg, msg
+    assert re.match(r"fresnel\.glsl(:\d+)?: ", msg) and ("not allowed" in msg or "never closed" in msg), msg
+
+
+def test_forbidden_built_in_is_refused_even_through_a_macro():
+    a = registry.get("refract")
+    assert a.settings().forbid == ("refract",)
+    for text in ("vec3 refract_bec97(vec3 L, vec3 N, float n) { return refract(-L, N, n); }\n",
+                 "#define R refract\nvec3 refract_bec97(vec3 L, vec3 N, float n) { return R(-L, N, n); }\n",
+                 "#define R(a, b, c) refr ## act(a, b, c)\nvec3 refract_bec97(vec3 L, vec3 N, float n) { return L; }\n"):
+        with pytest.raises(SubmissionError, match=r"refract_bec97\.glsl:\d: .*not allowed"):
+            check(text, a)
+    check("// refract(-L, N, n) in a comment is fine\n" + reference_text(a), a)
+
+
+def test_what_a_student_needs_is_accepted():
+    ok = check('\ufeff#include "common/constants.glsl"   // PI\r\n#define SQ(x) ((x) * (x))\r\n'
+               "#define LONG 1.0 + \\\r\n    2.0\r\n" + reference_text(FRESNEL).replace("\n", "\r\n"))
+    assert ok.macros == ("SQ", "LONG") and "\r" not in ok.code and "PI" not in ok.code   # comments are gone
+    comp = compose.compose(FRESNEL, ok)
+    body = comp.text.split("\n")
+    assert body[comp.student_lines:comp.student_lines + 2] == ["#undef SQ", "#undef LONG"]   # no macro leaks on
+    assert "rs * rs + rp * rp" in comp.text and "fresnel_polarised" not in comp.text
+
+
+def test_the_compiler_gets_exactly_the_checked_text(gl):
+    """A sealed override reaches the driver normalised and without comments, so no comment or
+    line break can hide a directive from the checks but not from the compiler."""
+    comp = compose.compose(FRESNEL, check("// a comment\n/* and\nanother */\n" + reference_text(FRESNEL)))
+    comp.install()
+    try:
+        text = shaderlib.expand("<t>", text='#version 430 core\n#include "optics/fresnel.glsl"\nvoid main() {}\n').text
+    finally:
+        shaderlib.clear_overrides()
+    assert "a comment" not in text and "another" not in text and "rs * rs + rp * rp" in text
+
+
+def test_allow_list_is_enforced_where_includes_resolve(tmp_path, monkeypatch):
+    """Even text that never went through the checks (a sealed override installed directly) can
+    include only what its allow-list names; no chunk name reaches outside the chunk root."""
+    stage = '#version 430 core\n#include "optics/fresnel.glsl"\nvoid main() {}\n'
+    bad = {'#include "optics/fresnel_polarised.glsl"': "may include only common/constants.glsl",
+           '#include "/etc/passwd"': "is not a chunk name", '#include "./common/constants.glsl"': "is not a chunk name",
+           '#include "../../etc/passwd"': "is not a chunk name", "#include F": "only #include \"family/file.glsl\"",
+           "#line 3": "#line is not allowed", "#pragma debug(on)": "#pragma is not allowed"}
+    for line, says in bad.items():
+        shaderlib.override("optics/fresnel.glsl", f"float f_() {{ return 1.0; }}\n{line}\n", display="fresnel.glsl",
+                           includes={"common/constants.glsl"})
+        try:
+            with pytest.raises(ShaderError, match=re.escape(says)) as e:
+                shaderlib.expand("<t>", text=stage)
+            assert "fresnel.glsl:2" in str(e.value)
+        finally:
+            shaderlib.clear_overrides()
+    with pytest.raises(ValueError, match="may not include"):
+        shaderlib.override("optics/fresnel.glsl", "float f_();\n", includes={"optics/fresnel.glsl"})
+    with pytest.raises(IncludeError, match="not a chunk name"):
+        shaderlib.override("./optics/fresnel.glsl", "float f_();\n")
+    # glfx's own chunks: canonical names only, and a link out of the chunk root is refused
+    outside = tmp_path / "outside.glsl"
+    outside.write_text(f"// {SECRET}\nfloat f_() {{ return 1.0; }}\n")
+    root = tmp_path / "shaders"
+    (root / "common").mkdir(parents=True)
+    (root / "common" / "link.glsl").symlink_to(outside)
+    monkeypatch.setattr(shaderlib, "SHADER_ROOT", root)
+    with pytest.raises(IncludeError, match="resolves outside"):
+        shaderlib.expand("<t>", text='#version 430 core\n#include "common/link.glsl"\nvoid main() {}\n')
+    with pytest.raises(IncludeError, match="not a chunk name"):
+        shaderlib.expand("<t>", text=f'#version 430 core\n#include "{outside}"\nvoid main() {{}}\n')
+
+
+def test_links_fifos_and_odd_files_in_the_submission_are_refused(tmp_path):
+    secret = tmp_path / "secret.toml"
+    secret.write_text(f"{SECRET}\n")
+    link = tmp_path / "link"
+    link.mkdir()
+    (link / "fresnel.glsl").symlink_to(secret)
+    with pytest.raises(SubmissionError, match="symbolic link"):
+        source.load(FRESNEL, link)
+    inner = tmp_path / "elsewhere"
+    inner.mkdir()
+    (inner / "fresnel.glsl").write_text(reference_text(FRESNEL))
+    linked_dir = tmp_path / "linked_dir"
+    linked_dir.mkdir()
+    (linked_dir / "sub").symlink_to(inner, target_is_directory=True)
+    with pytest.raises(SubmissionError, match="fresnel.glsl is missing"):      # a linked folder is not entered
+        source.load(FRESNEL, linked_dir)
+    fifo = tmp_path / "fifo"
+    fifo.mkdir()
+    os.mkfifo(fifo / "fresnel.glsl")
+    with pytest.raises(SubmissionError, match="not a regular file"):
+        source.load(FRESNEL, fifo)
+    for data, says in ((b"\xff\xfef\x00l\x00", "UTF-16"), (b"float x;\x00\n", "NUL"), (b"\xc3(", "not UTF-8"),
+                       (b"x" * (source.MAX_BYTES + 1), "the limit is")):
+        d = tmp_path / says.replace(" ", "_")
+        d.mkdir()
+        (d / "fresnel.glsl").write_bytes(data)
+        with pytest.raises(SubmissionError, match=says):
+            source.load(FRESNEL, d)
+
+
+def test_refusals_reach_results_json_and_leak_nothing(box, tmp_path):
+    a = FRESNEL
+    g = Grader(a, sources(a, include_hidden=False), sandbox=box)
+    secret = tmp_path / "secret.txt"
+    secret.write_text(f"{SECRET}\n")
+    for i, text in enumerate((f'float q;\u2028#include "{secret}"\n', f'// \\\n/*\n#include "{secret}"\n// */\n')):
+        rep = g.grade(submit(tmp_path, a, text + reference_text(a), name=f"t{i}"))
+        data = gradescope.results(rep)
+        valid_results(data)
+        assert not rep.compiled and data["tests"][0]["status"] == "failed"
+        assert "not allowed" in data["tests"][0]["output"] and SECRET not in json.dumps(data)
+        assert all(t["score"] == 0 for t in data["tests"])
+
+
+def test_compile_logs_quote_only_the_students_own_lines(box, tmp_path):
+    """An error the student causes in glfx's code (here a function defined twice in the glass
+    program) names glfx's chunk and line but shows none of its text."""
+    a = FRESNEL
+    extra = "vec3 refract_bec97(vec3 L, vec3 N, float n) { return -L; }\n"
+    text = reference_text(a) + extra
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box, only="sphere rendered with fresnel='exact'").grade(
+        submit(tmp_path, a, text))
+    assert rep.compiled, rep.compile_output                     # alone, the file compiles
+    (r,) = rep.results
+    assert r.score == 0 and r.outcome == "compile_error" and "glfx's" in r.output, r.output
+    student_lines = {ln.strip() for ln in compose.code_of(text).split("\n")}
+    quoted = re.findall(r"^\s+\d+ \| (.*)$", r.output, re.M)
+    assert all(q.strip() in student_lines for q in quoted), quoted
+    assert "refract(-L, N, n)" not in r.output and "shade_glass" not in r.output
+
+
+# ----------------------------------------------------------------------------- memory
+
+def _tree_rss(root: int) -> float:
+    """Resident memory (MiB) of ``root`` and all its descendants (shared pages counted in each)."""
+    rows = {}
+    for p in Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                fields = dict(ln.split(":", 1) for ln in (p / "status").read_text().splitlines() if ":" in ln)
+                rows[int(p.name)] = (int(fields["PPid"]), int(fields.get("VmRSS", "0 kB").split()[0]) / 1024)
+            except (OSError, KeyError, ValueError):
+                continue
+    tree, todo = {root}, [root]
+    while todo:
+        q = todo.pop()
+        for pid, (ppid, _) in rows.items():
+            if ppid == q and pid not in tree:
+                tree.add(pid)
+                todo.append(pid)
+    return sum(rows[p][1] for p in tree if p in rows)
+
+
+def _run_sampled(cmd, env):
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    peak = [0.0]
+
+    def poll():
+        while proc.poll() is None:
+            peak[0] = max(peak[0], _tree_rss(proc.pid))
+            time.sleep(0.002)
+    t = threading.Thread(target=poll)
+    t.start()
+    out, err = proc.communicate(timeout=300)
+    t.join()
+    return proc.returncode, out, err, peak[0]
+
+
+BOMB = ("#define A0 x = x * 1.0001 + 1.0;\n" + "".join(f"#define A{i} A{i - 1} A{i - 1} A{i - 1} A{i - 1}\n"
+                                                       for i in range(1, 14))
+        + "float fresnel_exact(float cos_i, float n1, float n2) { float x = cos_i; A13 return x; }\n"
+          "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
+HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float big[50000000];\n"
+              "    big[int(cos_i * 1000.0)] = n1;\n    return big[int(n2)];\n}\n"
+              "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
+
+
+def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
+    """A real grading process (``glfx grade`` from a bundle whose ``[grading] memory_mb`` is 512)
+    grades a macro bomb and a huge array while the resident memory of its whole process tree is
+    sampled: it stays below the budget, each submission scores 0 with a message, and the dead
+    test processes are counted."""
+    a = FRESNEL
+    budget = 512
+    bundle = tmp_path / "bundle"
+    (bundle / "data").mkdir(parents=True)
+    text = a.public_tests.read_text()
+    one = text[:text.index("[[test]]", text.index("[[test]]") + 1)]        # the first test only
+    (bundle / "public.toml").write_text(f"[grading]\nmemory_mb = {budget}\n\n" + one)
+    from glfx.grading import references
+    cases = spec.load(bundle / "public.toml")
+    references.build(a, cases, bundle / "data", box)
+    (bundle / "assignment.txt").write_text("fresnel\n")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    for name, body in (("bomb", BOMB), ("huge_array", HUGE_ARRAY)):
+        sub = submit(tmp_path, a, body, name=name)
+        res = tmp_path / f"{name}.json"
+        code, out, err, peak = _run_sampled([sys.executable, "-m", "glfx.grading.cli", "grade", str(sub),
+                                             "--bundle", str(bundle), "--results", str(res)], env)
+        data = json.loads(res.read_text())
+        valid_results(data)
+        assert code == 0, err[-2000:]
+        assert peak < budget, f"{name}: the grading tree reached {peak:.0f} MB (budget {budget} MB)"
+        assert gradescope.total_score(data) == 0 and data["tests"][0]["status"] == "failed"
+        assert "compiles" not in data["tests"][0]["output"] and "died" in data["tests"][0]["output"], data["tests"][0]
+        assert "test processes that died: 1" in err, err[-2000:]
