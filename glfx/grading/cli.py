@@ -7,6 +7,7 @@ Gradescope ``run_autograder`` script uses it).
     glfx check ASSIGNMENT_DIR                      public tests, images and an HTML report
     glfx grade SUBMISSION_DIR --assignment NAME --results results.json
     glfx grade --package NAME [--out DIR]          the Gradescope autograder zip
+    glfx grade --calibrate NAME                    each function test's band against correct formulations
     glfx grade --list                              the assignments
     glfx grade --batch DIR --assignment NAME --jobs N
     glfx assignment export NAME DIR                the student folder
@@ -84,6 +85,8 @@ def _grade_parser():
     ap.add_argument("--public-only", action="store_true", help="run the public tests only")
     ap.add_argument("--timeout", type=float, help="seconds per test, overriding the test files")
     ap.add_argument("--package", metavar="NAME", help="build the Gradescope autograder zip of NAME")
+    ap.add_argument("--calibrate", metavar="NAME", help="measure NAME's correct formulations (grading/hidden/NAME/"
+                    "correct/) on every function test and print each band beside the one they need")
     ap.add_argument("--out", default=".", help="where --package writes the zip (default: here)")
     ap.add_argument("--list", action="store_true", help="list the assignments")
     ap.add_argument("--batch", metavar="DIR", help="grade every submission folder in DIR")
@@ -119,6 +122,21 @@ def _package(args) -> int:
         return _err("glfx grade --package", e)
     print(f"Gradescope autograder: {z}")
     return 0
+
+
+def _calibrate(args) -> int:
+    from . import calibrate
+    from .sandbox import Sandbox
+    try:
+        rows = calibrate.measure(args.calibrate, Sandbox(), hidden_root=args.hidden_dir,
+                                 include_hidden=not args.public_only)
+    except (ValueError, FileNotFoundError, RuntimeError) as e:
+        return _err("glfx grade --calibrate", e)
+    print(calibrate.table(rows))
+    short = [r.test for r in rows if r.band < r.suggested]
+    print(f"margin {calibrate.MARGIN:g}x the worst error beyond each test's input_tolerance, at least "
+          f"{calibrate.FLOOR:g}; " + (f"bands below it: {', '.join(short)}" if short else "every band is at or above it"))
+    return 1 if short else 0
 
 
 def _batch(args, a) -> int:
@@ -173,6 +191,8 @@ def grade_main(argv) -> int:
         return _list()
     if args.package:
         return _package(args)
+    if args.calibrate:
+        return _calibrate(args)
     name = args.assignment
     bundle = args.bundle or os.environ.get(BUNDLE_ENV)
     if not name and bundle and (Path(bundle) / "assignment.txt").is_file():
