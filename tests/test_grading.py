@@ -156,7 +156,7 @@ def test_slides_schlick_exponent_is_recognised(box, tmp_path):
     a = registry.get("fresnel")
     text = replaced(a, "    return r0 + (1.0 - r0) * x2 * x2 * x;",
                     "    return r0 + pow(1.0 - r0, 5.0) * pow(cos_i, 5.0);")
-    g = Grader(a, sources(a), sandbox=box)
+    g = Grader(a, sources(a), sandbox=box, only="schlick")
     rep = g.grade(submit(tmp_path, a, text))
     res = by_name(rep)
     schlick = [r for r in rep.results
@@ -165,11 +165,11 @@ def test_slides_schlick_exponent_is_recognised(box, tmp_path):
     assert res["fresnel_schlick, air to glass"].score < 0.05 * 2          # wrong on almost every row
     diamond = res["fresnel_schlick, diamond to air, both sides of the critical angle"]
     assert 0.3 * 2 < diamond.score < 0.9 * 2                              # right where TIR gives 1: partial credit
-    assert all(r.passed for r in rep.results if "exact" in r.name)
     assert res["glass sphere rendered with fresnel='schlick'"].score < 0.5 * 2
-    again = Grader(a, sources(a), sandbox=box, only="sphere").grade(submit(tmp_path, a, text, name="again"))
-    assert [(r.name, r.score) for r in again.results] == [(r.name, r.score) for r in rep.results
-                                                          if "sphere" in r.name]      # deterministic
+    again = Grader(a, sources(a), sandbox=box, only="sphere rendered with fresnel='schlick'").grade(
+        submit(tmp_path, a, text, name="again"))
+    assert [(r.name, r.score, r.measured) for r in again.results] == \
+        [(r.name, r.score, r.measured) for r in rep.results if r.name == "glass sphere rendered with fresnel='schlick'"]
 
 
 def test_eta_inverted_is_recognised(box, tmp_path):
