@@ -2,6 +2,7 @@
 glfx's own answers, and the results.json schema."""
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -65,3 +66,42 @@ def valid_results(data):
         assert set(t) == {"name", "score", "max_score", "status", "output", "output_format", "visibility"}
         assert t["status"] in ("passed", "failed") and t["visibility"] in VIS and t["output_format"] == "text"
         assert 0.0 <= t["score"] <= t["max_score"] + 1e-9 and isinstance(t["output"], str)
+
+
+def tokens(body: str):
+    """GLSL tokens of a function body."""
+    return re.findall(r"[A-Za-z_]\w*|\d+\.?\d*(?:[eE][+-]?\d+)?|\S", body)
+
+
+def distance(a, b, limit):
+    """Token edit distance of ``a`` and ``b``, or ``limit + 1`` once it must exceed ``limit``."""
+    if abs(len(a) - len(b)) > limit:
+        return limit + 1
+    prev = list(range(len(b) + 1))
+    for i, x in enumerate(a, 1):
+        cur = [i] + [0] * len(b)
+        for j, y in enumerate(b, 1):
+            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (x != y))
+        if min(cur) > limit:
+            return limit + 1
+        prev = cur
+    return prev[-1]
+
+
+def bodies(code: str):
+    """``(function name, tokens of its body)`` of every function defined in GLSL ``code``."""
+    code = compose.code_of(code)
+    for name, spans in compose.function_spans(code).items():
+        for a, b in spans:
+            yield name, tokens(code[code.index("{", a) + 1:b - 1])
+
+
+def answers():
+    """``{"assignment:function": body tokens}`` of glfx's own assigned (and derived) functions."""
+    from glfx.grading import registry
+    out = {}
+    for a in registry.ASSIGNMENTS.values():
+        for name, body in bodies(compose.reference_source(a.chunk)):
+            if name in a.functions or name in a.derived:
+                out[f"{a.name}:{name}"] = body
+    return out

@@ -22,7 +22,7 @@ from glfx import shaderlib
 from glfx.grading import compose, edition, gradescope, registry
 from glfx.grading.grader import Grader, sources
 
-from grading_helpers import ROOT, box, reference_text, submit, valid_results  # noqa: F401
+from grading_helpers import ROOT, answers, bodies, box, distance, reference_text, submit, valid_results  # noqa: F401
 
 
 # ----------------------------------------------------------------------------- results.json
@@ -58,32 +58,11 @@ def test_a_probe_on_a_hidden_parameter_learns_nothing_before_the_deadline(box, t
 
 # ----------------------------------------------------------------------------- the student edition
 
-def _tokens(body: str):
-    return re.findall(r"[A-Za-z_]\w*|\d+\.?\d*(?:[eE][+-]?\d+)?|\S", body)
-
-
-def _distance(a, b, limit):
-    """Token edit distance of ``a`` and ``b``, or ``limit + 1`` once it must exceed ``limit``."""
-    if abs(len(a) - len(b)) > limit:
-        return limit + 1
-    prev = list(range(len(b) + 1))
-    for i, x in enumerate(a, 1):
-        cur = [i] + [0] * len(b)
-        for j, y in enumerate(b, 1):
-            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (x != y))
-        if min(cur) > limit:
-            return limit + 1
-        prev = cur
-    return prev[-1]
-
-
 def _glsl_bodies(root: Path):
     for p in root.rglob("*"):
         if p.suffix in (".glsl", ".vert", ".frag", ".geom", ".comp") and p.is_file():
-            code = compose.code_of(p.read_text())
-            for name, spans in compose.function_spans(code).items():
-                for a, b in spans:
-                    yield p, name, _tokens(code[code.index("{", a) + 1:b - 1])
+            for name, body in bodies(p.read_text()):
+                yield p, name, body
 
 
 @pytest.fixture(scope="module")
@@ -94,15 +73,9 @@ def built(box, tmp_path_factory):
 def test_the_edition_holds_no_answer(built):
     pkg = built / "glfx"
     # GLSL: no function body within a few tokens of a reference answer (or of the slide's variant of one)
-    answers = {}
-    for a in registry.ASSIGNMENTS.values():
-        ref = compose.code_of(compose.reference_source(a.chunk))
-        for name, spans in compose.function_spans(ref).items():
-            if name in a.functions or name in a.derived:
-                (s, e), = spans
-                answers[f"{a.name}:{name}"] = _tokens(ref[ref.index("{", s) + 1:e - 1])
+    known = answers()
     close = [(str(p.relative_to(pkg)), fn, key) for p, fn, body in _glsl_bodies(pkg / "shaders")
-             for key, ans in answers.items() if _distance(body, ans, 3) <= 3]
+             for key, ans in known.items() if distance(body, ans, 3) <= 3]
     assert not close, f"function bodies within 3 tokens of an answer: {close}"
     # no formula comment of a reference chunk
     for a in registry.ASSIGNMENTS.values():

@@ -26,7 +26,7 @@ from glfx.grading import compose, gradescope, registry, source, spec
 from glfx.grading.grader import Grader, sources
 from glfx.grading.source import SubmissionError
 
-from grading_helpers import ROOT, box, by_name, reference_text, submit, valid_results  # noqa: F401
+from grading_helpers import ROOT, answers, bodies, box, by_name, distance, reference_text, submit, valid_results  # noqa: F401
 
 FRESNEL = registry.get("fresnel")
 SECRET = "glfx-sandbox-secret-line"     # what a leaked file would show
@@ -200,6 +200,26 @@ def test_refusals_reach_results_json_and_leak_nothing(box, tmp_path):
         assert all(t["score"] == 0 for t in data["tests"])
 
 
+@pytest.mark.parametrize("name", list(registry.ASSIGNMENTS))
+def test_no_answer_is_compiled_beside_a_submission(name):
+    """What a submission's test child compiles (its composed chunk, the other assignments'
+    stand-ins and every program stage that could include them) holds no body within three
+    tokens of any assignment's answer, nor a formula comment (the composition has none)."""
+    from glfx.grading import runner
+    a = registry.get(name)
+    comp = compose.compose(a, check(a.scaffold.read_text(), a))
+    runner.install({"composition": comp, "standins": compose.standins(a.name)})
+    try:
+        texts = [shaderlib.expand(st).text for st in shaderlib.chunk_names() if st.startswith("programs/")]
+    finally:
+        shaderlib.clear_overrides()
+    assert "//" not in comp.text.split("\n", comp.student_lines)[-1]          # the support: no comment
+    known = answers()
+    seen = {tuple(body) for text in texts for _, body in bodies(text)}
+    found = {key for body in seen for key, ans in known.items() if distance(list(body), ans, 3) <= 3}
+    assert not found, f"answers compiled beside a {name} submission: {sorted(found)}"
+
+
 def test_compile_logs_quote_only_the_students_own_lines(box, tmp_path):
     """An error the student causes in glfx's code (here a function defined twice in the glass
     program) names glfx's chunk and line but shows none of its text."""
@@ -254,9 +274,10 @@ def _run_sampled(cmd, env):
     return proc.returncode, out, err, peak[0]
 
 
-BOMB = ("#define A0 x = x * 1.0001 + 1.0;\n" + "".join(f"#define A{i} A{i - 1} A{i - 1} A{i - 1} A{i - 1}\n"
-                                                       for i in range(1, 14))
-        + "float fresnel_exact(float cos_i, float n1, float n2) { float x = cos_i; A13 return x; }\n"
+LONG = "a" * 80                  # long tokens: the bomb reaches the memory limit in about a second
+BOMB = (f"#define A0 x = x * 1.0001 + {LONG};\n" + "".join(f"#define A{i} A{i - 1} A{i - 1} A{i - 1} A{i - 1}\n"
+                                                          for i in range(1, 14))
+        + f"float fresnel_exact(float cos_i, float n1, float n2) {{ float x = cos_i; float {LONG} = 1.0; A13 return x; }}\n"
           "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
 HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float big[50000000];\n"
               "    big[int(cos_i * 1000.0)] = n1;\n    return big[int(n2)];\n}\n"
