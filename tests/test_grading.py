@@ -348,6 +348,29 @@ def test_hidden_tests_are_not_in_the_package_or_the_student_folder(box, tmp_path
         assert not any(m in text for m in markers), p
 
 
+BLOCKER = """import sys
+BLOCKED = set({blocked!r})
+class _Blocker:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ImportError(f"{{name}} is not in the autograder's requirements.txt")
+        return None
+sys.meta_path.insert(0, _Blocker())
+"""
+
+
+def _not_locked(locked):
+    """Top-level modules of the distributions installed here that the lock leaves out."""
+    import importlib.metadata as md
+    keep = {"glfx", "pip", "setuptools", "wheel", "_distutils_hack", "pkg_resources"}
+    out = set()
+    for module, dists in md.packages_distributions().items():
+        names = {d.lower().replace("_", "-") for d in dists}
+        if module not in keep and not names & (locked | {"glfx"}) and not module.startswith("_"):
+            out.add(module)
+    return out
+
+
 def test_package_zip_grades_from_the_bundle(box, tmp_path):
     a = registry.get("beer_lambert")
     z = gradescope.package(a, tmp_path / "dist", box)
@@ -370,10 +393,15 @@ def test_package_zip_grades_from_the_bundle(box, tmp_path):
     assert not names_locked & {"matplotlib", "openexr", "imagecodecs", "pytest", "rtree"}  # not used by grading
     pip = [ln for ln in setup.splitlines() if "/bin/pip" in ln]
     assert len(pip) == 1 and "--no-deps" in pip[0] and "requirements.txt" in pip[0]   # the lock and nothing else
-    # run_autograder itself, with Gradescope's folders and interpreter mapped into tmp_path
+    # run_autograder itself, with Gradescope's folders and interpreter mapped into tmp_path, and every
+    # installed distribution that is not in the lock made unimportable (in every process of the run)
     gs = tmp_path / "autograder"
     submit(gs, a, reference_text(a), name="submission")
+    blocker = tmp_path / "blocker"
+    blocker.mkdir()
+    (blocker / "sitecustomize.py").write_text(BLOCKER.format(blocked=sorted(_not_locked(names_locked))))
     script = (tmp_path / "bundle" / "run_autograder").read_text().replace("/opt/glfx/bin/python", sys.executable)
+    script = script.replace("PYTHONPATH=/autograder/source/glfx-src", f"PYTHONPATH={blocker}:/autograder/source/glfx-src")
     script = script.replace("/autograder/source", str(tmp_path / "bundle")).replace("/autograder", str(gs))
     proc = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=300)
     results = gs / "results" / "results.json"

@@ -141,6 +141,15 @@ def test_allow_list_is_enforced_where_includes_resolve(tmp_path, monkeypatch):
             shaderlib.clear_overrides()
     with pytest.raises(ValueError, match="may not include"):
         shaderlib.override("optics/fresnel.glsl", "float f_();\n", includes={"optics/fresnel.glsl"})
+    # a nested include that leads back to the chunk being replaced meets the override, never glfx's answer
+    shaderlib.override("envmap/latlong.glsl", '#include "envmap/environment.glsl"\nvec2 latlong_uv(vec3 d);\n',
+                       display="latlong.glsl", includes={"envmap/environment.glsl"})
+    try:
+        with pytest.raises(IncludeError, match="include cycle: .*envmap/latlong.glsl -> envmap/environment.glsl "
+                                               "-> envmap/latlong.glsl"):
+            shaderlib.expand("<t>", text='#version 430 core\n#include "envmap/latlong.glsl"\nvoid main() {}\n')
+    finally:
+        shaderlib.clear_overrides()
     with pytest.raises(IncludeError, match="not a chunk name"):
         shaderlib.override("./optics/fresnel.glsl", "float f_();\n")
     # glfx's own chunks: canonical names only, and a link out of the chunk root is refused
