@@ -250,7 +250,7 @@ def test_compile_that_runs_out_of_time_scores_zero_without_running_the_tests(box
     class SlowCompiler:                          # a compiler hang (a preprocessor bomb), as the sandbox sees it
         children_peak_mb, children_died, runs = 0.0, 0, []
 
-        def run(self, job, timeout_s, memory_mb=None):
+        def run(self, job, timeout_s, memory_mb=None, **kw):
             self.runs.append(job["kind"])
             return Outcome("timeout", message=f"stopped after {timeout_s:g} s (the time limit)", wall_s=timeout_s)
     a = registry.get("fresnel")

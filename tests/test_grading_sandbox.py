@@ -229,6 +229,20 @@ def test_no_answer_is_compiled_beside_a_submission(name):
     assert not found, f"answers compiled beside a {name} submission: {sorted(found)}"
 
 
+def test_a_function_only_the_scene_programs_define_cannot_be_used(box, tmp_path):
+    """Declared but not defined in the file, glfx's own Fresnel of the tracer (or any function of
+    the scene programs) would link there; the compile step links the chunk alone, every
+    assigned function called, and refuses it before any test runs."""
+    a = FRESNEL
+    text = reference_text(a).replace("float fresnel_exact(float cos_i, float n1, float n2) {\n",
+                                     "float trace_fresnel(float c, float n1, float n2);\n"
+                                     "float fresnel_exact(float cos_i, float n1, float n2) {\n"
+                                     "    return trace_fresnel(cos_i, n1, n2);\n", 1)
+    rep = Grader(a, sources(a, include_hidden=False), sandbox=box).grade(submit(tmp_path, a, text))
+    assert not rep.compiled and "compiles" not in rep.compile_output, rep.compile_output
+    assert "trace_fresnel" in rep.compile_output and all(r.outcome == "not_run" for r in rep.results)
+
+
 def test_compile_logs_quote_only_the_students_own_lines(box, tmp_path):
     """An error the student causes in glfx's code (here a function defined twice in the glass
     program) names glfx's chunk and line but shows none of its text."""

@@ -161,7 +161,7 @@ class _Fails:
     def __init__(self, status):
         self.status = status
 
-    def run(self, job, timeout_s, memory_mb=None):
+    def run(self, job, timeout_s, memory_mb=None, **kw):
         return Outcome(self.status, message=f"it went {self.status}")
 
 

@@ -79,7 +79,7 @@ def evaluate(assignment, text, cases, data_dir, sandbox, name="formulation") -> 
         tests.append({"id": c.id, "function": c.function, "ret": ret, "params": params,
                       "inputs": {k[3:]: v for k, v in data.items() if k.startswith("in_")}})
     out = sandbox.run({"kind": "functions", "composition": comp, "tests": tests,
-                       "standins": compose.standins(assignment.name)}, timeout_s=120.0)
+                       "standins": compose.standins(assignment.name)}, timeout_s=120.0, trusted=True)
     if out.status != "ok":
         raise RuntimeError(f"{assignment.name}/{name}: {out.status}: {out.message}")
     return out.value

@@ -296,6 +296,11 @@ def explain(err: ShaderError, comp: Composition) -> str:
         if where != comp.display:
             lines.append("    (this line of glfx's code calls your functions: check their names and "
                          "signatures against the scaffold)")
+    elif "unresolved reference" in str(err):
+        names = re.findall(r"unresolved reference to function `(\w+)'", str(err))
+        lines.append(f"your file does not link: {', '.join(dict.fromkeys(names)) or 'a function'} is declared but "
+                     "defined nowhere your file is compiled (only your own functions and the chunks you may include "
+                     "exist there: give every function you call a body)")
     elif "Transform feedback varying" in str(err):
         lines.append("the compiler removed your function's result: it never returns a value, as after an "
                      "endless loop such as for (;;) { } with no break or return inside")
@@ -311,6 +316,10 @@ def explain(err: ShaderError, comp: Composition) -> str:
         lines += ["", "compiler log:"] + ["    " + ln for ln in _quote_students(comp, entries[:24])]
         if len(entries) > 24:
             lines.append(f"    ... ({len(entries) - 24} more lines)")
+    else:                    # nothing located (a link error): the driver's own words, which quote no source
+        raw = [ln.strip() for ln in (err.log or "").splitlines() if re.search(r"error|warning", ln, re.I)]
+        if raw:
+            lines += ["", "compiler log:"] + ["    " + ln for ln in raw[:12]]
     return "\n".join(lines)
 
 

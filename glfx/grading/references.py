@@ -184,7 +184,7 @@ def build(assignment, tests, data_dir, sandbox, *, force=False, reuse=None) -> l
         if t.kind == "function":
             data = function_expected(assignment, t)
         else:
-            out = sandbox.run(scene_job(t, None, assignment), timeout_s=max(t.timeout_s, 60.0))
+            out = sandbox.run(scene_job(t, None, assignment), timeout_s=max(t.timeout_s, 60.0), trusted=True)
             if out.status != "ok":
                 raise RuntimeError(f"reference render of test {t.name!r} failed ({out.status}): {out.message}")
             if not np.all(np.isfinite(out.value)):

@@ -24,6 +24,7 @@ MAX_RESULT_BYTES = 16 << 20
 _PRELOAD = ["glfx.grading.runner"]
 MARGIN_MB = 48            # kept free under the budget: the grading process's own growth, page tables
 MIN_CHILD_MB = 96         # below this no test can run: the budget is too small for the platform
+TRUSTED_MB = 1024         # what a job that runs no student's code may allocate at least
 DIED = ("crash", "memory", "timeout")
 
 
@@ -125,7 +126,7 @@ class Sandbox:
         self.measure()
         return out.wall_s
 
-    def run(self, job: dict, timeout_s: float, memory_mb: float | None = None) -> Outcome:
+    def run(self, job: dict, timeout_s: float, memory_mb: float | None = None, trusted: bool = False) -> Outcome:
         """Run ``job`` in a fresh child; at most ``timeout_s`` seconds of wall clock.
 
         Parameters
@@ -138,8 +139,18 @@ class Sandbox:
         memory_mb : float, optional
             Lower the child's memory allowance to this (MiB); it never exceeds
             :meth:`child_allowance_mb`.
+        trusted : bool, default False
+            The job runs no student's code (a reference render, a lecturer's calibration): it
+            gets at least :data:`TRUSTED_MB`, whatever the budget leaves.
         """
-        allowance = self.child_allowance_mb()
+        try:
+            allowance = self.child_allowance_mb()
+        except RuntimeError:
+            if not trusted:
+                raise
+            allowance = TRUSTED_MB
+        if trusted:
+            allowance = max(allowance, TRUSTED_MB)
         if memory_mb:
             allowance = min(allowance, float(memory_mb))
         out = self._spawn(job, timeout_s, allowance)
