@@ -188,7 +188,9 @@ def test_eta_inverted_is_recognised(box, tmp_path):
 def test_slides_k_with_the_extra_factor_n_is_recognised(box, tmp_path):
     a = registry.get("refract")
     text = replaced(a, "    float k = sqrt(radicand);", "    float k = n * sqrt(radicand);")
-    rep = Grader(a, sources(a), sandbox=box).grade(submit(tmp_path, a, text))
+    g = Grader(a, sources(a), sandbox=box)
+    g.cases = [c for c in g.cases if c.kind == "function"]
+    rep = g.grade(submit(tmp_path, a, text))
     refracting = [r for r in rep.results if r.kind == "function" and "total internal" not in r.name]
     res = by_name(rep)
     for name in ("air to glass (n = 1/1.5), random normals and angles", "glass to air (n = 1.5) below the critical "

@@ -283,18 +283,27 @@ def _tree_rss(root: int) -> float:
 
 
 def _run_sampled(cmd, env):
+    """Run ``cmd``; the peak resident memory of the largest subtree below it (its grading worker)."""
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     peak = [0.0]
 
     def poll():
         while proc.poll() is None:
-            peak[0] = max(peak[0], _tree_rss(proc.pid))
+            kids = [int(p.name) for p in Path("/proc").iterdir() if p.name.isdigit() and _ppid(p) == proc.pid]
+            peak[0] = max([peak[0]] + [_tree_rss(k) for k in kids])
             time.sleep(0.002)
     t = threading.Thread(target=poll)
     t.start()
     out, err = proc.communicate(timeout=300)
     t.join()
     return proc.returncode, out, err, peak[0]
+
+
+def _ppid(p):
+    try:
+        return int(next(ln for ln in (p / "status").read_text().splitlines() if ln.startswith("PPid:")).split()[1])
+    except (OSError, StopIteration, ValueError):
+        return -1
 
 
 LONG = "a" * 80                  # long tokens: the bomb reaches the memory limit in about a second
@@ -308,31 +317,33 @@ HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float
 
 
 def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
-    """A real grading process (``glfx grade`` from a bundle whose ``[grading] memory_mb`` is 512)
-    grades a macro bomb and a huge array while the resident memory of its whole process tree is
-    sampled: it stays below the budget, each submission scores 0 with a message, and the dead
-    test processes are counted."""
+    """``glfx grade --batch`` (one worker, ``[grading] memory_mb = 512``) grades a macro bomb and a
+    huge array while the resident memory of the worker's whole process tree (the grading
+    process, its fork server, the test child) is sampled: it stays below the budget, each
+    submission scores 0 with a message, and the summary counts the dead test processes."""
     a = FRESNEL
     budget = 512
-    bundle = tmp_path / "bundle"
-    (bundle / "data").mkdir(parents=True)
     text = a.public_tests.read_text()
     one = text[:text.index("[[test]]", text.index("[[test]]") + 1)]        # the first test only
-    (bundle / "public.toml").write_text(f"[grading]\nmemory_mb = {budget}\n\n" + one)
-    from glfx.grading import references
-    cases = spec.load(bundle / "public.toml")
-    references.build(a, cases, bundle / "data", box)
-    (bundle / "assignment.txt").write_text("fresnel\n")
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    public = tmp_path / "tests.toml"
+    public.write_text(f"[grading]\nmemory_mb = {budget}\n\n" + one)
+    subs = tmp_path / "subs"
     for name, body in (("bomb", BOMB), ("huge_array", HUGE_ARRAY)):
-        sub = submit(tmp_path, a, body, name=name)
-        res = tmp_path / f"{name}.json"
-        code, out, err, peak = _run_sampled([sys.executable, "-m", "glfx.grading.cli", "grade", str(sub),
-                                             "--bundle", str(bundle), "--results", str(res)], env)
-        data = json.loads(res.read_text())
+        submit(subs, a, body, name=name)
+    from glfx.grading import batch, references
+    references.build(a, spec.load(public), tmp_path / "data", box)
+    runner = (f"import sys; sys.path.insert(0, {str(ROOT)!r})\n"
+              "from pathlib import Path\nfrom glfx.grading import batch\nfrom glfx.grading.grader import Sources\n"
+              f"batch.grade_batch('fresnel', {str(subs)!r}, 1, {str(tmp_path / 'results')!r}, "
+              f"Sources(Path({str(public)!r}), None, Path({str(tmp_path / 'data')!r}), build_missing=False), "
+              f"memory_mb={budget})\n")
+    code, out, err, peak = _run_sampled([sys.executable, "-c", runner], {**os.environ, "PYTHONPATH": str(ROOT)})
+    assert code == 0, err[-3000:]
+    assert 0 < peak < budget, f"the grading tree reached {peak:.0f} MB (budget {budget} MB)"
+    summary = json.loads((tmp_path / "results" / "summary.json").read_text())
+    assert summary["children_died"] == 2 and summary["workers_died"] == 0
+    for name in ("bomb", "huge_array"):
+        data = json.loads((tmp_path / "results" / f"{name}.json").read_text())
         valid_results(data)
-        assert code == 0, err[-2000:]
-        assert peak < budget, f"{name}: the grading tree reached {peak:.0f} MB (budget {budget} MB)"
         assert gradescope.total_score(data) == 0 and data["tests"][0]["status"] == "failed"
         assert "compiles" not in data["tests"][0]["output"] and "died" in data["tests"][0]["output"], data["tests"][0]
-        assert "test processes that died: 1" in err, err[-2000:]

@@ -58,11 +58,12 @@ def test_every_correct_formulation_gets_full_marks_and_bands_are_derived(box, na
 
 def test_the_issues_examples_get_full_marks_in_the_grader(box, tmp_path):
     """The textbook acos lat-long lookup (18.5/21 on the landed code) and the lesson's corrected
-    sin/tan Fresnel (23.7/27), through the whole grader, scenes and hidden tests included."""
+    sin/tan Fresnel (23.1/27 there): the scenes, through the whole grader (every function test,
+    public and hidden, is the family test's)."""
     for name, member in (("envmap", "acos"), ("fresnel", "sin_tan")):
         a = registry.get(name)
-        g = Grader(a, sources(a), sandbox=box)
-        g.cases = [c for c in g.cases if c.kind == "scene"]     # the function tests: the family test above
+        g = Grader(a, sources(a, include_hidden=False), sandbox=box)
+        g.cases = [c for c in g.cases if c.kind == "scene"]     # every function test: the family test above
         rep = g.grade(submit(tmp_path, a, calibrate.family(a)[member], name=name))
         assert rep.compiled and rep.score == rep.max_score, [(r.name, r.output) for r in rep.results if not r.passed]
 
