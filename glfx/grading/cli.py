@@ -7,6 +7,7 @@ Gradescope ``run_autograder`` script uses it).
     glfx check ASSIGNMENT_DIR                      public tests, images and an HTML report
     glfx grade SUBMISSION_DIR --assignment NAME --results results.json
     glfx grade --package NAME [--out DIR]          the Gradescope autograder zip
+    glfx grade --calibrate NAME                    each function test's band against correct formulations
     glfx grade --list                              the assignments
     glfx grade --batch DIR --assignment NAME --jobs N
     glfx assignment export NAME DIR                the student folder
@@ -84,6 +85,8 @@ def _grade_parser():
     ap.add_argument("--public-only", action="store_true", help="run the public tests only")
     ap.add_argument("--timeout", type=float, help="seconds per test, overriding the test files")
     ap.add_argument("--package", metavar="NAME", help="build the Gradescope autograder zip of NAME")
+    ap.add_argument("--calibrate", metavar="NAME", help="measure NAME's correct formulations (grading/hidden/NAME/"
+                    "correct/) on every function test and print each band beside the one they need")
     ap.add_argument("--out", default=".", help="where --package writes the zip (default: here)")
     ap.add_argument("--list", action="store_true", help="list the assignments")
     ap.add_argument("--batch", metavar="DIR", help="grade every submission folder in DIR")
@@ -121,6 +124,21 @@ def _package(args) -> int:
     return 0
 
 
+def _calibrate(args) -> int:
+    from . import calibrate
+    from .sandbox import Sandbox
+    try:
+        rows = calibrate.measure(args.calibrate, Sandbox(), hidden_root=args.hidden_dir,
+                                 include_hidden=not args.public_only)
+    except (ValueError, FileNotFoundError, RuntimeError) as e:
+        return _err("glfx grade --calibrate", e)
+    print(calibrate.table(rows))
+    short = [r.test for r in rows if r.band < r.suggested]
+    print(f"margin {calibrate.MARGIN:g}x the worst error beyond each test's input_tolerance, at least "
+          f"{calibrate.FLOOR:g}; " + (f"bands below it: {', '.join(short)}" if short else "every band is at or above it"))
+    return 1 if short else 0
+
+
 def _batch(args, a) -> int:
     from . import batch
     out = Path(args.results_dir) if args.results_dir else Path(args.batch).resolve().parent / "results"
@@ -136,7 +154,8 @@ def _batch(args, a) -> int:
     lat = sorted(r["latency_s"] for r in summary["submissions"] if r["latency_s"] is not None)
     if lat:
         print(f"{len(lat)} submissions in {summary['wall_s']:.1f} s with {args.jobs} job(s); latency per "
-              f"submission: median {lat[len(lat) // 2]:.2f} s, max {lat[-1]:.2f} s. Results in {out}")
+              f"submission: median {lat[len(lat) // 2]:.2f} s, max {lat[-1]:.2f} s; test processes that died: "
+              f"{summary['children_died']}; grading workers that died: {summary['workers_died']}. Results in {out}")
     return 0
 
 
@@ -145,14 +164,20 @@ def _grade_one(args, a) -> int:
     if args.results:
         gradescope.write(args.results, gradescope.failure("grading did not finish (time or memory limit of the "
                                                           "grading machine)", a.name))
+    def visible_done(partial):              # written before any test not visible runs
+        if args.results:
+            gradescope.write(args.results, gradescope.results(partial))
     try:
-        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout, detail=True).grade(args.submission)
+        rep = gr.Grader(a, _sources(args, a), timeout_s=args.timeout, detail=True).grade(args.submission,
+                                                                                        on_visible=visible_done)
         data, code = gradescope.results(rep), 0
+        print(f"graded in {rep.execution_time:.1f} s; test processes that died: {rep.children_died}; peak memory: "
+              f"grader {rep.parent_peak_mb:.0f} MB, largest test {rep.child_peak_mb:.0f} MB", file=sys.stderr)
     except Exception as e:  # noqa: BLE001 - results.json must be written whatever happened
         data, code = gradescope.failure(f"{type(e).__name__}: {e}", a.name), 1
     if args.results:
         gradescope.write(args.results, data)
-        print(f"{data['score']:g} points -> {args.results}")
+        print(f"{gradescope.total_score(data):g} points -> {args.results}")
     else:
         import json
         print(json.dumps(data, indent=1))
@@ -166,6 +191,8 @@ def grade_main(argv) -> int:
         return _list()
     if args.package:
         return _package(args)
+    if args.calibrate:
+        return _calibrate(args)
     name = args.assignment
     bundle = args.bundle or os.environ.get(BUNDLE_ENV)
     if not name and bundle and (Path(bundle) / "assignment.txt").is_file():
@@ -204,7 +231,18 @@ def export(name, folder, *, force=False, expected=True) -> list:
         written.append(dst)
     if expected:
         src = gr.sources(a, student_dir=folder, include_hidden=False)
-        written += references.build(a, src.cases(), src.data, Sandbox())
+        if references.STUDENT_EDITION:              # no reference chunks here: the edition ships them
+            shipped = references.shipped_root() / a.name
+            src.data.mkdir(parents=True, exist_ok=True)
+            for case in src.cases():
+                f = references.path_for(shipped, case)
+                if not f.is_file():
+                    raise FileNotFoundError(f"this student edition lacks the expected results of {case.name!r} "
+                                            f"({f}); ask the lecturer for an edition built from the same tests")
+                shutil.copy(f, references.path_for(src.data, case))
+                written.append(references.path_for(src.data, case))
+        else:
+            written += references.build(a, src.cases(), src.data, Sandbox())
     return written
 
 
