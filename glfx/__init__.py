@@ -26,7 +26,7 @@ _LAZY = {
 }
 _SUBMODULES = {"optics", "glsl", "metrics", "meshes", "shaderlib", "context", "envmaps", "planner",
                "renderer", "scene", "materials", "glasses", "reference", "bench", "imageio",
-               "scenes", "scenefile", "tour", "thickness", "refraction", "caustics", "sss", "translucent"}
+               "scenes", "scenefile", "tour", "thickness", "refraction", "caustics", "sss", "translucent", "live"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 
