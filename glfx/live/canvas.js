@@ -22,6 +22,7 @@ function render({ model, el }) {
   let pending = false, pendingTimer = null;
   let acc = { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 };
   let drag = null;                  // "orbit" | "pan" | "divider"
+  let lastX = 0, lastY = 0, ending = false;
   let divider = model.get("divider");
   const arrivals = [];
   const log = (window.__glfx_live = window.__glfx_live || []);
@@ -88,8 +89,10 @@ function render({ model, el }) {
     return await createImageBitmap(blob);
   }
 
-  async function onFrame() {
+  async function onFrame(initial) {
+    if (!root.isConnected && drawnSeq >= 0) return;   // a view the output area has replaced
     const seq = model.get("seq");
+    const stateText = model.get("state");
     decoding++;
     let a, b;
     try {
@@ -104,9 +107,14 @@ function render({ model, el }) {
     arrivals.push(t);
     while (arrivals.length && t - arrivals[0] > 1000) arrivals.shift();
     hud.textContent = `${a.width}x${a.height} · ${arrivals.length} fps`;
-    root.dataset.seq = String(seq);
+    let st = {};
+    try { st = JSON.parse(stateText || "{}"); } catch (e) { st = {}; }
+    root.dataset.state = stateText;
+    root.dataset.quality = st.quality || "";
     root.dataset.size = `${a.width}x${a.height}`;
-    log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height });
+    root.dataset.viewId = model.get("view_id");
+    root.dataset.seq = String(seq);
+    if (initial !== true) log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height });
     release();
   }
 
@@ -119,7 +127,10 @@ function render({ model, el }) {
   function flush() {
     if (pending) return;
     const a = acc;
-    if (!a.ox && !a.oy && !a.px && !a.py && !a.wheel) return;
+    if (!a.ox && !a.oy && !a.px && !a.py && !a.wheel) {
+      if (ending) { ending = false; model.send({ type: "end" }); }
+      return;
+    }
     acc = { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 };
     pending = true;
     pendingTimer = setTimeout(release, 1000);   // a lost frame must not freeze the view
@@ -137,6 +148,7 @@ function render({ model, el }) {
     if (nearDivider(ev)) drag = "divider";
     else if (!model.get("orbit")) return;
     else drag = ev.button === 2 || ev.shiftKey || ev.button === 1 ? "pan" : "orbit";
+    lastX = ev.clientX; lastY = ev.clientY;
     canvas.setPointerCapture(ev.pointerId);
     canvas.style.cursor = drag === "divider" ? "ew-resize" : "grabbing";
     ev.preventDefault();
@@ -153,8 +165,10 @@ function render({ model, el }) {
       draw();
       return;
     }
-    if (drag === "orbit") { acc.ox += ev.movementX; acc.oy += ev.movementY; }
-    else { acc.px += ev.movementX; acc.py += ev.movementY; }
+    const dx = ev.clientX - lastX, dy = ev.clientY - lastY;
+    lastX = ev.clientX; lastY = ev.clientY;
+    if (drag === "orbit") { acc.ox += dx; acc.oy += dy; }
+    else { acc.px += dx; acc.py += dy; }
     flush();
   });
   const end = (ev) => {
@@ -163,7 +177,8 @@ function render({ model, el }) {
       model.set("divider", divider);
       model.save_changes();
     } else {
-      model.send({ type: "end" });
+      ending = true;     // sent once the motion accumulated so far has gone out
+      flush();
     }
     drag = null;
     canvas.style.cursor = model.get("orbit") ? "grab" : "default";
@@ -177,17 +192,18 @@ function render({ model, el }) {
     acc.wheel += Math.sign(ev.deltaY) * Math.min(3, Math.abs(ev.deltaY) / 100 || 1);
     flush();
     clearTimeout(canvas._wheelEnd);
-    canvas._wheelEnd = setTimeout(() => model.send({ type: "end" }), 200);
+    canvas._wheelEnd = setTimeout(() => { ending = true; flush(); }, 200);
   }, { passive: false });
   canvas.addEventListener("dblclick", () => model.send({ type: "reset" }));
 
-  model.on("change:seq", onFrame);
+  const onSeq = () => onFrame(false);
+  model.on("change:seq", onSeq);
   model.on("change:split", draw);
   model.on("change:labels", draw);
   model.on("change:divider", () => { if (drag !== "divider") { divider = model.get("divider"); draw(); } });
   model.on("msg:custom", (msg) => { if (msg && msg.type === "ack") release(); });
-  onFrame();
-  return () => { model.off("change:seq", onFrame); };
+  onFrame(true);
+  return () => { model.off("change:seq", onSeq); };
 }
 
 export default { render };

@@ -194,6 +194,13 @@ class LiveSession:
                 return w, h, s
         return (*self._scaled(SCALES[-1]), SCALES[-1])
 
+    def _first_use_count(self):
+        """Programs compiled and GPU resources built so far (a frame that adds to them paid a
+        one-off cost)."""
+        from .. import shaderlib
+        cache = getattr(self._renderer, "cache", None)
+        return shaderlib.stats.get("compiled", 0) + (cache.stats.get("misses", 0) if cache is not None else 0)
+
     def _scaled(self, s):
         return max(8, round(self.width * s)), max(8, round(self.height * s))
 
@@ -227,11 +234,13 @@ class LiveSession:
             images, times, passes, notes = [], [], [], []
             for opts, _ in self.rungs():
                 plan = self.source.plan(opts)
+                before = self._first_use_count()
                 t0 = time.perf_counter()
                 img = self.source.render(self.renderer, w, h, opts, plan)
                 ms = (time.perf_counter() - t0) * 1e3
                 samples = self._cost.setdefault(self._key(opts), {})
-                samples[w * h] = ms
+                if self._first_use_count() == before:   # a frame that compiled or uploaded is no guide
+                    samples[w * h] = ms
                 images.append(img)
                 times.append(ms)
                 passes.append(self.source.describe(plan))

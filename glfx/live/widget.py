@@ -36,7 +36,7 @@ except ImportError:  # pragma: no cover - exercised by tests that hide anywidget
     anywidget = None
 
 REFINE_S = 0.12      # still this long after the last change: render at full quality
-SNAPSHOT_S = 2.0     # still this long after a settled frame: refresh the saved snapshot
+SNAPSHOT_S = 4.0     # still this long after a settled frame: refresh the saved snapshot
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
 
@@ -141,8 +141,7 @@ class LiveView(W.VBox):
         self._canvas.orbit = bool(self.session.source.orbit) and use_any
         if use_any:
             self._canvas.on_msg(self._on_msg)
-        else:
-            self._canvas.layout = W.Layout(width=f"{self.session.width}px")
+        self._size_canvas(False)
         self._readout = W.HTML()
         self._readout.add_class("glfx-live-readout")
         self._exposure_w = W.FloatSlider(value=self._exposure, min=-6, max=6, step=0.25, description="exposure",
@@ -233,9 +232,18 @@ class LiveView(W.VBox):
         self._snap_seq = self.session.seq
         update_display(self._bundle(), raw=True, display_id=self._display_id)
 
+    def _size_canvas(self, two):
+        w = self.session.width * (2 if two and self._split_mode == "side" else 1) + (4 if two and
+                                                                                      self._split_mode == "side" else 0)
+        key = (w, self.session.height)
+        if getattr(self, "_canvas_size", None) != key:
+            self._canvas_size = key
+            self._canvas.layout = W.Layout(width=f"{w}px", min_width=f"{w}px", height=f"{self.session.height}px",
+                                           flex="0 0 auto")
+
     # ---- controls
     def _build_controls(self):
-        children, groups = [], {}
+        tabs, groups = {}, {}
         for c in self.session.controls():
             name = c.key.split(":", 1)[1] if c.key.startswith("option:") else c.key
             if self._only is not None and name not in self._only and c.key not in self._only \
@@ -243,8 +251,10 @@ class LiveView(W.VBox):
                 continue
             groups.setdefault(c.group, []).append(c)
         for group, items in groups.items():
-            title = "render options" if group == "options" else group
-            children.append(W.HTML(f"<b>{html.escape(title)}</b>"))
+            tab = "options" if group == "options" else "scene"
+            children = tabs.setdefault(tab, [])
+            if tab == "scene":
+                children.append(W.HTML(f"<b>{html.escape(group)}</b>"))
             for c in items:
                 w = _make_widget(c)
                 reason = W.HTML()
@@ -252,12 +262,18 @@ class LiveView(W.VBox):
                 self._widgets[c.key] = (w, reason, c)
                 _observe(w, lambda v, key=c.key: self._on_control(key, v))
                 children += [w, reason]
-        children.append(W.HTML("<b>view</b>"))
-        children.append(self._exposure_w)
-        children += self._compare_w
+        view = [self._exposure_w] + self._compare_w
         if not self._canvas.orbit and self.session.source.orbit:
-            children += self._camera_sliders()
-        self._box.children = children
+            view += self._camera_sliders()
+        else:
+            view.append(W.HTML("<span style='color:#888;font-size:11px'>drag: orbit · shift/right-drag: pan · "
+                               "wheel: zoom · double-click: reset</span>"))
+        tabs["view"] = view
+        order = [t for t in ("scene", "options", "view") if t in tabs]
+        tab = W.Tab(children=[W.VBox(tabs[t]) for t in order])
+        for i, t in enumerate(order):
+            tab.set_title(i, {"scene": "materials", "options": "render options", "view": "view & compare"}[t])
+        self._box.children = [tab]
         self._sync_controls()
 
     def _sync_controls(self, ctrls=None):
@@ -268,6 +284,7 @@ class LiveView(W.VBox):
                 if c.key not in self._widgets:
                     continue
                 w, reason, _ = self._widgets[c.key]
+                self._widgets[c.key] = (w, reason, c)
                 _set_value(w, c)
                 _set_disabled(w, bool(c.disabled))
                 reason.value = (f"<span style='color:#888;font-size:11px'>{html.escape(c.disabled)}</span>"
@@ -318,6 +335,12 @@ class LiveView(W.VBox):
             return
         s = self.session
         mode = self._cmp_mode.value
+        wanted = (mode, self._cmp_key.value, self._cmp_val.value, bool(self._cmp_err.value))
+        current = ("off" if not s.compare else self._split_mode, *(next(iter(s.compare.items())) if s.compare
+                                                                   else (self._cmp_key.value, self._cmp_val.value)),
+                   s.error_enabled)
+        if wanted == current or (mode == "off" and not s.compare and wanted[3] == s.error_enabled):
+            return   # a front end echoing the value it was given
         try:
             if mode == "off" or self._cmp_key.value is None:
                 s.set_compare(None)
@@ -353,6 +376,8 @@ class LiveView(W.VBox):
     def _on_control(self, key, value):
         if self._updating:
             return
+        if key in self._widgets and _same(self._widgets[key][2].value, value):
+            return   # a front end echoing the value it was given
         try:
             self.session.apply(key, value)
         except (ValueError, TypeError) as e:
@@ -412,10 +437,12 @@ class LiveView(W.VBox):
         enc = encode.png if exact else encode.jpeg
         cv = self._canvas
         split = self._split_mode if b8 is not None else ""
+        self._size_canvas(b8 is not None)
         labels = [_rung_label(self.session.options, self.session.compare, 0),
                   _rung_label(self.session.options, self.session.compare, 1)] if b8 is not None else []
         state = json.dumps({"options": _jsonable(self.session.options), "compare": _jsonable(self.session.compare),
                             "quality": f.quality, "size": [f.width, f.height], "seq": f.seq,
+                            "ms": round(f.ms, 2), "ms_b": None if f.ms_b is None else round(f.ms_b, 2),
                             **self.session.source.state()})
         if isinstance(cv, ImageFrame):
             cv.format = "png" if exact else "jpeg"
@@ -629,6 +656,17 @@ def _make_widget(c: C.Control):
         box._glfx_parts = parts
         return box
     raise ValueError(f"no widget for control kind {c.kind!r}")
+
+
+def _same(a, b):
+    if isinstance(a, (tuple, list)) and isinstance(b, (tuple, list)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        try:
+            return abs(float(a) - float(b)) <= 1e-9 * max(1.0, abs(float(a)))
+        except (TypeError, ValueError):
+            return False
+    return a == b
 
 
 def _observe(w, fn):
