@@ -248,6 +248,8 @@ class Browser:
         """Press on ``element`` (its centre, or ``start`` = (fx, fy) fractions), move by
         ``(dx, dy)`` in ``steps`` moves ``interval_ms`` apart, release. Returns the times
         (performance.now()) at press and release."""
+        element.scroll_into_view_if_needed()
+        self.page.wait_for_timeout(100)
         box = element.bounding_box()
         fx, fy = start or (0.5, 0.5)
         x0, y0 = box["x"] + fx * box["width"], box["y"] + fy * box["height"]

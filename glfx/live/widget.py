@@ -36,6 +36,7 @@ except ImportError:  # pragma: no cover - exercised by tests that hide anywidget
     anywidget = None
 
 REFINE_S = 0.12      # still this long after the last change: render at full quality
+DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
 SNAPSHOT_S = 4.0     # still this long after a settled frame: refresh the saved snapshot
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
@@ -376,8 +377,8 @@ class LiveView(W.VBox):
     def _on_control(self, key, value):
         if self._updating:
             return
-        if key in self._widgets and _same(self._widgets[key][2].value, value):
-            return   # a front end echoing the value it was given
+        if key in self._widgets and _echo(self._widgets[key][0], self._widgets[key][2].value, value):
+            return   # a front end echoing the value it was given (rounded to the slider's step)
         try:
             self.session.apply(key, value)
         except (ValueError, TypeError) as e:
@@ -401,14 +402,15 @@ class LiveView(W.VBox):
             s.orbit(float(ox), float(oy))
             s.pan(float(px), float(py))
             s.zoom(float(content.get("wheel", 0)))
-            self._update("interactive", ack=True)
+            # the button is still down: refine on "end" (or after a longer pause, should it be lost)
+            self._update("interactive", ack=True, refine_after=DRAG_REFINE_S)
         elif t == "end":
             self._schedule_refine(0.0)
         elif t == "reset":
             s.reset_camera()
             self._update("full")
 
-    def _update(self, quality, ack=False, scale=None, step=False):
+    def _update(self, quality, ack=False, scale=None, step=False, refine_after=None):
         """Render and show one frame. An interactive frame (from input) schedules the
         refinement; a refinement step schedules the next step; a full frame, the snapshot."""
         if not step:
@@ -427,7 +429,7 @@ class LiveView(W.VBox):
         elif step:
             self._next_step(0.0)
         else:
-            self._schedule_refine(REFINE_S)
+            self._schedule_refine(REFINE_S if refine_after is None else refine_after)
         return f
 
     def _show(self, f):
@@ -667,6 +669,28 @@ def _same(a, b):
         except (TypeError, ValueError):
             return False
     return a == b
+
+
+def _echo(w, old, new):
+    """Whether ``new`` is ``old`` as a slider shows it (within half a step)."""
+    if _same(old, new):
+        return True
+    step = getattr(w, "step", None)
+    if isinstance(w, W.FloatLogSlider) and step:
+        try:
+            import math
+            return abs(math.log10(float(new)) - math.log10(float(old))) <= step / 2 + 1e-12
+        except (TypeError, ValueError):
+            return False
+    if isinstance(w, W.FloatSlider) and step:
+        try:
+            return abs(float(new) - float(old)) <= step / 2 + 1e-12
+        except (TypeError, ValueError):
+            return False
+    parts = getattr(w, "_glfx_parts", None)
+    if parts and isinstance(old, (tuple, list)) and isinstance(new, (tuple, list)):
+        return all(_echo(p, o, n) for p, o, n in zip(parts, old, new))
+    return False
 
 
 def _observe(w, fn):
