@@ -177,6 +177,12 @@ def cmd_bench(a):
 
 def cmd_view(a):
     from .imageio import READERS
+    if a.window:
+        from .live.window import main as window_main
+        big = (a.width, a.height) == (256, 256)   # the defaults: a lecture room wants more
+        return window_main(a.input, width=512 if big else a.width, height=512 if big else a.height,
+                           options=parse_options(a.option),
+                           max_seconds=a.seconds)
     p = Path(a.input)
     if p.suffix.lower() in READERS:
         img = read_image(p)
@@ -311,9 +317,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="glfx-bench", help="output folder (default glfx-bench)")
     p.set_defaults(fn=cmd_bench)
 
-    p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats")
+    p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats; "
+                       "--window: a live desktop window")
     p.add_argument("input", help="an image file, a .toml scene file or a built-in scene name")
     p.add_argument("--out", help="PNG to write")
+    p.add_argument("--window", action="store_true", help="open a live window (a scene, a lesson such as "
+                   "02_refraction, or your assignment folder: hot reload on save); needs glfw and a display")
+    p.add_argument("--seconds", type=float, default=None, help=argparse.SUPPRESS)  # tests: close after this long
     _size_args(p)
     _option_arg(p)
     _tone_args(p)

@@ -53,7 +53,19 @@ def check_main(argv) -> int:
     ap.add_argument("--timeout", type=float, help="seconds per test (default: from tests.toml)")
     ap.add_argument("--no-report", action="store_true", help="print the table only")
     ap.add_argument("--only", metavar="TEXT", help="run only the tests whose name contains TEXT")
+    ap.add_argument("--watch", action="store_true", help="run again whenever your file is saved (Ctrl-C stops)")
     args = ap.parse_args(argv)
+    if args.watch:
+        from ..live.watch import watch
+        try:
+            a = registry.get(args.assignment or infer_assignment(args.folder))
+        except ValueError as e:
+            return _err("glfx check", e)
+        return watch(lambda: _check_once(args), [Path(args.folder) / a.student_file])
+    return _check_once(args)
+
+
+def _check_once(args) -> int:
     from . import grader as gr, report
     folder = Path(args.folder)
     try:

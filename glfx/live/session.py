@@ -258,6 +258,21 @@ class LiveSession:
             self.last = f
             return f
 
+    def settle(self):
+        """The last frame marked full quality without rendering it again, when it already is
+        full size (the error readout is added); ``None`` when it is smaller."""
+        with self._lock:
+            f = self.last
+            if f is None or f.scale < 1.0:
+                return None
+            if f.quality != "full":
+                if self.error_enabled and self._reference_rung():
+                    same = f.image_b is not None and (self.reference is None or self.reference == self.compare)
+                    f.error = self._error(f.image, f.image_b if same else None)
+                self.seq += 1
+                f.quality, f.seq = "full", self.seq
+            return f
+
     def _notes(self, plan, opts):
         """The plan's notes, less those about options left at their default (every option is
         passed to the planner, so it notes each one the scene never reads)."""

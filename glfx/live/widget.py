@@ -494,7 +494,12 @@ class LiveView(W.VBox):
         s = self._refine_steps.pop(0)
         if s >= 1.0:
             self._refine_steps = []
-            self._update("full", step=True)
+            f = self.session.settle()     # already full size: no second render
+            if f is None:
+                self._update("full", step=True)
+            else:
+                self._show(f)
+                self._schedule_snapshot()
         else:
             self._update("interactive", scale=s, step=True)
 
