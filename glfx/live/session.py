@@ -247,12 +247,11 @@ class LiveSession:
                 notes.append(self._notes(plan, opts))
             two = len(images) > 1
             error = None
-            if scale == 1.0 and self.error_enabled and self._reference_rung():
+            if quality == "full" and self.error_enabled and self._reference_rung():
                 same = two and (self.reference is None or self.reference == self.compare)
                 error = self._error(images[0], images[1] if same else None)
             self.seq += 1
-            q = "full" if scale == 1.0 else "interactive"
-            f = LiveFrame(images[0], images[1] if two else None, w, h, scale, q, times[0],
+            f = LiveFrame(images[0], images[1] if two else None, w, h, scale, quality, times[0],
                           times[1] if two else None, passes[0], passes[1] if two else None, error, notes[0],
                           self.seq)
             self.last = f

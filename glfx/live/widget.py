@@ -151,7 +151,7 @@ class LiveView(W.VBox):
         self._exposure_w.observe(self._on_exposure, names="value")
         self._compare_w = self._compare_controls()
         self._box = W.VBox(layout=W.Layout(max_height=f"{max(self.session.height, 320) + 40}px",
-                                           overflow_y="auto", min_width="330px", padding="0 0 0 8px"))
+                                           overflow="auto", min_width="330px", padding="0 0 0 8px"))
         super().__init__([W.HBox([self._canvas, self._box]), self._readout])
         self.add_class("glfx-live")
         self._build_controls()
