@@ -17,21 +17,26 @@ function render({ model, el }) {
   root.appendChild(hud);
   el.appendChild(root);
   const g = canvas.getContext("2d");
-  let A = null, B = null;           // decoded frames (ImageBitmap)
-  let drawnSeq = -1, decoding = 0;
-  let pending = false, pendingTimer = null;
-  let acc = { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 };
-  let drag = null;                  // "orbit" | "pan" | "divider"
-  let lastX = 0, lastY = 0, ending = false;
-  let divider = model.get("divider");
-  const arrivals = [];
+  // The state of the interaction lives per view id, not per rendered instance: the front end
+  // may render the view again (a refreshed output) in the middle of a drag, and the drag, the
+  // message in flight and the last frames must carry over to the new instance.
+  const views = (window.__glfx_views = window.__glfx_views || {});
+  const vid = model.get("view_id");
+  const S = views[vid] || (views[vid] = { A: null, B: null, drawnSeq: -1, pending: false, timer: null,
+    acc: { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 }, drag: null, lastX: 0, lastY: 0, ending: false,
+    divider: model.get("divider"), arrivals: [], current: null, listening: false });
+  const me = {};
+  S.current = me;
+  let decoding = 0;
   const log = (window.__glfx_live = window.__glfx_live || []);
+  const inst = Math.random().toString(36).slice(2, 7);   // which rendered instance (the tests count them)
+  (window.__glfx_renders = window.__glfx_renders || []).push([vid, inst, performance.now()]);
 
   function paneSize() { return [model.get("css_width"), model.get("css_height")]; }
 
   function layout() {
     const [w, h] = paneSize();
-    const side = model.get("split") === "side" && B;
+    const side = model.get("split") === "side" && S.B;
     const cw = side ? 2 * w + 4 : w;
     if (canvas.width !== cw || canvas.height !== h) { canvas.width = cw; canvas.height = h; }
     canvas.style.width = cw + "px";
@@ -52,6 +57,7 @@ function render({ model, el }) {
 
   function draw() {
     layout();
+    const A = S.A, B = S.B;
     if (!A) return;
     const [w, h] = paneSize();
     const split = B ? model.get("split") : "";
@@ -66,7 +72,7 @@ function render({ model, el }) {
       label(labels[0], 6, 16, "left");
       label(labels[1], w + 10, 16, "left");
     } else if (split === "divider") {
-      const x = Math.round(divider * w);
+      const x = Math.round(S.divider * w);
       g.save();
       g.beginPath();
       g.rect(x, 0, w - x, h);
@@ -90,7 +96,7 @@ function render({ model, el }) {
   }
 
   async function onFrame(initial) {
-    if (!root.isConnected && drawnSeq >= 0) return;   // a view the output area has replaced
+    if (S.current !== me) return;   // an instance the output area has replaced
     const seq = model.get("seq");
     const stateText = model.get("state");
     decoding++;
@@ -100,13 +106,13 @@ function render({ model, el }) {
     } finally {
       decoding--;
     }
-    if (seq < drawnSeq || !a) return;     // an older frame finished decoding late
-    A = a; B = b; drawnSeq = seq;
+    if (seq < S.drawnSeq || !a) return;     // an older frame finished decoding late
+    S.A = a; S.B = b; S.drawnSeq = seq;
     draw();
     const t = performance.now();
-    arrivals.push(t);
-    while (arrivals.length && t - arrivals[0] > 1000) arrivals.shift();
-    hud.textContent = `${a.width}x${a.height} · ${arrivals.length} fps`;
+    S.arrivals.push(t);
+    while (S.arrivals.length && t - S.arrivals[0] > 1000) S.arrivals.shift();
+    hud.textContent = `${a.width}x${a.height} · ${S.arrivals.length} fps`;
     let st = {};
     try { st = JSON.parse(stateText || "{}"); } catch (e) { st = {}; }
     root.dataset.state = stateText;
@@ -114,96 +120,119 @@ function render({ model, el }) {
     root.dataset.size = `${a.width}x${a.height}`;
     root.dataset.viewId = model.get("view_id");
     root.dataset.seq = String(seq);
-    if (initial !== true) log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height });
+    if (initial !== true) log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height, inst });
     release();
   }
 
   function release() {
-    pending = false;
-    if (pendingTimer) { clearTimeout(pendingTimer); pendingTimer = null; }
+    S.pending = false;
+    if (S.timer) { clearTimeout(S.timer); S.timer = null; }
     flush();
   }
 
   function flush() {
-    if (pending) return;
-    const a = acc;
+    if (S.pending) return;
+    const a = S.acc;
     if (!a.ox && !a.oy && !a.px && !a.py && !a.wheel) {
-      if (ending) { ending = false; model.send({ type: "end" }); }
+      if (S.ending) { S.ending = false; model.send({ type: "end" }); }
       return;
     }
-    acc = { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 };
-    pending = true;
-    pendingTimer = setTimeout(release, 1000);   // a lost frame must not freeze the view
-    model.send({ type: "camera", orbit: [a.ox, a.oy], pan: [a.px, a.py], wheel: a.wheel, t: performance.now() });
+    S.acc = { ox: 0, oy: 0, px: 0, py: 0, wheel: 0 };
+    S.pending = true;
+    S.timer = setTimeout(release, 1000);   // a lost frame must not freeze the view
+    const t = performance.now();
+    (window.__glfx_sent = window.__glfx_sent || []).push([vid, t]);
+    model.send({ type: "camera", orbit: [a.ox, a.oy], pan: [a.px, a.py], wheel: a.wheel, t });
   }
 
   function nearDivider(ev) {
-    if (model.get("split") !== "divider" || !B) return false;
+    if (model.get("split") !== "divider" || !S.B) return false;
     const r = canvas.getBoundingClientRect();
     const x = (ev.clientX - r.left) * (canvas.width / r.width);
-    return Math.abs(x - divider * paneSize()[0]) < 10;
+    return Math.abs(x - S.divider * paneSize()[0]) < 10;
   }
 
   canvas.addEventListener("pointerdown", (ev) => {
-    if (nearDivider(ev)) drag = "divider";
+    if (nearDivider(ev)) S.drag = "divider";
     else if (!model.get("orbit")) return;
-    else drag = ev.button === 2 || ev.shiftKey || ev.button === 1 ? "pan" : "orbit";
-    lastX = ev.clientX; lastY = ev.clientY;
-    canvas.setPointerCapture(ev.pointerId);
-    canvas.style.cursor = drag === "divider" ? "ew-resize" : "grabbing";
+    else S.drag = ev.button === 2 || ev.shiftKey || ev.button === 1 ? "pan" : "orbit";
+    S.lastX = ev.clientX; S.lastY = ev.clientY;
+    canvas.style.cursor = S.drag === "divider" ? "ew-resize" : "grabbing";
     ev.preventDefault();
+    ev.stopPropagation();
   });
   canvas.addEventListener("pointermove", (ev) => {
-    if (!drag) {
-      canvas.style.cursor = nearDivider(ev) ? "ew-resize" : (model.get("orbit") ? "grab" : "default");
-      return;
-    }
-    if (drag === "divider") {
-      const r = canvas.getBoundingClientRect();
-      const x = (ev.clientX - r.left) * (canvas.width / r.width);
-      divider = Math.min(1, Math.max(0, x / paneSize()[0]));
-      draw();
-      return;
-    }
-    const dx = ev.clientX - lastX, dy = ev.clientY - lastY;
-    lastX = ev.clientX; lastY = ev.clientY;
-    if (drag === "orbit") { acc.ox += dx; acc.oy += dy; }
-    else { acc.px += dx; acc.py += dy; }
-    flush();
+    if (!S.drag) canvas.style.cursor = nearDivider(ev) ? "ew-resize" : (model.get("orbit") ? "grab" : "default");
   });
-  const end = (ev) => {
-    if (!drag) return;
-    if (drag === "divider") {
-      model.set("divider", divider);
-      model.save_changes();
-    } else {
-      ending = true;     // sent once the motion accumulated so far has gone out
-      flush();
-    }
-    drag = null;
-    canvas.style.cursor = model.get("orbit") ? "grab" : "default";
-  };
-  canvas.addEventListener("pointerup", end);
-  canvas.addEventListener("pointercancel", end);
+  // keep the notebook's own mouse handling (cell selection, drag and drop) out of the view
+  for (const t of ["mousedown", "mousemove", "mouseup", "dragstart"]) {
+    canvas.addEventListener(t, (ev) => { ev.stopPropagation(); if (t === "dragstart") ev.preventDefault(); });
+  }
   canvas.addEventListener("contextmenu", (ev) => ev.preventDefault());
   canvas.addEventListener("wheel", (ev) => {
     if (!model.get("orbit")) return;
     ev.preventDefault();
-    acc.wheel += Math.sign(ev.deltaY) * Math.min(3, Math.abs(ev.deltaY) / 100 || 1);
+    S.acc.wheel += Math.sign(ev.deltaY) * Math.min(3, Math.abs(ev.deltaY) / 100 || 1);
     flush();
-    clearTimeout(canvas._wheelEnd);
-    canvas._wheelEnd = setTimeout(() => { ending = true; flush(); }, 200);
+    clearTimeout(S.wheelEnd);
+    S.wheelEnd = setTimeout(() => { S.ending = true; S.current.flush(); }, 200);
   }, { passive: false });
   canvas.addEventListener("dblclick", () => model.send({ type: "reset" }));
 
+  // While a button is down the motion is followed on the window, wherever the pointer goes and
+  // whichever instance of the view is current; registered once per view id.
+  me.flush = flush;
+  me.draw = draw;
+  me.canvas = canvas;
+  if (!S.listening) {
+    S.listening = true;
+    window.addEventListener("pointermove", (ev) => {
+      if (!S.drag || !S.current) return;
+      const cur = S.current;
+      if (S.drag === "divider") {
+        const r = cur.canvas.getBoundingClientRect();
+        const x = (ev.clientX - r.left) * (cur.canvas.width / r.width);
+        S.divider = Math.min(1, Math.max(0, x / model.get("css_width")));
+        cur.draw();
+        return;
+      }
+      const dx = ev.clientX - S.lastX, dy = ev.clientY - S.lastY;
+      S.lastX = ev.clientX; S.lastY = ev.clientY;
+      if (S.drag === "orbit") { S.acc.ox += dx; S.acc.oy += dy; } else { S.acc.px += dx; S.acc.py += dy; }
+      cur.flush();
+    }, true);
+    window.addEventListener("pointerup", () => {
+      if (!S.drag) return;
+      if (S.drag === "divider") {
+        model.set("divider", S.divider);
+        model.save_changes();
+      } else {
+        S.ending = true;     // "end" goes out once the motion accumulated so far has
+        if (S.current) S.current.flush();
+      }
+      S.drag = null;
+      if (S.current) S.current.canvas.style.cursor = model.get("orbit") ? "grab" : "default";
+    }, true);
+  }
+
   const onSeq = () => onFrame(false);
+  const onDivider = () => { if (S.drag !== "divider") { S.divider = model.get("divider"); draw(); } };
+  const onMsg = (msg) => { if (msg && msg.type === "ack" && S.current === me) release(); };
   model.on("change:seq", onSeq);
   model.on("change:split", draw);
   model.on("change:labels", draw);
-  model.on("change:divider", () => { if (drag !== "divider") { divider = model.get("divider"); draw(); } });
-  model.on("msg:custom", (msg) => { if (msg && msg.type === "ack") release(); });
+  model.on("change:divider", onDivider);
+  model.on("msg:custom", onMsg);
+  if (S.A) draw();        // a new instance of a live view: the last frame at once
   onFrame(true);
-  return () => { model.off("change:seq", onSeq); };
+  return () => {
+    model.off("change:seq", onSeq);
+    model.off("change:split", draw);
+    model.off("change:labels", draw);
+    model.off("change:divider", onDivider);
+    model.off("msg:custom", onMsg);
+    if (S.current === me) S.current = null;
+  };
 }
 
 export default { render };

@@ -37,14 +37,14 @@ except ImportError:  # pragma: no cover - exercised by tests that hide anywidget
 
 REFINE_S = 0.12      # still this long after the last change: render at full quality
 DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
-SNAPSHOT_S = 4.0     # still this long after a settled frame: refresh the saved snapshot
+SNAPSHOT_S = 20.0    # still this long after a settled frame: refresh the saved snapshot (it re-creates the view)
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
 
 if anywidget is not None:
     class FrameView(anywidget.AnyWidget):
         """The canvas: shows frames, sends the mouse (see canvas.js)."""
-        _esm = Path(__file__).with_name("canvas.js")
+        _esm = Path(__file__).with_name("canvas.js").read_text()   # text: no file watching (HMR)
         _css = """
         .glfx-live-view { position: relative; display: inline-block; line-height: 0; }
         .glfx-live-canvas { touch-action: none; user-select: none; outline: none; }
