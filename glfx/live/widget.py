@@ -748,5 +748,7 @@ def _install_pre_execute():
                 v.update_snapshot()
             except Exception:  # noqa: BLE001
                 pass
-    ip.events.register("pre_execute", refresh)
+    # pre_run_cell, not pre_execute: the comm package fires pre_execute for every widget message,
+    # and refreshing the output re-creates the views (it would do so on every mouse move)
+    ip.events.register("pre_run_cell", refresh)
     _HOOKED = True
