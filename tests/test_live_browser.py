@@ -50,7 +50,7 @@ def _artifacts():
     return d
 
 
-def _wait(browser, vid, pred, timeout=120.0):
+def _wait(browser, vid, pred, timeout=240.0):
     t0 = time.time()
     while time.time() - t0 < timeout:
         info = browser.info(vid)

@@ -37,6 +37,7 @@ except ImportError:  # pragma: no cover - exercised by tests that hide anywidget
 
 REFINE_S = 0.12      # still this long after the last change: render at full quality
 DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
+SLOW_REFINE_S = 0.6  # ... when the next refinement step is predicted to take over 150 ms
 SNAPSHOT_S = 20.0    # still this long after a settled frame: refresh the saved snapshot (it re-creates the view)
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
@@ -476,6 +477,12 @@ class LiveView(W.VBox):
         rung), each its own event-loop callback so that new input cuts in between."""
         last = self.session.last
         self._refine_steps = self.session.refine_scales(last.scale if last is not None else 0.0)
+        if self._refine_steps and delay > 0:
+            # a slow step blocks the kernel while it renders: start it only once the knob has
+            # surely stopped (a slider's values come REFINE_S apart or less while it moves)
+            p = self.session.predict_ms(*self.session._scaled(self._refine_steps[0]))
+            if p is not None and p > 150:
+                delay = max(delay, SLOW_REFINE_S)
         self._next_step(delay)
 
     def _next_step(self, delay):
