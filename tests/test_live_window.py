@@ -194,3 +194,43 @@ def test_check_watch_reruns_on_save(tmp_path, gl):
     out = io.StringIO()
     assert watch(run, [student], max_runs=2, out=out, interval=0.05) == 0
     assert len(runs) == 2 and "watching" in out.getvalue()
+
+
+def test_check_watch_command(tmp_path, gl):
+    """``glfx check DIR --watch`` in a terminal: the table, then again after a save; Ctrl-C stops."""
+    import signal
+    from glfx.grading import compose, registry
+    a = registry.get("fresnel")
+    folder = tmp_path / "my_fresnel"
+    shutil.copytree(a.folder, folder)
+    student = folder / a.student_file
+    student.write_text(compose.reference_source(a.chunk))
+    proc = subprocess.Popen([sys.executable, "-m", "glfx.cli", "check", str(folder), "--watch", "--no-report"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines = queue.Queue()
+    threading.Thread(target=lambda: [lines.put(ln) for ln in proc.stdout], daemon=True).start()
+
+    def wait_run(n, timeout=180):
+        t0 = time.time()
+        seen = []
+        while time.time() - t0 < timeout:
+            try:
+                ln = lines.get(timeout=1)
+            except queue.Empty:
+                assert proc.poll() is None, "glfx check --watch exited:\n" + "".join(seen)
+                continue
+            seen.append(ln)
+            if f"run {n} took" in ln and "watching" in ln:
+                return "".join(seen)
+        raise AssertionError("no run finished:\n" + "".join(seen))
+    try:
+        first = wait_run(1)
+        assert "pass" in first.lower() or "points" in first.lower(), first
+        time.sleep(1.1)
+        student.write_text(student.read_text() + "\n// saved again\n")
+        wait_run(2)
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
