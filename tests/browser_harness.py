@@ -226,8 +226,6 @@ class Browser:
             lab = s.query_selector(".widget-label")
             if lab is not None and lab.inner_text().strip() == label:
                 if not s.is_visible():
-                    panel = s.evaluate_handle("e => e.closest('.lm-TabPanel-tabContents, .widget-tab-contents, "
-                                              ".jp-TabPanel-tabContents') || e")
                     self._show_tab_of(root, s)
                 return s.query_selector(".noUi-handle") or s.query_selector(".slider-container") or s
         raise AssertionError(f"no slider labelled {label!r} in live view {vid}")

@@ -16,7 +16,6 @@ browser each keep at most one request in flight).
 """
 from __future__ import annotations
 
-import math
 import threading
 import time
 from dataclasses import dataclass, field
