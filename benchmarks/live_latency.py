@@ -73,8 +73,9 @@ def knob_latency(b, vid, presses):
     return out
 
 
-def drag_rate(b, vid, element, dx, dy, seconds=3.0, start=None):
+def drag_rate(b, vid, find, dx, dy, seconds=3.0, start=None):
     settle(b, vid)
+    element = find()         # after settling: the view may have been re-created meanwhile
     steps = int(seconds * 1000 / 16)
     n = len(b.frames(vid))
     t0, t1 = b.drag(element, dx, dy, steps=steps, interval_ms=16, start=start)
@@ -108,8 +109,8 @@ def main(argv=None):
             for name, vid in zip(("single interface", "traced (depth 4)"), vids):
                 settle(b, vid)
                 lat = knob_latency(b, vid, a.presses if name.startswith("single") else max(5, a.presses // 3))
-                knob = drag_rate(b, vid, b.control(vid, "ior"), 160, 0)
-                orbit = drag_rate(b, vid, b.canvas(vid), 300, 60, start=(0.2, 0.4))
+                knob = drag_rate(b, vid, lambda: b.control(vid, "ior"), 160, 0)
+                orbit = drag_rate(b, vid, lambda: b.canvas(vid), 300, 60, start=(0.2, 0.4))
                 kernel = b.info(vid)["state"].get("ms")
                 rows[name] = {"latency_ms": [round(x, 1) for x, _ in lat], "latency_sizes": sorted({w for _, w in lat}),
                               "knob_drag": knob, "orbit_drag": orbit, "settled_render_ms": kernel}
