@@ -45,19 +45,11 @@ def parse_options(items) -> dict:
 
 def load_scene(spec: str):
     """``(scene, options, label)`` from a TOML scene file or a built-in scene name."""
-    from . import scenes
-    p = Path(spec)
-    if p.suffix.lower() == ".toml" or p.is_file():
-        from .scenefile import load_scene as load
-        try:
-            scene, options = load(p)
-        except (FileNotFoundError, ValueError) as e:
-            raise UsageError(str(e)) from None
-        return scene, options, str(p)
-    if spec in scenes.BUILTINS:
-        return scenes.builtin(spec), {}, f"built-in scene {spec!r}"
-    raise UsageError(f"{spec!r} is neither a scene file (.toml) nor a built-in scene "
-                     f"({', '.join(scenes.names())})")
+    from .scenefile import resolve
+    try:
+        return resolve(spec)
+    except (FileNotFoundError, ValueError) as e:
+        raise UsageError(str(e)) from None
 
 
 def _plan(scene, options):

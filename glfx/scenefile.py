@@ -399,3 +399,22 @@ def dumps(doc: dict) -> str:
             out += [f"{k} = {_value(v)}" for k, v in row.items()]
             out.append("")
     return "\n".join(out)
+
+
+def resolve(spec: str):
+    """``(scene, options, label)`` from a TOML scene file or a built-in scene name.
+
+    Raises
+    ------
+    ValueError
+        When ``spec`` is neither a readable scene file nor a built-in scene (the message lists them).
+    """
+    from . import scenes
+    p = Path(spec)
+    if p.suffix.lower() == ".toml" or p.is_file():
+        scene, options = load_scene(p)
+        return scene, options, str(p)
+    if spec in scenes.BUILTINS:
+        return scenes.builtin(spec), {}, f"built-in scene {spec!r}"
+    raise ValueError(f"{spec!r} is neither a scene file (.toml) nor a built-in scene "
+                     f"({', '.join(scenes.names())})")

@@ -14,7 +14,9 @@ from pathlib import Path
 import glfx
 
 ROOT = Path(glfx.__file__).resolve().parent
-ENTRIES = {"glfx", "glfx.cli"}
+# Entry points: the package root, the command line, and the desktop viewer (an application that
+# opens a student's assignment folder, so it may use the grader's registry).
+ENTRIES = {"glfx", "glfx.cli", "glfx.live.window"}
 
 
 def _modules() -> dict:

@@ -101,7 +101,7 @@ def resolve(spec: str, options=None) -> Target:
         les = None
     if les is not None:
         return Target(les.build(), f"{les.name}: {les.title}", les.rungs, {**les.options, **options})
-    from ..cli import load_scene
+    from ..scenefile import resolve as load_scene
     scene, file_opts, label = load_scene(spec)
     rungs = lessons.LESSONS["06_multiple_refractions"].rungs if any(
         getattr(o.material, "transmissive", False) for o in scene.objects) else lessons.LESSONS[
