@@ -34,3 +34,21 @@ class ShaderError(GlfxError):
 
 class IncludeError(ShaderError):
     """An ``#include`` names a missing chunk, or chunks include each other in a cycle."""
+
+
+class LimitError(GlfxError, ValueError):
+    """A scene or an option asks for more than this OpenGL driver offers.
+
+    Attributes
+    ----------
+    limit : str
+        The GL limit exceeded, e.g. ``"GL_MAX_SHADER_STORAGE_BLOCK_SIZE"``.
+    needed, available : int
+        What was asked for and what the driver reports.
+    """
+
+    def __init__(self, message, *, limit=None, needed=None, available=None):
+        super().__init__(message)
+        self.limit = limit
+        self.needed = needed
+        self.available = available

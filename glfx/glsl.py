@@ -143,6 +143,15 @@ def _dummy_fbo(ctx):
     return _fbos[id(ctx)]
 
 
+def _on_close(ctx, release):
+    fbo = _fbos.pop(id(ctx), None)
+    if fbo is not None and release:
+        fbo.release()
+
+
+context.on_close(_on_close)
+
+
 def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     """Evaluate GLSL function ``name`` element-wise over numpy arrays.
 
@@ -174,9 +183,9 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     text = _vertex_source(sig, defines)
     stage = shaderlib.expand(f"<evaluate {name}>", text=text)
     ctx = context.get(ctx)
-    prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
     out = np.empty((n, k_out), np.float32)
     with context.use(ctx):
+        prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
         # Surfaceless EGL has no default framebuffer: without one bound, draw calls (transform
         # feedback included) fail with GL_INVALID_FRAMEBUFFER_OPERATION and write nothing.
         fbo = _dummy_fbo(ctx)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from collections import Counter, OrderedDict
 
 import numpy as np
@@ -223,11 +224,16 @@ class Renderer:
         self.ctx = context.get(ctx)
         self.cache = GpuCache(self.ctx)
         self.last_frame = None
+        self.closed = False
+        _all_renderers.add(self)
 
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
+        if self.closed:
+            raise GlfxError("this Renderer was closed; make a new one (or call glfx.render)")
         width, height = self._check_size(width, height)
         p = plan if plan is not None else make_plan(scene, **options)
+        check_scene(scene)
         frame = Frame(self, scene, p, width, height)
         with context.use(self.ctx):
             for ps in p.passes:
@@ -245,8 +251,37 @@ class Renderer:
                     fn(frame, ps)
             img = self._read(frame)
             self.cache.trim()
-        self.last_frame = frame
+            self.last_frame = frame
         return img
+
+    def close(self) -> None:
+        """Release every GL object this renderer keeps (meshes, maps, targets). The context stays
+        open (:func:`glfx.context.close` closes it, and every renderer on it)."""
+        if self.closed:
+            return
+        import moderngl
+        if not isinstance(self.ctx.mglo, moderngl.InvalidObject):
+            try:
+                with context.use(self.ctx):
+                    self.cache.clear()
+            except GlfxError:      # a lost context: nothing can be released through it
+                self.cache.items.clear()
+        else:
+            self.cache.items.clear()
+        self._forget()
+
+    def _forget(self):
+        self.closed = True
+        self.last_frame = None
+        if _renderers.get(id(self.ctx)) is self:
+            del _renderers[id(self.ctx)]
+        _all_renderers.discard(self)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
     def _check_size(self, width, height):
         for n, v in (("width", width), ("height", height)):
@@ -254,9 +289,15 @@ class Renderer:
                 raise ValueError(f"{n} must be an integer number of pixels; got {v!r}")
             if v <= 0:
                 raise ValueError(f"{n} must be > 0; got {v}")
-        limit = _max_size(self.ctx)
-        if width > limit or height > limit:
-            raise ValueError(f"image {width}x{height} exceeds this GL's maximum of {limit} pixels per side")
+        lim = context.limits(self.ctx)
+        vw, vh = lim["GL_MAX_VIEWPORT_DIMS"]
+        for name, limit, v, side in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(width, height), "side"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vw, width, "width"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vh, height, "height")):
+            if v > limit:
+                from .errors import LimitError
+                raise LimitError(f"image {width}x{height} exceeds this GL's maximum: its {side} {v} is more than "
+                                 f"{name} = {limit} pixels", limit=name, needed=int(v), available=limit)
         return int(width), int(height)
 
     def _read(self, frame):
@@ -285,24 +326,55 @@ def _black_environment(env) -> bool:
 
 
 def _max_size(ctx):
-    i = ctx.info
-    vals = [i.get("GL_MAX_TEXTURE_SIZE")]
-    vp = i.get("GL_MAX_VIEWPORT_DIMS")
-    if vp:
-        vals += list(vp)
-    vals = [int(v) for v in vals if v]
-    return min(vals) if vals else 8192
+    lim = context.limits(ctx)
+    return int(min(lim["GL_MAX_TEXTURE_SIZE"], *lim["GL_MAX_VIEWPORT_DIMS"]))
 
 
 _renderers: dict = {}
+_all_renderers: "weakref.WeakSet" = weakref.WeakSet()
 
 
 def default_renderer(ctx=None) -> Renderer:
+    """The renderer :func:`render` uses for ``ctx`` (default: the default context)."""
     ctx = context.get(ctx)
     r = _renderers.get(id(ctx))
-    if r is None:
+    if r is None or r.ctx is not ctx:
         r = _renderers[id(ctx)] = Renderer(ctx)
     return r
+
+
+def _on_close(ctx, release):
+    """glfx.context.close (release=True, ctx current) or a lost context: forget its renderers."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        if release:
+            r.cache.clear()
+        else:
+            r.cache.items.clear()
+        r._forget()
+
+
+def _on_evict(ctx, prog):
+    """A program left shaderlib's cache: drop the vertex arrays made for it."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        for k, v in list(r.cache.items.items()):
+            if isinstance(v, GpuMesh):
+                vao = v.vaos.pop(id(prog), None)
+                if vao is not None:
+                    vao.release()
+            elif isinstance(k, tuple) and len(k) == 2 and k[0] == "fullscreen-vao" and k[1] == id(prog):
+                _release(r.cache.items.pop(k))
+
+
+context.on_close(_on_close)
+shaderlib.on_evict(_on_evict)
+
+
+def check_scene(scene) -> None:
+    """What may have changed since the scene's objects were made: a mesh edited in place (NaN
+    vertices) or a transform replaced by a bad one is an error, not an object that vanishes."""
+    from .scene import check_object
+    for i, obj in enumerate(getattr(scene, "objects", ())):
+        check_object(obj, i)
 
 
 def render(scene, width=256, height=256, *, ctx=None, **options) -> np.ndarray:

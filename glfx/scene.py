@@ -15,6 +15,10 @@ import numpy as np
 
 _ids = itertools.count(1)
 
+MAX_COORDINATE = 1e15
+"""Largest world coordinate accepted (vertices after the transform, the camera): the GPU computes
+in float32, whose squares of lengths overflow beyond about 1.8e19."""
+
 
 def _vec3(name, v):
     a = np.asarray(v, dtype=np.float64)
@@ -22,6 +26,9 @@ def _vec3(name, v):
         raise ValueError(f"{name} must be 3 numbers (x, y, z); got {v!r}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite; got {v!r}")
+    if np.abs(a).max() > MAX_COORDINATE:
+        raise ValueError(f"{name} {tuple(a)} is beyond +-{MAX_COORDINATE:g}: the GPU computes in float32, "
+                         "whose squared lengths overflow there; scale the scene down")
     return a
 
 
@@ -214,13 +221,10 @@ class Object:
         if not isinstance(self.material, Material):
             raise TypeError(f"Object material must be a glfx material (Glass, Mirror, Diffuse); got {type(self.material).__name__}")
         self.mesh = validate_mesh(self.mesh)
-        t = np.eye(4) if self.transform is None else np.asarray(self.transform, np.float64)
-        if t.shape != (4, 4) or not np.all(np.isfinite(t)):
-            raise ValueError(f"Object transform must be a finite 4x4 matrix; got shape {t.shape}")
-        if abs(np.linalg.det(t[:3, :3])) < 1e-12:
-            raise ValueError("Object transform is singular (zero scale): the object would have no volume")
-        self.transform = t
+        self.transform = _check_transform(self.transform)
+        _check_extent(self.mesh, self.transform, "Object")
         self.uid = next(_ids)
+        self._checked = (hash(self.mesh), self.transform.tobytes())
 
     def world_vertices(self) -> np.ndarray:
         v = np.asarray(self.mesh.vertices, np.float64)
@@ -233,6 +237,50 @@ class Object:
     def centre(self) -> np.ndarray:
         lo, hi = self.bounds()
         return (lo + hi) / 2
+
+
+def _check_transform(transform) -> np.ndarray:
+    """A finite, affine, invertible 4x4 object-to-world matrix (float64)."""
+    t = np.eye(4) if transform is None else np.asarray(transform, np.float64)
+    if t.shape != (4, 4) or not np.all(np.isfinite(t)):
+        raise ValueError(f"Object transform must be a finite 4x4 matrix; got shape {t.shape}")
+    if not np.array_equal(t[3], [0.0, 0.0, 0.0, 1.0]):
+        raise ValueError(f"Object transform must be affine (bottom row 0, 0, 0, 1); got bottom row {tuple(t[3])}: "
+                         "a projective matrix would bend the object's planes through w and divide by it")
+    sv = np.linalg.svd(t[:3, :3], compute_uv=False)
+    if sv[0] == 0.0 or sv[-1] <= sv[0] * 1e-9:
+        raise ValueError("Object transform is singular (zero scale along some axis): the object would have no "
+                         f"volume (singular values {', '.join(f'{x:.3g}' for x in sv)})")
+    return t
+
+
+def _check_extent(mesh, t, what):
+    v = np.asarray(mesh.vertices, np.float64)
+    lo, hi = v.min(0), v.max(0)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    w = corners @ t[:3, :3].T + t[:3, 3]
+    big = float(np.abs(w).max()) if np.all(np.isfinite(w)) else math.inf
+    if big > MAX_COORDINATE:
+        raise ValueError(f"{what} reaches world coordinate {big:.3g}, beyond +-{MAX_COORDINATE:g}: the GPU computes "
+                         "in float32, whose squared lengths overflow there; scale the scene down")
+
+
+def check_object(obj, index=0) -> None:
+    """Check, at render time, what may have changed since ``obj`` was made: a mesh edited in place
+    (vertices set to NaN, faces out of range) or a transform replaced. Cheap when nothing changed."""
+    from .meshes import validate_mesh
+    key = (hash(obj.mesh), np.asarray(obj.transform).tobytes() if obj.transform is not None else b"")
+    if getattr(obj, "_checked", None) == key:
+        return
+    label = f"object {index}" + (f" ({obj.name})" if obj.name else "")
+    try:
+        mesh = validate_mesh(obj.mesh)
+        t = _check_transform(obj.transform)
+        _check_extent(mesh, t, "Object")
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"{label} was changed after it was made, and is no longer valid: {e}") from None
+    obj.mesh, obj.transform = mesh, t
+    obj._checked = (hash(obj.mesh), obj.transform.tobytes())
 
 
 @dataclass(frozen=True, eq=False)
@@ -301,7 +349,11 @@ class Scene:
         return lo, hi
 
     def clip_planes(self):
-        """Near and far distances that enclose every object (with margin)."""
+        """Near and far distances that enclose every object (with margin).
+
+        The near plane is the nearest object's, not the whole scene's: an object 10^4 times
+        nearer than another stays inside the view volume (each object alone would get
+        ``max(0.9 (d - r), 1e-4 far)`` of its own bounding sphere)."""
         b = self.bounds()
         eye = np.asarray(self.camera.eye)
         if b is None:
@@ -310,5 +362,13 @@ class Scene:
         r = np.linalg.norm(b[1] - b[0]) / 2 + 1e-6
         d = np.linalg.norm(c - eye)
         far = (d + r) * 1.05 + 1e-3
-        near = max((d - r) * 0.9, far * 1e-4)
+        near = max((d - r) * 0.9, min([far * 1e-4] + [self._object_near(o, eye) for o in self.objects]))
         return float(near), float(far)
+
+    @staticmethod
+    def _object_near(obj, eye):
+        lo, hi = obj.bounds()
+        c = (lo + hi) / 2
+        r = np.linalg.norm(hi - lo) / 2 + 1e-6
+        d = np.linalg.norm(c - eye)
+        return max((d - r) * 0.9, ((d + r) * 1.05 + 1e-3) * 1e-4)

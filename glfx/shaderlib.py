@@ -20,6 +20,7 @@ import contextlib
 import hashlib
 import os
 import re
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -229,8 +230,69 @@ class ProgramKey:
     digest: str
 
 
-_cache: dict[int, dict[str, object]] = {}
-stats = {"compiled": 0, "cache_hits": 0}
+PROGRAM_CACHE_LIMIT = 64
+"""Compiled programs kept per context (least recently used beyond it are released). A slider over
+``march_steps`` or ``wavelengths`` compiles a program per value: memory stays bounded."""
+
+_cache: dict[int, "OrderedDict[str, object]"] = {}   # id(ctx) -> {source digest: program}, LRU order
+stats = {"compiled": 0, "cache_hits": 0, "evicted": 0}
+_evict_hooks: list = []   # fn(ctx, program) before an evicted program is released
+
+
+def on_evict(fn):
+    """Register ``fn(ctx, program)``, called before a cached program is released (so that vertex
+    arrays made for it can be dropped). Returns ``fn``."""
+    if fn not in _evict_hooks:
+        _evict_hooks.append(fn)
+    return fn
+
+
+def _store(ctx, key, prog):
+    """Cache ``prog``; release the least recently used programs beyond PROGRAM_CACHE_LIMIT that no
+    GL work in progress on ``ctx`` may still hold (none is evicted while its block runs)."""
+    per_ctx = _cache.setdefault(id(ctx), OrderedDict())
+    per_ctx[key] = prog
+    _used[id(prog)] = context.generation(ctx)
+    over = len(per_ctx) - PROGRAM_CACHE_LIMIT
+    if over <= 0:
+        return
+    busy = context.generation(ctx)
+    for k in list(per_ctx)[:over]:
+        old = per_ctx[k]
+        if _used.get(id(old)) == busy:          # used by the frame (or evaluate call) now running
+            continue
+        del per_ctx[k]
+        _release_program(ctx, old)
+
+
+def _release_program(ctx, prog):
+    for rk in [rk for rk, v in _requests.items() if v[1] is prog]:
+        del _requests[rk]
+    _used.pop(id(prog), None)
+    for fn in list(_evict_hooks):
+        fn(ctx, prog)
+    with contextlib.suppress(Exception):
+        prog.release()
+    stats["evicted"] += 1
+
+
+def _lookup(ctx, key):
+    per_ctx = _cache.get(id(ctx))
+    if per_ctx is None or key not in per_ctx:
+        return None
+    per_ctx.move_to_end(key)
+    prog = per_ctx[key]
+    _used[id(prog)] = context.generation(ctx)
+    stats["cache_hits"] += 1
+    return prog
+
+
+_used: dict = {}   # id(program) -> context.generation() of its last use
+
+
+def cached_programs(ctx=None) -> int:
+    """How many compiled programs glfx keeps for ``ctx`` (default: the default context)."""
+    return len(_cache.get(id(context.get(ctx)), ()))
 
 
 def build_sources(vertex: str, fragment: str | None = None, geometry: str | None = None,
@@ -246,27 +308,26 @@ def build_sources(vertex: str, fragment: str | None = None, geometry: str | None
 
 
 def compile_stages(ctx, stages: dict[str, Expanded], varyings=()):
-    """Compile and link already expanded stages, cached per context by their text."""
+    """Compile and link already expanded stages, cached per context by their text (LRU)."""
     h = hashlib.sha1()
     for k in sorted(stages):
         h.update(k.encode() + b"\0" + stages[k].text.encode() + b"\0")
     h.update(repr(tuple(varyings)).encode())
     key = h.hexdigest()
-    per_ctx = _cache.setdefault(id(ctx), {})
-    if key in per_ctx:
-        stats["cache_hits"] += 1
-        return per_ctx[key]
-    kwargs = {_STAGE_KW[k]: v.text for k, v in stages.items()}
-    if varyings:
-        kwargs["varyings"] = list(varyings)
-    try:
-        with context.use(ctx):
+    with context.use(ctx):
+        prog = _lookup(ctx, key)
+        if prog is not None:
+            return prog
+        kwargs = {_STAGE_KW[k]: v.text for k, v in stages.items()}
+        if varyings:
+            kwargs["varyings"] = list(varyings)
+        try:
             prog = ctx.program(**kwargs)
-    except Exception as e:  # moderngl.Error carries the driver log in its text
-        raise _shader_error(str(e), stages) from None
-    stats["compiled"] += 1
-    per_ctx[key] = prog
-    return prog
+        except Exception as e:  # moderngl.Error carries the driver log in its text
+            raise _shader_error(str(e), stages) from None
+        stats["compiled"] += 1
+        _store(ctx, key, prog)
+        return prog
 
 
 def program(ctx, vertex: str, fragment: str | None = None, geometry: str | None = None,
@@ -287,26 +348,29 @@ def program(ctx, vertex: str, fragment: str | None = None, geometry: str | None 
     A repeated request skips the expansion too: it is remembered by (stage names, defines,
     overrides) and reused while none of the chunk files it read has changed on disk.
     """
-    try:
-        dkey = tuple(sorted((defines or {}).items()))
-        key = (id(ctx), str(SHADER_ROOT), vertex, fragment, geometry, dkey, tuple(varyings),
-               tuple(sorted((k, hash(v)) for k, v in _overrides.items())))
-        hash(key)
-    except TypeError:  # an unhashable define value: no shortcut
-        key = None
-    hit = _requests.get(key) if key is not None else None
-    if hit is not None and all(_mtime(f) == t for f, t in hit[0]):  # ~2 us per chunk file
-        stats["cache_hits"] += 1
-        return hit[1]
-    stages = build_sources(vertex, fragment, geometry, defines)
-    prog = compile_stages(ctx, stages, varyings)
-    if key is not None:
-        files = {str(SHADER_ROOT / c) for st in stages.values() for c in st.chunks if c not in _overrides}
-        _requests[key] = (tuple((f, _mtime(f)) for f in sorted(files) if os.path.isfile(f)), prog)
-    return prog
+    with context.use(ctx):
+        try:
+            dkey = tuple(sorted((defines or {}).items()))
+            key = (id(ctx), str(SHADER_ROOT), vertex, fragment, geometry, dkey, tuple(varyings),
+                   tuple(sorted((k, hash(v)) for k, v in _overrides.items())))
+            hash(key)
+        except TypeError:  # an unhashable define value: no shortcut
+            key = None
+        hit = _requests.get(key) if key is not None else None
+        if hit is not None and all(_mtime(f) == t for f, t in hit[0]):  # ~2 us per chunk file
+            prog = _lookup(ctx, hit[2])
+            if prog is hit[1]:
+                return prog
+        stages = build_sources(vertex, fragment, geometry, defines)
+        prog = compile_stages(ctx, stages, varyings)
+        if key is not None:
+            files = {str(SHADER_ROOT / c) for st in stages.values() for c in st.chunks if c not in _overrides}
+            digest = next(k for k, v in _cache[id(ctx)].items() if v is prog)
+            _requests[key] = (tuple((f, _mtime(f)) for f in sorted(files) if os.path.isfile(f)), prog, digest)
+        return prog
 
 
-_requests: dict = {}  # program() arguments -> (((chunk file path, mtime), ...), program)
+_requests: dict = {}  # program() arguments -> (((chunk file path, mtime), ...), program, digest)
 
 
 def _mtime(path: str) -> int:
@@ -320,18 +384,17 @@ def compute(ctx, name: str, defines=None):
     """Compile (or fetch from the cache) the compute shader in stage file ``name``."""
     stage = expand(name, defines)
     key = hashlib.sha1(b"compute\0" + stage.text.encode()).hexdigest()
-    per_ctx = _cache.setdefault(id(ctx), {})
-    if key in per_ctx:
-        stats["cache_hits"] += 1
-        return per_ctx[key]
-    try:
-        with context.use(ctx):
+    with context.use(ctx):
+        prog = _lookup(ctx, key)
+        if prog is not None:
+            return prog
+        try:
             prog = ctx.compute_shader(stage.text)
-    except Exception as e:  # noqa: BLE001
-        raise _shader_error("compute_shader\n" + str(e), {"compute": stage}) from None
-    stats["compiled"] += 1
-    per_ctx[key] = prog
-    return prog
+        except Exception as e:  # noqa: BLE001
+            raise _shader_error("compute_shader\n" + str(e), {"compute": stage}) from None
+        stats["compiled"] += 1
+        _store(ctx, key, prog)
+        return prog
 
 
 def _shader_error(text: str, stages) -> ShaderError:
@@ -367,13 +430,19 @@ def _previous_line_hint(stages, chunk, ln, msg) -> str:
     return ""
 
 
-def forget(ctx) -> None:
-    """Drop the cached programs of ``ctx`` (call before releasing a context)."""
+def forget(ctx, release: bool = True) -> None:
+    """Drop the cached programs of ``ctx``, releasing them unless ``release`` is false (a lost
+    context). :func:`glfx.context.close` calls it."""
     for k in [k for k in _requests if k[0] == id(ctx)]:
         del _requests[k]
     for prog in _cache.pop(id(ctx), {}).values():
-        with contextlib.suppress(Exception):
-            prog.release()
+        _used.pop(id(prog), None)
+        if release:
+            with contextlib.suppress(Exception):
+                prog.release()
+
+
+context.on_close(forget)
 
 
 # ----------------------------------------------------------------------------- function index

@@ -64,9 +64,10 @@ def test_require_gl_reads_the_environment(monkeypatch, value, want):
     assert context.require_gl() is want
 
 
-def test_too_new_a_gl_version_is_a_context_error(gl):
-    with pytest.raises(ContextError, match="apt-get install"):
+def test_too_new_a_gl_version_names_the_version_offered(gl):
+    with pytest.raises(ContextError, match=r"offers OpenGL 4\.\d; glfx needs 9\.9") as e:
         context.create(require=990)
+    assert "apt-get" not in str(e.value)         # the driver is there: installing EGL would not help
 
 
 @pytest.mark.parametrize("argv", [["doctor"], ["render", "sphere", "--out", "x.png"]])
