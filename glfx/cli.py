@@ -209,7 +209,7 @@ def cmd_doctor(a):
         ctx = context.default()
     except Exception as e:  # noqa: BLE001 - the doctor reports whatever stops the context
         print(f"\nno OpenGL context: {e}", file=sys.stderr)
-        if context.INSTALL_HINT not in str(e):
+        if not isinstance(e, ContextError):   # a ContextError says itself what to install or change
             print(context.INSTALL_HINT, file=sys.stderr)
         return 1
     info = context.info(ctx)

@@ -78,3 +78,77 @@ def test_missing_egl_gives_the_install_hint_not_a_traceback(tmp_path, argv):
     assert r.returncode == 1, r.stdout + r.stderr
     assert "apt-get install -y libegl1" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+# ----------------------------------------------------------------------------- lifetimes
+
+def _rss_mib():
+    return int(open("/proc/self/statm").read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def test_a_slider_over_an_option_keeps_programs_and_memory_bounded(gl, monkeypatch):
+    """Every distinct wavelengths (or march_steps, trace_depth, ...) compiles a program: the
+    cache keeps the PROGRAM_CACHE_LIMIT most recent, so memory stops growing."""
+    from glfx import shaderlib
+    monkeypatch.setattr(shaderlib, "PROGRAM_CACHE_LIMIT", 6)
+    scene = glfx.scenes.builtin("prism")
+    first = glfx.render(scene, 16, 16, dispersion="spectral", wavelengths=2)
+    evicted, rss = shaderlib.stats["evicted"], {}
+    for n in range(3, 43):
+        img = glfx.render(scene, 16, 16, dispersion="spectral", wavelengths=n)
+        assert np.isfinite(img).all() and img.any()
+        assert shaderlib.cached_programs(gl) <= 6
+        if n in (14, 42):
+            rss[n] = _rss_mib()
+    assert shaderlib.stats["evicted"] - evicted >= 30
+    # unbounded, 28 more programs would hold about 30 MiB here (4.8 MB each on a bigger shader)
+    assert rss[42] - rss[14] < 12, rss
+    # an evicted program is compiled again and gives the same frame
+    np.testing.assert_array_equal(glfx.render(scene, 16, 16, dispersion="spectral", wavelengths=2), first)
+
+
+def test_close_frees_what_glfx_keeps_for_a_context(gl):
+    from glfx import renderer, shaderlib
+    ctx = context.create()
+    scene = glfx.scenes.builtin("sphere")
+    img = glfx.render(scene, 16, 16, ctx=ctx)
+    r = renderer.default_renderer(ctx)
+    assert shaderlib.cached_programs(ctx) > 0 and r.cache.items
+    context.close(ctx)
+    assert id(ctx) not in shaderlib._cache and not r.cache.items and r.closed
+    assert not any(k[0] == id(ctx) for k in shaderlib._requests)
+    with pytest.raises(ContextError, match="closed"):
+        glfx.render(scene, 16, 16, ctx=ctx)
+    context.close(ctx)                                  # twice is harmless
+    np.testing.assert_array_equal(glfx.render(scene, 16, 16), img)   # the default is untouched
+
+
+def test_closing_the_default_context_makes_a_new_one(gl, monkeypatch):
+    from glfx import renderer
+    scene = glfx.scenes.builtin("sphere")
+    img = glfx.render(scene, 16, 16)
+    monkeypatch.setattr(context, "_default", context.create())   # the session's own default stays open
+    own = renderer.Renderer()
+    own.render(scene, 16, 16)
+    with renderer.Renderer(context.create()) as mine:   # a renderer is a context manager
+        mine.render(scene, 16, 16)
+        assert mine.cache.items
+    assert mine.closed and not mine.cache.items
+    context.close(mine.ctx)
+    context.close()
+    assert own.closed
+    new = context.default()
+    assert new is not gl
+    np.testing.assert_array_equal(glfx.render(scene, 16, 16), img)
+    assert context.default() is new
+    context.close()
+
+
+def test_a_context_released_behind_glfx_is_a_clear_error(gl):
+    from glfx import shaderlib
+    ctx = context.create()
+    glfx.render(glfx.scenes.builtin("sphere"), 16, 16, ctx=ctx)
+    ctx.release()                                       # not through glfx.context.close
+    with pytest.raises(ContextError, match="released"):
+        glfx.render(glfx.scenes.builtin("sphere"), 16, 16, ctx=ctx)
+    assert id(ctx) not in shaderlib._cache               # and glfx let go of its programs
