@@ -274,18 +274,34 @@ def refract_bec97_slide(L, N, n):
 # Fresnel reflectance
 # ----------------------------------------------------------------------------
 
-def _fresnel_amplitudes(cos_i, n1, n2):
-    """rs, rp and the named hard conditions, shared by the exact, s and p forms."""
+def _fresnel_amplitudes(cos_i, n1, n2, transmittance=False):
+    """rs, rp and the named hard conditions, shared by the exact, s and p forms.
+
+    The twin of ``optics/fresnel_amplitudes.glsl``: indices scaled by the larger (``a = n1/m``,
+    ``b = n2/m``), TIR when ``a sin(theta_i) >= b``, ``ct = sqrt((1 - st)(1 + st))``, so no
+    ``eta^2`` overflows (ior 1e20 gives R = 1). With ``transmittance`` also ``1 - rs^2`` and
+    ``1 - rp^2`` as products (``4 a b ci ct / (a ci + b ct)^2``), which never cancel."""
     ci = np.clip(_f64(cos_i), 0.0, 1.0)
     n1 = _positive("n1", n1, _IOR_WHY)
     n2 = _positive("n2", n2, _IOR_WHY)
-    index_matched = np.abs(n1 - n2) < 1e-6
-    k = _snell_k(ci, n1 / n2)
-    total_internal_reflection = k <= 0.0
-    ct = np.sqrt(np.maximum(k, 0.0))
-    rs = _safe_div(n1 * ci - n2 * ct, n1 * ci + n2 * ct)
-    rp = _safe_div(n2 * ci - n1 * ct, n2 * ci + n1 * ct)
-    return rs, rp, index_matched, total_internal_reflection
+    m = np.maximum(n1, n2)
+    index_matched = np.abs(n1 - n2) <= 1e-6 * m
+    a, b = n1 / m, n2 / m
+    si = np.sqrt(np.maximum(1.0 - ci * ci, 0.0))
+    total_internal_reflection = ~index_matched & (a * si >= b)
+    st = np.where(total_internal_reflection | (b == 0.0), 0.0, a * si / np.where(b == 0.0, 1.0, b))
+    ct = np.sqrt(np.maximum((1.0 - st) * (1.0 + st), 0.0))
+    ds, dp = a * ci + b * ct, b * ci + a * ct
+    rs = np.where(ds > 0.0, (a * ci - b * ct) / np.where(ds > 0.0, ds, 1.0), -1.0)
+    rp = np.where(dp > 0.0, (b * ci - a * ct) / np.where(dp > 0.0, dp, 1.0), -1.0)
+    if not transmittance:
+        return rs, rp, index_matched, total_internal_reflection
+    q = 4.0 * a * ci * b * ct
+    ts2 = np.where(ds > 0.0, q / np.where(ds > 0.0, ds, 1.0) ** 2, 0.0)
+    tp2 = np.where(dp > 0.0, q / np.where(dp > 0.0, dp, 1.0) ** 2, 0.0)
+    ts2 = np.where(index_matched, 1.0, np.where(total_internal_reflection, 0.0, ts2))
+    tp2 = np.where(index_matched, 1.0, np.where(total_internal_reflection, 0.0, tp2))
+    return ts2, tp2, index_matched, total_internal_reflection
 
 
 def _fresnel_select(r2, index_matched, total_internal_reflection):
@@ -296,9 +312,11 @@ def fresnel_exact(cos_i, n1, n2):
     """Exact unpolarised Fresnel reflectance of a dielectric interface (cosine form).
 
     ``rs = (n1 ci - n2 ct)/(n1 ci + n2 ct)``, ``rp = (n2 ci - n1 ct)/(n2 ci + n1 ct)``,
-    ``R = (rs^2 + rp^2)/2``.  ``|n1 - n2| < 1e-6`` returns 0 (index matched; also avoids
-    0/0 at grazing); ``k <= 0`` (total internal reflection) returns 1.  ``cos_i`` is
-    clamped to [0, 1] first; the GLSL chunk clamps the same way.
+    ``R = (rs^2 + rp^2)/2``.  ``|n1 - n2| <= 1e-6 max(n1, n2)`` returns 0 (index matched;
+    also avoids 0/0 at grazing); total internal reflection returns 1.  ``cos_i`` is clamped
+    to [0, 1] first; the GLSL chunk clamps the same way. Computed with the indices scaled by
+    the larger one (no ``eta^2`` to overflow): any positive finite index works, ior 1e20 gives
+    R = 1 here and in GLSL.
 
     Source: pbrt-v3 section 8.2 ``FrDielectric``; PHYSICS.md section 3.
 
@@ -313,7 +331,7 @@ def fresnel_exact(cos_i, n1, n2):
     ndarray (...) float64 in [0, 1].
     """
     rs, rp, matched, tir = _fresnel_amplitudes(cos_i, n1, n2)
-    return _fresnel_select(0.5 * (rs * rs + rp * rp), matched, tir)
+    return _fresnel_select(np.minimum(0.5 * (rs * rs + rp * rp), 1.0), matched, tir)
 
 
 def fresnel_s(cos_i, n1, n2):
@@ -383,7 +401,7 @@ def fresnel_schlick(cos_i, n1, n2):
 
     ``c = cos_i`` when ``n1 <= n2``; when ``n1 > n2`` (leaving the denser medium)
     ``c = cos(theta_t)``, and beyond the critical angle (``k <= 0``) the result is 1.
-    ``|n1 - n2| < 1e-6`` returns 0, the same early-out as :func:`fresnel_exact` (PHYSICS.md's
+    ``|n1 - n2| <= 1e-6 max(n1, n2)`` returns 0, the same early-out as :func:`fresnel_exact` (PHYSICS.md's
     GLSL lacks it; without it R0 = 0 still gives (1 - c)^5, a rim on an invisible object).
     ``(1 - c)`` is clamped to [0, 1] and the fifth power is multiplied out (GLSL
     ``pow`` is undefined for negative bases).  Maximum error against
@@ -402,14 +420,17 @@ def fresnel_schlick(cos_i, n1, n2):
     ndarray (...) float64 in [0, 1].
     """
     ci = np.clip(_f64(cos_i), 0.0, 1.0)
-    r0 = fresnel_r0(n1, n2)
-    n1 = _f64(n1)
-    n2 = _f64(n2)
-    index_matched = np.abs(n1 - n2) < 1e-6
+    n1 = _positive("n1", n1, _IOR_WHY)
+    n2 = _positive("n2", n2, _IOR_WHY)
+    m = np.maximum(n1, n2)
+    a, b = n1 / m, n2 / m                       # scaled, as the GLSL: no overflow for any finite index
+    r0 = ((a - b) / (a + b)) ** 2
+    index_matched = np.abs(n1 - n2) <= 1e-6 * m
     leaving_denser = n1 > n2
-    k = _snell_k(ci, n1 / n2)
-    total_internal_reflection = leaving_denser & (k <= 0.0)
-    c = np.where(leaving_denser, np.sqrt(np.maximum(k, 0.0)), ci)
+    si = np.sqrt(np.maximum(1.0 - ci * ci, 0.0))
+    total_internal_reflection = leaving_denser & (si >= b)
+    st = np.where(leaving_denser & ~total_internal_reflection, si / np.where(b > 0.0, b, 1.0), 0.0)
+    c = np.where(leaving_denser, np.sqrt(np.maximum((1.0 - st) * (1.0 + st), 0.0)), ci)
     x = np.clip(1.0 - c, 0.0, 1.0)
     x2 = x * x
     return _fresnel_select(r0 + (1.0 - r0) * x2 * x2 * x, index_matched, total_internal_reflection)
@@ -515,9 +536,9 @@ def transmitted_radiance_scale(cos_i, n1, n2):
     -------
     ndarray (...) float64 >= 0.
     """
-    R = fresnel_exact(cos_i, n1, n2)
+    ts2, tp2, _, _ = _fresnel_amplitudes(cos_i, n1, n2, transmittance=True)
     ratio = _f64(n2) / _f64(n1)
-    return (1.0 - R) * ratio * ratio
+    return (0.5 * (ts2 + tp2) * ratio) * ratio
 
 
 def critical_angle(n1, n2):
@@ -906,12 +927,17 @@ def absorption_sigma(color, depth):
     return np.maximum(-np.log(clamped), 0.0) / _per_channel("color", c, depth)
 
 
+BEER_LAMBERT_MAX_PATH = 3.0e38
+"""Path lengths are capped here (a finite float32), so no medium transmits everything along any path."""
+
+
 def beer_lambert(sigma, d):
     """Beer-Lambert transmittance ``T = exp(-min(sigma * max(d, 0), 80))`` per channel.
 
     ``d < 0`` (rasterisation noise) counts as 0, so ``d = 0`` and ``sigma = 0`` give
     T = 1 exactly; the cap at 80 keeps T a normal float32 (exp(-88) is denormal).
-    ``sigma = 0`` gives 1 even for ``d = inf``.  The GLSL chunk does the same.
+    ``d`` is capped at ``BEER_LAMBERT_MAX_PATH`` = 3e38, so ``sigma = 0`` (no medium) gives
+    T = 1 even for ``d = inf``: exp(-0 * inf) is defined as 1.  The GLSL chunk does the same.
 
     Source: Beer-Lambert law; PHYSICS.md section 5.
 
@@ -925,11 +951,10 @@ def beer_lambert(sigma, d):
     ndarray float64 in [exp(-80), 1], shape of sigma broadcast with d.
     """
     sigma = _non_negative("sigma", sigma, "an absorption coefficient; clamp colours with absorption_sigma")
-    d = np.maximum(_f64(d), 0.0)
+    d = np.minimum(np.maximum(_f64(d), 0.0), BEER_LAMBERT_MAX_PATH)
     d = _per_channel("sigma", sigma, d)
-    with np.errstate(over="ignore", invalid="ignore"):
-        x = np.where(sigma > 0.0, sigma * d, 0.0)
-    return np.exp(-np.minimum(x, BEER_LAMBERT_MAX_EXPONENT))
+    with np.errstate(over="ignore"):
+        return np.exp(-np.minimum(sigma * d, BEER_LAMBERT_MAX_EXPONENT))
 
 
 # ----------------------------------------------------------------------------
@@ -1037,7 +1062,9 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ``A = (1 + F_dr)/(1 - F_dr)``, ``d_{r,v} = sqrt(r^2 + z_{r,v}^2)``,
     ``R_d = alpha'/(4 pi) [z_r (1 + sigma_tr d_r) e^(-sigma_tr d_r)/d_r^3
     + z_v (1 + sigma_tr d_v) e^(-sigma_tr d_v)/d_v^3]``.
-    Finite at r = 0 (z_r > 0); sigma_a = 0 is fine.
+    Finite at r = 0 (z_r > 0); sigma_a = 0 is fine. Evaluated in units of z_r, as the GLSL
+    (no z_r^3 to overflow for a thin medium); no medium (sigma_a + sigma_s' = 0) and
+    ``r sigma_t' > 1e18`` give 0.
 
     Source: Jensen, Marschner, Levoy & Hanrahan 2001, SIGGRAPH; PHYSICS.md section 8.
 
@@ -1045,7 +1072,7 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ----------
     r : array_like (...), float64, length (same unit as 1/sigma), distance on the surface.
     sigma_a : array_like (...), float64, 1/length, >= 0.
-    sigma_s_prime : array_like (...), float64, 1/length, >= 0; sigma_a + sigma_s' > 0.
+    sigma_s_prime : array_like (...), float64, 1/length, >= 0 (both 0: no medium, R_d = 0).
     eta : array_like (...), float64, unitless, relative index in [1, 3].
 
     Returns
@@ -1053,17 +1080,24 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ndarray (...) float64 >= 0, 1/length^2.
     """
     r = _f64(r)
-    alpha = reduced_albedo(sigma_a, sigma_s_prime)
-    sigma_t = _f64(sigma_a) + _f64(sigma_s_prime)
+    sigma_a = _non_negative("sigma_a", sigma_a, "an absorption coefficient")
+    sigma_s_prime = _non_negative("sigma_s_prime", sigma_s_prime, "a scattering coefficient")
+    sigma_t = sigma_a + sigma_s_prime
+    medium = sigma_t > 0.0
+    st = np.where(medium, sigma_t, 1.0)
+    alpha = np.where(medium, sigma_s_prime / st, 0.0)
     A = _dipole_a(eta)
-    sigma_tr = np.sqrt(3.0 * _f64(sigma_a) * sigma_t)
-    z_r = 1.0 / sigma_t
-    z_v = z_r * (1.0 + 4.0 / 3.0 * A)
-    d_r = np.sqrt(r * r + z_r * z_r)
-    d_v = np.sqrt(r * r + z_v * z_v)
-    real = z_r * (1.0 + sigma_tr * d_r) * np.exp(-sigma_tr * d_r) / (d_r * d_r * d_r)
-    virtual = z_v * (1.0 + sigma_tr * d_v) * np.exp(-sigma_tr * d_v) / (d_v * d_v * d_v)
-    return alpha / (4.0 * math.pi) * (real + virtual)
+    tau = np.sqrt(3.0 * np.where(medium, sigma_a / st, 0.0))   # sigma_tr / sigma_t' = sqrt(3 (1 - alpha'))
+    zv = 1.0 + 4.0 / 3.0 * A                               # z_v / z_r
+    rho = np.abs(r) * st                                   # r / z_r
+    far = rho > 1e18
+    rho = np.where(far, 0.0, rho)
+    d_r = np.sqrt(rho * rho + 1.0)
+    d_v = np.sqrt(rho * rho + zv * zv)
+    real = (1.0 + tau * d_r) * np.exp(-tau * d_r) / (d_r * d_r * d_r)
+    virtual = zv * (1.0 + tau * d_v) * np.exp(-tau * d_v) / (d_v * d_v * d_v)
+    rd = alpha * st / (4.0 * math.pi) * st * (real + virtual)
+    return np.where(medium & ~far, rd, 0.0)
 
 
 def dipole_total_reflectance(alpha_prime, eta):

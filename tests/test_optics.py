@@ -474,8 +474,7 @@ def test_dipole_hard_cases():
     assert 0.0 < o.dipole_total_reflectance(0.9, 1.3) < 1.0
     with pytest.raises(ValueError, match="sigma_a"):
         o.dipole_rd(0.5, -0.1, 1.0, 1.3)
-    with pytest.raises(ValueError, match="> 0"):
-        o.dipole_rd(0.5, 0.0, 0.0, 1.3)
+    assert o.dipole_rd(0.5, 0.0, 0.0, 1.3) == 0.0   # no medium: nothing scatters back (GLSL: 0 too)
     assert o.scattering_albedo(1.0, 3.0) == pytest.approx(0.75)  # scattering over extinction
 
 

@@ -2,9 +2,13 @@
 // derived on the CPU in float64 from the user's colour at a depth, sigma = -ln(color) / depth.
 // sigma * d is capped at 80 so T stays a normal float (exp(-88) is already denormal);
 // d < 0 from depth precision is clamped to 0, so zero thickness gives T = 1 exactly.
+// d is also capped at 3e38 (finite), so no medium (sigma = 0) transmits everything even along an
+// infinite path: exp(-0 * inf) is defined here as 1, in GLSL and in the twin (0 * inf would be
+// NaN, and min() with NaN is undefined).
 
 vec3 beer_lambert(vec3 sigma, float d) {
-    return exp(-min(sigma * max(d, 0.0), vec3(80.0)));
+    float s = min(max(d, 0.0), 3.0e38);
+    return exp(-min(sigma * s, vec3(80.0)));
 }
 
 // The slide's "user specifies the transmittance colour T at a depth" (statement 7):

@@ -5,24 +5,29 @@
 //   "absorption over scattering" is wrong, statement 9), sigma_tr = sqrt(3 sigma_a sigma_t'),
 //   z_r = 1/sigma_t', z_v = z_r (1 + 4A/3), A = (1 + F_dr)/(1 - F_dr), d = sqrt(r^2 + z^2),
 //   F_dr = -1.440/eta^2 + 0.710/eta + 0.668 + 0.0636 eta (fitted for 1 <= eta <= 3).
-// Finite at r = 0 (z_r > 0); sigma_a = 0 gives sigma_tr = 0, still integrable. sigma_t' = 0 (a
-// vacuum) has no albedo: the CPU rejects it, the GLSL keeps it finite.
+// Finite at r = 0 (z_r > 0); sigma_a = 0 gives sigma_tr = 0, still integrable. Evaluated in units
+// of z_r = 1/sigma_t' (rho = r sigma_t', tau = sigma_tr/sigma_t' = sqrt(3 sigma_a/sigma_t')):
+//   R_d = alpha' sigma_t'^2/(4 pi) [(1 + tau dr) e^(-tau dr)/dr^3 + zv (1 + tau dv) e^(-tau dv)/dv^3],
+//   dr = sqrt(rho^2 + 1), dv = sqrt(rho^2 + zv^2), zv = 1 + 4A/3,
+// so no z_r^3 or d^3 overflows for a thin medium. sigma_t' = 0 (no medium, nothing scatters back)
+// gives 0, as the twin does; so does rho beyond 1e18 (R_d < 1e-54 sigma_t'^2 there).
 
 float jensen_fdr(float eta) {
     return -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
 }
 
 float dipole_rd(float r, float sigma_a, float sigma_s_prime, float eta) {
-    float sigma_t = max(sigma_a + sigma_s_prime, 1e-30);
+    float sigma_t = sigma_a + sigma_s_prime;
+    float rho = abs(r) * sigma_t;
+    if (!(sigma_t > 0.0) || rho > 1e18) return 0.0;
     float alpha = sigma_s_prime / sigma_t;
     float f = jensen_fdr(eta);
     float A = (1.0 + f) / (1.0 - f);
-    float sigma_tr = sqrt(3.0 * sigma_a * sigma_t);
-    float z_r = 1.0 / sigma_t;
-    float z_v = z_r * (1.0 + 4.0 / 3.0 * A);
-    float d_r = sqrt(r * r + z_r * z_r);
-    float d_v = sqrt(r * r + z_v * z_v);
-    float real_source = z_r * (1.0 + sigma_tr * d_r) * exp(-sigma_tr * d_r) / (d_r * d_r * d_r);
-    float virtual_source = z_v * (1.0 + sigma_tr * d_v) * exp(-sigma_tr * d_v) / (d_v * d_v * d_v);
-    return alpha / (4.0 * 3.14159265358979323846) * (real_source + virtual_source);
+    float tau = sqrt(3.0 * sigma_a / sigma_t);           // sqrt(3 (1 - alpha')), without cancelling
+    float zv = 1.0 + 4.0 / 3.0 * A;
+    float dr = sqrt(rho * rho + 1.0);
+    float dv = sqrt(rho * rho + zv * zv);
+    float real_source = (1.0 + tau * dr) * exp(-tau * dr) / (dr * dr * dr);
+    float virtual_source = zv * (1.0 + tau * dv) * exp(-tau * dv) / (dv * dv * dv);
+    return alpha * sigma_t / (4.0 * 3.14159265358979323846) * sigma_t * (real_source + virtual_source);
 }

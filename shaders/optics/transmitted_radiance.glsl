@@ -5,7 +5,13 @@
 // leaving (1 - R_in)(1 - R_out). Zero under total internal reflection.
 #include "optics/fresnel.glsl"
 
+// 1 - R is formed as a product ((ts^2 + tp^2)/2, optics/fresnel_amplitudes.glsl), so a huge index
+// ratio gives its large finite value, not (1 - 1) * inf.
 float transmitted_radiance_scale(float cos_i, float n1, float n2) {
+    float rs, rp, ts2, tp2;
+    int state;
+    fresnel_amplitudes(cos_i, n1, n2, rs, rp, ts2, tp2, state);
+    if (state == 1) return 0.0;                           // total internal reflection
     float ratio = n2 / n1;
-    return (1.0 - fresnel_exact(cos_i, n1, n2)) * ratio * ratio;
+    return (0.5 * (ts2 + tp2) * ratio) * ratio;
 }
