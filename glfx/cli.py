@@ -6,6 +6,7 @@ capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -97,7 +98,7 @@ def read_image(path: Path):
     try:
         if path.suffix.lower() != ".npy" or not path.is_file():
             return gio.read_image(path)
-        img = np.load(path, allow_pickle=False)
+        img = gio.read_npy(path)
     except (ValueError, FileNotFoundError) as e:
         raise UsageError(str(e)) from None
     if img.dtype.kind != "f" or img.ndim not in (2, 3) or (img.ndim == 3 and img.shape[-1] not in (3, 4)):
@@ -268,8 +269,19 @@ def _positive_int(s):
     return v
 
 
+def _finite_float(s):
+    try:
+        v = float(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of stops, got {s!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"exposure must be a finite number of stops, got {s!r} "
+                                         "(nan or inf would make every pixel black or white)")
+    return v
+
+
 def _tone_args(p):
-    p.add_argument("--exposure", type=float, default=0.0, help="stops applied before tone mapping (default 0)")
+    p.add_argument("--exposure", type=_finite_float, default=0.0, help="stops applied before tone mapping (default 0)")
     p.add_argument("--operator", choices=("clip", "reinhard"), default="clip", help="tone map for PNG output")
 
 
@@ -332,6 +344,10 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in GRADING:
         return run_grading(argv[0], argv[1:])
+    # "--exposure -inf": argparse would take "-inf" for an option; glue the value to its flag
+    argv = [f"{a}={argv[i + 1]}" if a == "--exposure" and i + 1 < len(argv) and argv[i + 1].startswith("-")
+            else a for i, a in enumerate(argv)
+            if not (i > 0 and argv[i - 1] == "--exposure" and a.startswith("-"))]
     ap = build_parser()
     args = ap.parse_args(argv)
     try:

@@ -597,9 +597,38 @@ def upload_cube(ctx, faces):
 
 
 def upload(ctx, env):
-    """The texture of an environment map as it is (``None`` for procedural environments)."""
+    """The texture of an environment map as it is (``None`` for procedural environments).
+
+    Raises
+    ------
+    glfx.errors.LimitError
+        When the map is larger than GL_MAX_TEXTURE_SIZE (GL_MAX_CUBE_MAP_TEXTURE_SIZE for a cube).
+    """
+    from . import context
     up = {"latlong": upload_latlong, "cube": upload_cube, "sphere": upload_sphere}
-    return up[env.kind](ctx, env.data) if env.kind in up else None
+    if env.kind not in up:
+        return None
+    shape = env.data.shape
+    limit = "GL_MAX_CUBE_MAP_TEXTURE_SIZE" if env.kind == "cube" else "GL_MAX_TEXTURE_SIZE"
+    context.check_limit(ctx, limit, max(shape[-3:-1]),
+                        f"the {env.kind} environment map {env.name!r} ({shape[-2]}x{shape[-3]} texels)",
+                        "downsample the image before making the Environment (e.g. env[::2, ::2])")
+    return gpu_alloc(f"the {env.kind} environment map {env.name!r}", int(np.prod(shape[-3:-1])) * 12
+                     * (6 if env.kind == "cube" else 1), lambda: up[env.kind](ctx, env.data))
+
+
+def gpu_alloc(what, nbytes, make, hint=""):
+    """``make()``, turning the driver's refusal (out of memory, an incomplete framebuffer) into a
+    LimitError that says what could not be allocated and how big it was."""
+    import moderngl
+    from .errors import LimitError
+    try:
+        return make()
+    except moderngl.Error as e:
+        size = f"{nbytes / 2**30:.3g} GiB" if nbytes >= 2**30 else f"{nbytes / 2**20:.3g} MiB"
+        raise LimitError(f"{what} needs {size} of GPU memory and this driver could not allocate it "
+                         f"({str(e).strip()[:120]})" + (f"; {hint}" if hint else ""),
+                         limit="GPU memory", needed=nbytes) from None
 
 
 def _set(prog, **values):
@@ -695,17 +724,24 @@ def bake(ctx, env, target, size, *, view=None, source_tex=None, source_view=None
 
 
 def _bake_into(ctx, prog, target, size):
+    from . import context
+    option = "cube_size" if target == "cube" else "envmap_size"
     if target != "cube":
         wh = (2 * size, size) if target == "latlong" else (size, size)
-        tex = ctx.texture(wh, 4, dtype="f4")
+        context.check_limit(ctx, "GL_MAX_TEXTURE_SIZE", wh[0], f"the {wh[0]}x{wh[1]} {target} map ({option}={size})",
+                            f"lower {option}")
+        what = f"the {wh[0]}x{wh[1]} RGBA32F {target} map ({option}={size})"
+        tex, fbo = gpu_alloc(what, wh[0] * wh[1] * 16, lambda: _texture_and_fbo(ctx, wh),
+                             f"lower {option} (each halving needs a quarter of the memory)")
         _set(prog, u_target_size=(float(wh[0]), float(wh[1])))
-        fbo = ctx.framebuffer([tex])
         _fullscreen(ctx, prog, fbo, wh)
         fbo.release()
         return tex
-    tex = ctx.texture_cube((size, size), 4, dtype="f4")
-    face_tex = ctx.texture((size, size), 4, dtype="f4")
-    fbo = ctx.framebuffer([face_tex])
+    context.check_limit(ctx, "GL_MAX_CUBE_MAP_TEXTURE_SIZE", size, f"the cube map ({option}={size})", f"lower {option}")
+    what = f"the {size}x{size} RGBA32F cube map ({option}={size})"
+    tex = gpu_alloc(what, size * size * 16 * 6, lambda: ctx.texture_cube((size, size), 4, dtype="f4"),
+                    f"lower {option}")
+    face_tex, fbo = gpu_alloc(what, size * size * 16, lambda: _texture_and_fbo(ctx, (size, size)), f"lower {option}")
     _set(prog, u_target_size=(float(size), float(size)))
     for face, (ma, s, t) in enumerate(CUBE_FACES):
         _set(prog, u_face_major=ma, u_face_s=s, u_face_t=t)
@@ -714,6 +750,15 @@ def _bake_into(ctx, prog, target, size):
     fbo.release()
     face_tex.release()
     return tex
+
+
+def _texture_and_fbo(ctx, wh):
+    tex = ctx.texture(wh, 4, dtype="f4")
+    try:
+        return tex, ctx.framebuffer([tex])
+    except Exception:
+        tex.release()
+        raise
 
 
 def read_texture(tex):

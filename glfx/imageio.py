@@ -64,7 +64,9 @@ def read_image(path) -> np.ndarray:
     Raises
     ------
     ValueError
-        Unknown extension, an unreadable layout, or a ``.npy`` of integers.
+        Unknown extension, a file that is not a valid image of its kind (damaged, empty, another
+        format; the message names the file), an unreadable layout, or a ``.npy`` of integers or
+        of Python objects (never unpickled).
     FileNotFoundError
         No such file.
     """
@@ -72,20 +74,63 @@ def read_image(path) -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"no image file {str(p)!r}")
-    if ext == ".npy":
-        return _read_npy(p)
-    if ext == ".exr":
-        return _read_exr(p)
-    import imagecodecs
-    data = p.read_bytes()
-    if ext == ".hdr":
-        return _rgb(imagecodecs.rgbe_decode(data), p)
-    img = imagecodecs.png_decode(data) if ext == ".png" else imagecodecs.jpeg8_decode(data)
-    return _decode_srgb(img, p)
+    try:
+        if ext == ".npy":
+            return _read_npy(p)
+        if ext == ".exr":
+            return _read_exr(p)
+        import imagecodecs
+        data = p.read_bytes()
+        if ext == ".hdr":
+            return _rgb(_decode(imagecodecs.rgbe_decode, data, p, "Radiance RGBE (.hdr)"), p)
+        img = _decode(imagecodecs.png_decode, data, p, "PNG") if ext == ".png" else \
+            _decode(imagecodecs.jpeg8_decode, data, p, "JPEG")
+        return _decode_srgb(img, p)
+    except UnreadableImage as e:
+        raise ValueError(str(e)) from None
+
+
+class UnreadableImage(Exception):
+    """Internal: a decoder failed; re-raised as a ValueError naming the file (not the library)."""
+
+
+def _decode(fn, data, p, kind):
+    if not data:
+        raise UnreadableImage(f"{p}: cannot read it: the file is empty (not a valid {kind} file)")
+    try:
+        return fn(data)
+    except Exception as e:  # noqa: BLE001 - imagecodecs raises its own types, ValueError, UnicodeDecodeError
+        raise UnreadableImage(f"{p}: cannot read it: not a valid {kind} file, or a damaged one "
+                              f"({type(e).__name__}: {str(e).strip()[:120]})") from None
+
+
+def load_npy(p, what="image"):
+    """``numpy.load`` of an untrusted file: never unpickles; a bad file is a ValueError naming it."""
+    p = Path(p)
+    try:
+        a = np.load(p, allow_pickle=False)
+    except ValueError as e:
+        why = ("it holds Python objects (pickled data), which glfx never loads from a file"
+               if "pickle" in str(e) else f"not a valid .npy file, or a damaged one ({str(e).strip()[:120]})")
+        raise UnreadableImage(f"{p}: cannot read it as an {what}: {why}") from None
+    except (OSError, EOFError) as e:
+        raise UnreadableImage(f"{p}: cannot read it as an {what}: not a valid .npy file "
+                              f"({type(e).__name__}: {str(e).strip()[:120]})") from None
+    if not isinstance(a, np.ndarray):
+        raise UnreadableImage(f"{p}: cannot read it as an {what}: a .npz archive, not one array")
+    return a
+
+
+def read_npy(p, what="image"):
+    """:func:`load_npy` raising ValueError (for callers outside this module)."""
+    try:
+        return load_npy(p, what)
+    except UnreadableImage as e:
+        raise ValueError(str(e)) from None
 
 
 def _read_npy(p):
-    a = np.load(p, allow_pickle=False)
+    a = load_npy(p)
     if a.dtype.kind != "f":
         raise ValueError(f"{p}: a .npy image holds linear float radiance; got dtype {a.dtype} "
                          "(save 8-bit pictures as .png, which is sRGB-decoded on reading)")
@@ -94,8 +139,12 @@ def _read_npy(p):
 
 def _read_exr(p):
     import OpenEXR
-    with OpenEXR.File(str(p), separate_channels=True) as f:
-        ch = {k: v.pixels for k, v in f.channels().items()}
+    try:
+        with OpenEXR.File(str(p), separate_channels=True) as f:
+            ch = {k: v.pixels for k, v in f.channels().items()}
+    except Exception as e:  # noqa: BLE001 - OpenEXR raises RuntimeError for any unreadable file
+        raise UnreadableImage(f"{p}: cannot read it: not a valid OpenEXR file, or a damaged one "
+                              f"({type(e).__name__}: {str(e).strip()[:120]})") from None
     if all(c in ch for c in "RGB"):
         return _rgb(np.stack([ch["R"], ch["G"], ch["B"]], -1), p)
     if "Y" in ch:

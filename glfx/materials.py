@@ -34,13 +34,29 @@ def _positive(name, v):
     return f
 
 
+IOR_RANGE = (1e-3, 1e3)
+"""Absolute indices a Glass accepts. Real dielectrics lie between 1 and about 4; beyond this range
+float32 shading (the radiance scale (n2/n1)^2, products of indices) loses the result."""
+ABSORPTION_DEPTH_RANGE = (1e-6, 1e6)
+"""World units: outside it the absorption coefficient -ln(colour)/depth leaves float32's range."""
+
+
+def _ior(name, v):
+    f = _positive(name, v)
+    lo, hi = IOR_RANGE
+    if not lo <= f <= hi:
+        raise ValueError(f"{name} must be in [{lo:g}, {hi:g}]; got {v!r}: real dielectrics lie between 1 and about 4, "
+                         "and beyond this range float32 shading overflows ((n2/n1)^2, products of indices)")
+    return f
+
+
 class Glass(Material):
     """A clear or coloured dielectric.
 
     Parameters
     ----------
     ior : float, str or (r, g, b), default 1.5
-        Absolute index of refraction (air = 1.0, > 0). A catalogue name (``"bk7"``,
+        Absolute index of refraction (air = 1.0), in [0.001, 1000] (:data:`IOR_RANGE`). A catalogue name (``"bk7"``,
         ``"fused_silica"``, ``"sf11"``, ``"water"``, ``"diamond"``) gives a dispersive glass;
         an ``(r, g, b)`` triple is the slide's per-channel index, used as is.
     absorption_color : (r, g, b) or "#rrggbb", optional
@@ -48,7 +64,7 @@ class Glass(Material):
         in (0, 1]. A hex string is an sRGB picker colour and is linearised first. 0 is clamped
         to 1e-4 with a warning; > 1 is rejected. ``None`` means no absorption.
     absorption_depth : float, default 1.0
-        World units, > 0.
+        World units, in [1e-6, 1e6].
     abbe : float, optional
         Abbe number V_d > 0: with a numeric ``ior`` >= 1 (taken as n_d) it gives dispersion by the
         glTF KHR_materials_dispersion model.
@@ -65,13 +81,13 @@ class Glass(Material):
             self.glass = ior
             self.ior_rgb = None
         elif isinstance(ior, (tuple, list, np.ndarray)):
-            v = [_positive("Glass ior component", x) for x in ior]
+            v = [_ior("Glass ior component", x) for x in ior]
             if len(v) != 3:
                 raise ValueError(f"Glass ior as a colour needs 3 values (r, g, b); got {len(v)}")
             self.ior_rgb = tuple(v)
         else:
             self.ior_rgb = None
-            self._nd = _positive("Glass ior", ior)
+            self._nd = _ior("Glass ior", ior)
         self.ior = ior if not isinstance(ior, (list, np.ndarray)) else tuple(ior)
         self.abbe = None if abbe is None else _positive("Glass abbe", abbe)
         if self.abbe is not None and (self.glass is not None or self.ior_rgb is not None):
@@ -81,6 +97,10 @@ class Glass(Material):
             raise ValueError(f"Glass ior={ior!r} with abbe needs ior >= 1: the KHR_materials_dispersion model "
                              "n(lambda) = n_d + (n_d - 1)/V_d (...) reverses the dispersion below 1")
         self.absorption_depth = _positive("Glass absorption_depth", absorption_depth)
+        lo, hi = ABSORPTION_DEPTH_RANGE
+        if not lo <= self.absorption_depth <= hi:
+            raise ValueError(f"Glass absorption_depth must be in [{lo:g}, {hi:g}] world units; got {absorption_depth!r}: "
+                             "the absorption coefficient -ln(colour)/depth would leave float32's range")
         self.absorption_color = None
         if absorption_color is not None:
             self.absorption_color = _absorption_color(absorption_color)
@@ -178,7 +198,10 @@ class Diffuse(Material):
 
 
 def _unit_color(name, c):
-    a = np.asarray(c, np.float64)
+    try:
+        a = np.asarray(c, np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be 3 finite values in [0, 1]; got {c!r}") from None
     if a.shape != (3,) or not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a > 1):
         raise ValueError(f"{name} must be 3 finite values in [0, 1]; got {c!r}")
     return tuple(float(x) for x in a)

@@ -350,7 +350,43 @@ def validate_mesh(mesh):
                          f"(first: vertex {int(np.argmax(bad))}); fix or remove them before rendering")
     if faces.min() < 0 or faces.max() >= len(vertices):
         raise ValueError(f"mesh faces index vertices outside 0..{len(vertices) - 1}")
-    return _drop_zero_area(mesh)
+    return _fix_orientation(_drop_duplicates(_drop_zero_area(mesh)))
+
+
+def _drop_duplicates(mesh):
+    """Return ``mesh`` without repeated faces (the same three vertices), warning if any were
+    dropped: a doubled face would count twice in thickness and peeling."""
+    key = np.sort(np.asarray(mesh.faces), axis=1)
+    _, first = np.unique(key, axis=0, return_index=True)
+    if len(first) == len(key):
+        return mesh
+    keep = np.sort(first)
+    warnings.warn(f"validate_mesh: dropped {len(key) - len(keep)} duplicated face(s) of {len(key)} "
+                  "(each would be crossed twice by thickness and peeling)", stacklevel=4)
+    cleaned = trimesh.Trimesh(mesh.vertices.copy(), mesh.faces[keep], process=False)
+    cleaned.metadata.update(mesh.metadata)
+    return cleaned
+
+
+def _fix_orientation(mesh):
+    """Make the winding consistent and, for a closed mesh, outward (positive volume), warning
+    when it changes: absorbing glass tells entering from leaving by the facing of each face."""
+    fixed = mesh
+    if not mesh.is_winding_consistent:
+        fixed = mesh.copy()
+        trimesh.repair.fix_winding(fixed)
+        if fixed.is_winding_consistent:
+            warnings.warn("validate_mesh: the mesh's faces were wound inconsistently; they were made consistent "
+                          "(trimesh.repair.fix_winding)", stacklevel=4)
+        else:
+            warnings.warn("validate_mesh: the mesh's faces are wound inconsistently and it is not a manifold glfx "
+                          "can repair; absorbing glass may be wrong where faces face inward", stacklevel=4)
+    if fixed.is_watertight and fixed.is_winding_consistent and fixed.volume < 0:
+        fixed = fixed.copy() if fixed is mesh else fixed
+        fixed.invert()
+        warnings.warn("validate_mesh: the closed mesh was wound inside out (negative volume); its faces were "
+                      "flipped to face outward", stacklevel=4)
+    return fixed
 
 
 def _drop_zero_area(mesh):
@@ -402,4 +438,24 @@ def load(path_or_name, **kwargs):
         raise TypeError(f"keyword arguments apply only to built-in meshes {BUILTIN_NAMES}")
     if not os.path.isfile(name):
         raise FileNotFoundError(f"no mesh file {name!r}, and it is not a built-in mesh {BUILTIN_NAMES}")
-    return validate_mesh(trimesh.load(name, force="mesh"))
+    return validate_mesh(_read_mesh_file(name))
+
+
+def _read_mesh_file(name):
+    """``trimesh.load`` of an untrusted file: whatever goes wrong is a ValueError naming the file."""
+    ext = os.path.splitext(name)[1].lower().lstrip(".")
+    known = set(trimesh.available_formats())
+    if ext not in known:
+        raise ValueError(f"{name}: cannot read a mesh from it: unknown mesh format {ext or '(none)'!r}; "
+                         f"known: {', '.join(sorted(known))}")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            mesh = trimesh.load(name, force="mesh")
+    except Exception as e:  # noqa: BLE001 - trimesh's readers raise anything (IndexError, ModuleNotFoundError...)
+        raise ValueError(f"{name}: cannot read a mesh from it: not a valid .{ext} file, or a damaged one "
+                         f"({type(e).__name__}: {str(e).strip()[:120]})") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError(f"{name}: no triangles could be read from it: not a valid .{ext} file, or one without "
+                         "faces")
+    return mesh

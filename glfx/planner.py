@@ -9,6 +9,7 @@ materials call for, and a new effect adds passes by registering itself (in a mod
 from __future__ import annotations
 
 import importlib
+import math
 import pkgutil
 from dataclasses import dataclass, field
 
@@ -32,14 +33,20 @@ class Option:
                 raise ValueError(f"option {self.name}={value!r} is not one of {', '.join(map(repr, self.choices))}"
                                  f" ({self.doc})")
             return value
+        what = "an integer" if self.kind is int else f"a {self.kind.__name__}"
         if isinstance(value, bool):   # int(True) == 1 would slip through the range check
-            raise ValueError(f"option {self.name} must be a {self.kind.__name__}; got {value!r}")
+            raise ValueError(f"option {self.name} must be {what}, not a bool; got {value!r}")
+        if isinstance(value, str) and self.kind is not str:
+            raise ValueError(f"option {self.name} must be {what}, not a string; got {value!r}")
         try:
             v = self.kind(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"option {self.name} must be a {self.kind.__name__}; got {value!r}") from None
+        except (TypeError, ValueError, OverflowError):   # int(inf) overflows, int(nan) is a ValueError
+            raise ValueError(f"option {self.name} must be {'a finite number' if self.kind is float else what} "
+                             f"in [{self.low}, {self.high}]; got {value!r}") from None
         if self.kind is int and v != value:
             raise ValueError(f"option {self.name} must be an integer; got {value!r}")
+        if self.kind is float and not math.isfinite(v):
+            raise ValueError(f"option {self.name} must be a finite number; got {value!r}")
         if (self.low is not None and v < self.low) or (self.high is not None and v > self.high):
             raise ValueError(f"option {self.name}={value!r} is outside [{self.low}, {self.high}] ({self.doc})")
         return v

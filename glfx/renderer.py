@@ -92,8 +92,7 @@ class GpuMesh:
     """
 
     def __init__(self, ctx, mesh):
-        import trimesh
-        m = trimesh.graph.smooth_shade(mesh, angle=np.radians(30)) if len(mesh.faces) else mesh
+        m = _smooth_shaded(mesh)
         v = np.asarray(m.vertices, np.float32)
         n = np.asarray(m.vertex_normals, np.float32)
         self.shaded = m
@@ -136,6 +135,26 @@ class GpuMesh:
         self.ibo.release()
 
 
+def _smooth_shaded(mesh):
+    """The mesh split at creases sharper than 30 degrees, with vertex normals.
+
+    trimesh's tolerances are absolute (faces below about 1e-12 of area get zero normals, vertices
+    within 1e-8 merge), so a mesh far from unit size is shaded at unit size and scaled back:
+    normals do not depend on scale, and a sphere of radius 1e-7 shades like one of radius 1."""
+    import trimesh
+    if not len(mesh.faces):
+        return mesh
+    size = float(np.ptp(np.asarray(mesh.vertices), axis=0).max())
+    if 1e-3 <= size <= 1e3 or size == 0.0:
+        return trimesh.graph.smooth_shade(mesh, angle=np.radians(30))
+    unit = trimesh.Trimesh(np.asarray(mesh.vertices, np.float64) / size, mesh.faces, process=False)
+    m = trimesh.graph.smooth_shade(unit, angle=np.radians(30))
+    normals = np.asarray(m.vertex_normals, np.float64).copy()
+    out = trimesh.Trimesh(np.asarray(m.vertices) * size, m.faces, process=False)
+    out.vertex_normals = normals
+    return out
+
+
 # ----------------------------------------------------------------------------- frame
 
 class Frame:
@@ -170,9 +189,17 @@ class Frame:
             dep = self.ctx.depth_texture((w, h)) if depth else None
             if dep is not None:
                 dep.compare_func = ""
-            fbo = self.ctx.framebuffer([tex], dep)
+            try:
+                fbo = self.ctx.framebuffer([tex], dep)
+            except Exception:
+                _release([tex, dep])
+                raise
             return {"tex": tex, "depth": dep, "fbo": fbo}
-        return self.cache.get(key, build)
+
+        from .envmaps import gpu_alloc
+        nbytes = w * h * (components * int(dtype[1:]) + (4 if depth else 0))
+        return self.cache.get(key, lambda: gpu_alloc(f"the {w}x{h} render target {name!r}", nbytes, build,
+                                                      "render a smaller image"))
 
     def mesh(self, index):
         obj = self.scene.objects[index]

@@ -21,7 +21,10 @@ in float32, whose squares of lengths overflow beyond about 1.8e19."""
 
 
 def _vec3(name, v):
-    a = np.asarray(v, dtype=np.float64)
+    try:
+        a = np.asarray(v, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be 3 numbers (x, y, z); got {v!r}") from None
     if a.shape != (3,):
         raise ValueError(f"{name} must be 3 numbers (x, y, z); got {v!r}")
     if not np.all(np.isfinite(a)):
@@ -65,7 +68,12 @@ class Camera:
         if np.linalg.norm(np.cross(f, up / np.linalg.norm(up))) < 1e-9:
             raise ValueError(f"Camera up {tuple(up)} is parallel to the view direction {tuple(f)}: "
                              "the image's horizontal axis is undefined; pick another up vector")
-        fov = float(self.fov_y)
+        if isinstance(self.fov_y, bool):
+            raise ValueError(f"Camera fov_y must be a number of degrees in (0, 180); got {self.fov_y!r}")
+        try:
+            fov = float(self.fov_y)
+        except (TypeError, ValueError):
+            raise ValueError(f"Camera fov_y must be a number of degrees in (0, 180); got {self.fov_y!r}") from None
         if not (0.0 < fov < 180.0) or not math.isfinite(fov):
             raise ValueError(f"Camera fov_y must be in (0, 180) degrees; got {self.fov_y!r}")
         object.__setattr__(self, "eye", tuple(eye))
@@ -241,7 +249,10 @@ class Object:
 
 def _check_transform(transform) -> np.ndarray:
     """A finite, affine, invertible 4x4 object-to-world matrix (float64)."""
-    t = np.eye(4) if transform is None else np.asarray(transform, np.float64)
+    try:
+        t = np.eye(4) if transform is None else np.asarray(transform, np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"Object transform must be a finite 4x4 matrix of numbers; got {transform!r}") from None
     if t.shape != (4, 4) or not np.all(np.isfinite(t)):
         raise ValueError(f"Object transform must be a finite 4x4 matrix; got shape {t.shape}")
     if not np.array_equal(t[3], [0.0, 0.0, 0.0, 1.0]):
@@ -331,6 +342,10 @@ class Scene:
             raise TypeError(f"Scene camera must be a glfx.Camera; got {type(self.camera).__name__}")
         if not isinstance(self.environment, Environment):
             raise TypeError(f"Scene environment must be a glfx.Environment; got {type(self.environment).__name__}")
+        if isinstance(self.objects, (str, bytes)) or not hasattr(self.objects, "__iter__"):
+            raise TypeError(f"Scene objects must be a list of glfx.Object; got {type(self.objects).__name__}")
+        if isinstance(self.lights, (str, bytes)) or not hasattr(self.lights, "__iter__"):
+            raise TypeError(f"Scene lights must be a list of glfx.Light; got {type(self.lights).__name__}")
         self.objects = list(self.objects)
         for o in self.objects:
             if not isinstance(o, Object):

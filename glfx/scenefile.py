@@ -168,7 +168,8 @@ def _environment(w, e, base):
         return w.call(key, Environment.procedural, value)
     p = _resolve(w, key, value, base)
     if p.suffix.lower() == ".npy":
-        return w.call(key, getattr(Environment, kind), np.load(p), name=p.stem)
+        from .imageio import read_npy
+        return w.call(key, getattr(Environment, kind), w.call(key, read_npy, p, "environment map"), name=p.stem)
     return w.call(key, Environment.load, p, kind)
 
 

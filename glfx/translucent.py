@@ -58,6 +58,10 @@ def _number(name, v, lo=None, hi=None, lo_open=False, hi_open=False, why=""):
     return f
 
 
+SIGMA_MAX = 1e6
+"""Largest sigma_a or sigma_s accepted (1 / world unit): the dipole squares sigma_t' in float32."""
+
+
 def _rgb(name, v, lo=0.0, hi=None, why=""):
     try:
         a = np.asarray(v, np.float64)
@@ -114,8 +118,10 @@ class Translucent(Material):
     def __init__(self, albedo=None, sigma_a=(0.05, 0.2, 0.6), sigma_s=8.0, g=0.0, ior=1.3, wrap=0.5,
                  scatter_color=None, scatter_width=0.3, distortion=0.2, power=4.0, scale=1.0, ambient=0.0,
                  name=None):
-        self.sigma_a = _rgb("sigma_a", sigma_a, why="an absorption coefficient, 1 / world unit")
-        self.sigma_s = _rgb("sigma_s", sigma_s, why="a scattering coefficient, 1 / world unit")
+        self.sigma_a = _rgb("sigma_a", sigma_a, 0.0, SIGMA_MAX, why="an absorption coefficient, 1 / world unit; "
+                            "beyond 1e6 float32 shading overflows (sigma_t'^2 in the dipole)")
+        self.sigma_s = _rgb("sigma_s", sigma_s, 0.0, SIGMA_MAX, why="a scattering coefficient, 1 / world unit; "
+                            "beyond 1e6 float32 shading overflows (sigma_t'^2 in the dipole)")
         if min(self.sigma_s) <= 0.0:
             raise ValueError(f"Translucent sigma_s must be > 0 in every channel; got {self.sigma_s}: a medium that "
                              "does not scatter has no subsurface light (use glfx.Glass with absorption_color)")
