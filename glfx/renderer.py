@@ -182,6 +182,16 @@ class Frame:
         """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
         w, h = size or (self.width, self.height)
         key = ("target", name, w, h, components, dtype, depth)
+        if key not in self.cache.items:
+            lim = context.limits(self.ctx)
+            for limit_name, limit, v in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(w, h)),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][0], w),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][1], h)):
+                if v > limit:
+                    from .errors import LimitError
+                    raise LimitError(f"the {w}x{h} render target {name!r} is larger than this driver's {limit_name} "
+                                     f"= {limit} (a map size times the number of lights, or the image size): lower it",
+                                     limit=limit_name, needed=int(v), available=limit)
 
         def build():
             tex = self.ctx.texture((w, h), components, dtype=dtype)
@@ -210,7 +220,12 @@ class Frame:
         return self.cache.get(key, lambda: GpuMesh(self.ctx, m))
 
     def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
+        check_uniform_limits(self.ctx, defines or {}, vertex=vertex)
         return shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+
+    def check_storage(self, what, nbytes, hint=""):
+        """Raise LimitError when one storage buffer of ``nbytes`` exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE."""
+        context.check_limit(self.ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", int(nbytes), what, hint)
 
     # ---- uniforms
     def set_uniforms(self, prog, **values):
@@ -394,6 +409,37 @@ def _on_evict(ctx, prog):
 
 context.on_close(_on_close)
 shaderlib.on_evict(_on_evict)
+
+
+#: Default-block uniform components a surface program needs besides its arrays (matrices, vectors,
+#: material and camera uniforms), and per element of each define-sized array (each element of a
+#: uniform array may take a whole vec4 slot: 4 components).
+UNIFORM_BASE = 256
+UNIFORM_ARRAYS = {  # define -> (arrays of that length in the fragment stage, in the vertex stage, option, what)
+    "NUM_SAMPLES": (2, 1, "wavelengths", "dispersion samples (an index and a weight each)"),
+    "NUM_LIGHTS": (5, 0, "the scene's lights", "lights (direction, colour and a light-space frame each)"),
+}
+
+
+def check_uniform_limits(ctx, defines, vertex="") -> None:
+    """Raise LimitError when the uniform arrays sized by ``defines`` (wavelengths, lights) would not
+    fit GL_MAX_FRAGMENT_UNIFORM_COMPONENTS (GL_MAX_VERTEX_UNIFORM_COMPONENTS per vertex)."""
+    frag = vert = UNIFORM_BASE
+    parts = []
+    for d, (nf, nv, option, what) in UNIFORM_ARRAYS.items():
+        n = defines.get(d)
+        if isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n > 0:
+            frag += 4 * nf * int(n)
+            vert += 4 * nv * int(n) if defines.get("SHADING_VERTEX") else 0
+            parts.append((int(n), option, what))
+    if not parts:
+        return
+    desc = " and ".join(f"{n} {what}" for n, _, what in parts)
+    fix = "use fewer " + " or ".join(option for _, option, _ in parts)
+    context.check_limit(ctx, "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS", frag,
+                        f"a surface program with {desc} (about {frag} uniform components)", fix)
+    context.check_limit(ctx, "GL_MAX_VERTEX_UNIFORM_COMPONENTS", vert,
+                        f"a per-vertex surface program with {desc} (about {vert} uniform components)", fix)
 
 
 def check_scene(scene) -> None:

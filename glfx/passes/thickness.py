@@ -315,15 +315,29 @@ def _peel(frame, p):
             _draw_object(frame, p, prog, u_peel_epsilon=p.params["epsilon"])
     frame.res[f"thickness-layers[{i}]"] = layers
     out = frame.target(f"thickness[{i}]", components=2, depth=False)
-    out["fbo"].use()
-    prog = frame.program("programs/fullscreen.vert", "programs/thickness_peel_resolve.frag",
-                         defines={"PEEL_LAYERS": k})
-    for n, layer in enumerate(layers):
-        layer["tex"].use(n)
-    prog["u_layers"].write(np.arange(k, dtype="i4").tobytes())
-    frame.ctx.viewport = (0, 0, frame.width, frame.height)
-    frame.set_uniforms(prog, u_start_inside=p.params["start_inside"])
-    fullscreen(frame, prog)
+    from .. import context
+    units = int(context.limits(frame.ctx)["GL_MAX_TEXTURE_IMAGE_UNITS"])
+    if units < 2:
+        context.check_limit(frame.ctx, "GL_MAX_TEXTURE_IMAGE_UNITS", 2, "the depth-peeling resolve")
+    chunk = k if k <= units else units - 1      # one unit is left for the state of the walk so far
+    previous = None
+    for j, start in enumerate(range(0, k, chunk)):
+        part = layers[start:start + chunk]
+        last = start + chunk >= k
+        dest = out if last else frame.target(f"thickness-peel-state[{i}]{j % 2}", components=4, depth=False)
+        defines = {"PEEL_LAYERS": len(part), "PEEL_CHUNK_IN": previous is not None, "PEEL_CHUNK_OUT": not last}
+        dest["fbo"].use()
+        prog = frame.program("programs/fullscreen.vert", "programs/thickness_peel_resolve.frag", defines=defines)
+        for n, layer in enumerate(part):
+            layer["tex"].use(n)
+        prog["u_layers"].write(np.arange(len(part), dtype="i4").tobytes())
+        if previous is not None:
+            previous["tex"].use(len(part))
+            prog["u_state"].value = len(part)
+        frame.ctx.viewport = (0, 0, frame.width, frame.height)
+        frame.set_uniforms(prog, u_start_inside=p.params["start_inside"])
+        fullscreen(frame, prog)
+        previous = dest
     frame.res[f"thickness[{i}]"] = out
 
 
@@ -341,6 +355,9 @@ def _additive(frame, p):
 
 def _kbuffer(frame, p):
     i, k = p.object, p.params["layers"]
+    frame.check_storage(f"the k-buffer of {frame.width}x{frame.height} pixels x {k} layers",
+                        frame.width * frame.height * k * 4,
+                        "lower peel_layers or the image size, or use thickness='peel' (one texture per layer)")
     kb = frame.cache.get(("thickness-kbuffer", frame.width, frame.height, k),
                          lambda: _KBuffer(frame.ctx, frame.width, frame.height, k))
     kb.clear()

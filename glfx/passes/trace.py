@@ -220,6 +220,9 @@ def scene_buffers(frame):
     def build():
         meshes = [frame.mesh(i).shaded for i in range(len(frame.scene.objects))]
         nodes, tris, stats = pack_scene(*scene_triangles(frame.scene, meshes))
+        for what, a in (("BVH nodes", nodes), ("triangles", tris)):
+            frame.check_storage(f"the traced reference's {what} of the scene's {sum(len(m.faces) for m in meshes)} "
+                                "triangles", a.nbytes, "use fewer or coarser meshes with refraction='traced'")
         return {"nodes": frame.ctx.buffer(nodes.tobytes()), "triangles": frame.ctx.buffer(tris.tobytes()),
                 "stats": stats}
     return frame.cache.get(_geometry_key(frame.scene), build)

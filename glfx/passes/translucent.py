@@ -230,6 +230,13 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     dirs[:, :3] = cosine_directions(rays)
     scale = float(np.ptp(v, axis=0).max()) or 1.0
     with context.use(ctx):
+        for what, a in (("vertices", verts), ("BVH nodes", nodes), ("triangles", tris)):
+            context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", a.nbytes,
+                                f"Frostbite's local thickness of a {len(f)}-triangle mesh ({what})",
+                                "use a coarser mesh, or sss='depth-map'")
+        context.check_limit(ctx, "GL_MAX_COMPUTE_WORK_GROUP_COUNT", (len(v) + 63) // 64,
+                            f"Frostbite's local thickness of {len(v)} vertices (work groups of 64)",
+                            "use a coarser mesh, or sss='depth-map'")
         cs = shaderlib.compute(ctx, "programs/local_thickness.comp", {"TRACE_BVH_STACK": BVH_STACK})
         bufs = [ctx.buffer(a.tobytes()) for a in (verts, dirs, nodes, tris)]
         out = ctx.buffer(reserve=4 * len(v))
@@ -238,6 +245,7 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
         out.bind_to_storage_buffer(2)
         cs["u_count"].value, cs["u_rays"].value, cs["u_epsilon"].value = len(v), int(rays), 1e-5 * scale
         cs.run((len(v) + 63) // 64)
+        context.read_barrier(ctx)      # the compute shader's storage writes, before the CPU reads them
         result = np.frombuffer(out.read(), np.float32).astype(np.float64)
         for b in bufs + [out]:
             b.release()
