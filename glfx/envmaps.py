@@ -245,7 +245,7 @@ def env_panel(az, el, az0, el0, hw, hh):
         1 inside, 0 outside, smoothstep over the outer 0.04 rad.
     """
     da = np.abs(np.mod(az - az0 + PI, 2 * PI) - PI)
-    return _smoothstep(hw, hw - 0.04, da) * _smoothstep(hh, hh - 0.04, np.abs(el - el0))
+    return (1.0 - _smoothstep(hw - 0.04, hw, da)) * (1.0 - _smoothstep(hh - 0.04, hh, np.abs(el - el0)))
 
 
 #: (colour, azimuth, elevation, half width, half height) of the studio's panels, radians;
@@ -277,11 +277,12 @@ def env_studio(d):
     y = np.clip(d[..., 1], -1, 1)
     p = d[..., [0, 2]] / np.maximum(-y, 1e-3)[..., None]
     k = _smoothstep(-0.15, 0.15, np.sin(PI * p[..., 0]) * np.sin(PI * p[..., 1]))
-    fade = np.exp(-0.12 * np.linalg.norm(p, axis=-1)) * _smoothstep(0.0, -0.03, y)
+    fade = np.exp(-0.12 * np.linalg.norm(p, axis=-1)) * (1.0 - _smoothstep(-0.03, 0.0, y))
     ground = 1 + ((0.35 + 1.25 * k) - 1) * fade
     c = c * np.where(y < 0, ground, 1.0)[..., None]
-    az = np.arctan2(d[..., 0], -d[..., 2])
-    el = np.arctan2(y, np.hypot(d[..., 0], d[..., 2]))
+    r = np.hypot(d[..., 0], d[..., 2])
+    az = np.where(r > 0.0, np.arctan2(d[..., 0], -d[..., 2]), 0.0)   # the GLSL's guard of atan(0, 0)
+    el = np.arctan2(y, r)
     for col, a0, e0, hw, hh in STUDIO_PANELS:
         m = env_panel(az, el, a0, e0, hw, hh)[..., None]
         c = c + (np.array(col) - c) * m

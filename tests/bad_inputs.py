@@ -666,6 +666,9 @@ for opts, mat in OPTION_EDGE:
         return drawn(glass_scene(m), **opts)
     api_render("option-edge-" + ",".join(f"{k}={v}" for k, v in opts.items()), f)
 api_render("option-sss-map-size-8", lambda: _translucent(sss="dipole", sss_map_size=8))
+api_render("option-sss-map-size-128-dipole", lambda: _translucent(sss="dipole", sss_map_size=128))
+api_error("option-sss-map-size-1024-dipole", lambda: _translucent(sss="dipole", sss_map_size=1024),
+          r"sss_map_size=1024.*watchdog.*<= 128")
 api_render("option-sss-map-size-1024-depth-map", lambda: _translucent(sss="depth-map", sss_map_size=1024))
 
 

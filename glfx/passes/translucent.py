@@ -43,6 +43,10 @@ NEAR_TEXELS = 3.0
 GROW_TEXELS = 0.5
 """Green's growth of the depth map's vertices along their normals, in light-map texels."""
 _EXTENT_MARGIN = 1.02
+DIPOLE_MAX_MAP = 128
+"""Largest ``sss_map_size`` of ``sss="dipole"``: it sums every texel of the map per pixel and light
+(128^2 = 16384 profile evaluations); 1024^2 would run for seconds a frame on a GPU and trip its
+watchdog (a driver reset), so larger maps are refused rather than run."""
 
 
 # ----------------------------------------------------------------------------- light frames (CPU)
@@ -115,6 +119,12 @@ class TranslucentEffect(Effect):
                              "scattering is lit by directional lights, but the scene has none; add "
                              "glfx.Scene(lights=[glfx.Light(direction=(0, -1, 0))])")
         mode = opts["sss"]
+        if mode == "dipole" and opts["sss_map_size"] > DIPOLE_MAX_MAP:
+            raise ValueError(f"sss='dipole' with sss_map_size={opts['sss_map_size']}: the dipole sums every texel of "
+                             f"the map per pixel and light ({opts['sss_map_size']}^2 = {opts['sss_map_size'] ** 2} "
+                             "profile evaluations), which would run for seconds a frame on a GPU and trip its "
+                             f"watchdog; use sss_map_size <= {DIPOLE_MAX_MAP} ({DIPOLE_MAX_MAP ** 2} per pixel), or "
+                             "sss='depth-map' for larger maps")
         d = {_mode_define(mode): True, "NUM_LIGHTS": len(scene.lights)}
         if mode in MAP_MODES:
             d["SSS_MAP_SIZE"] = opts["sss_map_size"]

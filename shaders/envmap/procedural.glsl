@@ -26,9 +26,10 @@ vec3 env_sky(vec3 d) {
     return c;
 }
 
+// smoothstep with reversed edges (e0 >= e1) is undefined in GLSL: a falling edge is 1 - smoothstep(e1, e0, x).
 float env_panel(float az, float el, float az0, float el0, float hw, float hh) {
     float da = abs(mod(az - az0 + PI, TWO_PI) - PI);
-    return smoothstep(hw, hw - 0.04, da) * smoothstep(hh, hh - 0.04, abs(el - el0));
+    return (1.0 - smoothstep(hw - 0.04, hw, da)) * (1.0 - smoothstep(hh - 0.04, hh, abs(el - el0)));
 }
 
 vec3 env_studio(vec3 d) {
@@ -37,11 +38,12 @@ vec3 env_studio(vec3 d) {
     if (y < 0.0) {                                   // checkered ground, faded toward the horizon
         vec2 p = d.xz / max(-y, 1e-3);
         float k = smoothstep(-0.15, 0.15, sin(PI * p.x) * sin(PI * p.y));
-        float fade = exp(-0.12 * length(p)) * smoothstep(0.0, -0.03, y);
+        float fade = exp(-0.12 * length(p)) * (1.0 - smoothstep(-0.03, 0.0, y));
         c *= mix(1.0, mix(0.35, 1.6, k), fade);
     }
-    float az = atan(d.x, -d.z);
-    float el = atan(y, length(d.xz));                // not asin(y): Mesa's asin is good to ~2e-4 only
+    float r = length(d.xz);
+    float az = r > 0.0 ? atan(d.x, -d.z) : 0.0;      // atan(0, 0) is undefined: straight up or down
+    float el = atan(y, r);                           // not asin(y): Mesa's asin is good to ~2e-4 only
     c = mix(c, vec3(0.10, 1.60, 0.15), env_panel(az, el, 0.0, 0.20, 0.14, 0.10));    // green, -Z
     c = mix(c, vec3(2.00, 0.12, 0.08), env_panel(az, el, -0.55, 0.10, 0.20, 0.22));  // red, toward -X
     c = mix(c, vec3(0.10, 0.25, 2.00), env_panel(az, el, 0.55, 0.10, 0.20, 0.22));   // blue, toward +X

@@ -9,8 +9,10 @@ uniform vec3 u_light_direction;
 uniform float u_ior;
 out vec4 frag_texel;
 void main() {
+    vec3 g = cross(dFdx(v_world), dFdy(v_world));     // derivatives in uniform control flow
+    g = dot(g, g) > 0.0 ? normalize(g) : -u_light_direction;
     float len = length(v_normal);
-    vec3 n = len > 1e-8 ? v_normal / len : normalize(cross(dFdx(v_world), dFdy(v_world)));
+    vec3 n = len > 1e-8 ? v_normal / len : g;
     float cos_i = clamp(-dot(n, u_light_direction), 0.0, 1.0);
     frag_texel = vec4(v_world, 1.0 - fresnel_exact(cos_i, 1.0, u_ior));
 }

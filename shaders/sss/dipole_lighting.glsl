@@ -6,7 +6,8 @@
 //   sss_light = F_t(N.V)/pi B,
 // where the disc |x_i - P| < rho around P, in which point samples of the 1/r^3 peak would be poor, is
 // integrated in closed form (dipole_cumulative) with P's own transmitted irradiance E_o = F_t(N.L) max(N.L, 0).
-// Every covered texel is visited: the cost is SSS_MAP_SIZE^2 profile evaluations per pixel and light.
+// Every covered texel is visited: the cost is SSS_MAP_SIZE^2 profile evaluations per pixel and light,
+// bounded by SSS_MAP_SIZE <= 128 (16384; a GPU watchdog resets drivers that run for seconds).
 #include "optics/fresnel.glsl"
 #include "sss/dipole_profile.glsl"
 uniform sampler2D u_light_map;
@@ -18,6 +19,8 @@ uniform float u_texel_area;
 uniform float u_near_radius;
 #ifndef SSS_MAP_SIZE
 #error "SSS_MAP_SIZE (light-map texels per side) must be defined by the planner"
+#elif SSS_MAP_SIZE > 128
+#error "SSS_MAP_SIZE above 128: SSS_MAP_SIZE^2 iterations per pixel would trip a GPU watchdog (glfx.passes.translucent.DIPOLE_MAX_MAP)"
 #endif
 
 vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {

@@ -16,7 +16,7 @@ out float v_R_last;
 
 void vertex_shading(vec3 P, vec3 n) {
     vec3 I = normalize(P - u_eye);
-    vec3 N = normalize(n);
+    vec3 N = dot(n, n) > 0.0 ? normalize(n) : -I;        // normalize(0) is undefined
     bool entering = dot(N, I) < 0.0;
     if (!entering) N = -N;
     float ci = clamp(-dot(N, I), 0.0, 1.0);
@@ -43,7 +43,9 @@ in float v_R_first;
 in float v_R_last;
 
 vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
-    vec3 refl = environment(normalize(v_refl_dir));
+    // the interpolated vector can vanish between opposite vertex values: normalize(0) is undefined
+    vec3 refl_dir = dot(v_refl_dir, v_refl_dir) > 0.0 ? normalize(v_refl_dir) : I;
+    vec3 refl = environment(refl_dir);
 #ifdef USE_ABSORPTION
     if (!entering) refl *= beer_lambert(u_sigma, distance(v_world, u_eye));   // camera inside (glass.glsl)
 #endif
@@ -65,7 +67,7 @@ vec3 shade_glass_vertex(vec3 I, vec3 N, bool entering) {
         float path_length;
         float n1 = entering ? u_ior_outside : u_ior_inside[k];
         float n2 = entering ? u_ior_inside[k] : u_ior_outside;
-        vec3 dir = total_internal_reflection ? normalize(v_refl_dir) : normalize(t);
+        vec3 dir = total_internal_reflection ? refl_dir : normalize(t);
         vec3 trans = refracted_radiance(v_world, I, N, dir, n1 / n2, path_length);
 #ifdef USE_ABSORPTION
         trans *= beer_lambert(u_sigma, path_length);
