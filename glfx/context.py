@@ -253,6 +253,10 @@ def _creation_error(moderngl, require, e) -> ContextError:
             f"this driver ({renderer}) offers OpenGL {code // 100}.{code % 100 // 10}; glfx needs {want} "
             f"({NEEDS}). With Mesa, unset GALLIUM_DRIVER (llvmpipe offers 4.5) or use a GPU driver; "
             "`glfx doctor` shows what was found.")
+    if os.environ.get("GALLIUM_DRIVER") == "zink" and "eglInitialize" in str(e):
+        return ContextError(f"could not create a headless OpenGL {want} context through EGL with GALLIUM_DRIVER=zink: "
+                            f"{e}. zink needs a Vulkan driver (apt-get install mesa-vulkan-drivers), and takes a CPU "
+                            "device (lavapipe) only with LIBGL_ALWAYS_SOFTWARE=1 set too.")
     return ContextError(f"could not create a headless OpenGL {want} context through EGL: {e}\n{INSTALL_HINT}")
 
 

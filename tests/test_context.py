@@ -152,3 +152,23 @@ def test_a_context_released_behind_glfx_is_a_clear_error(gl):
     with pytest.raises(ContextError, match="released"):
         glfx.render(glfx.scenes.builtin("sphere"), 16, 16, ctx=ctx)
     assert id(ctx) not in shaderlib._cache               # and glfx let go of its programs
+
+
+@pytest.mark.parametrize("option,values,extra", [
+    ("march_steps", (3, 5, 7, 9), {"refraction": "wyman"}),
+    ("trace_depth", (2, 3, 4, 5), {"refraction": "traced"}),
+    ("peel_layers", (2, 3, 5, 6), {"thickness": "peel"}),
+    ("sss_map_size", (9, 10, 11, 12), {"sss": "depth-map"}),
+])
+def test_sliders_over_each_compiled_option_stay_bounded(gl, monkeypatch, option, values, extra):
+    from glfx import shaderlib
+    monkeypatch.setattr(shaderlib, "PROGRAM_CACHE_LIMIT", 3)
+    scene = glfx.scenes.builtin("torus")
+    if option == "sss_map_size":
+        scene = glfx.Scene(lights=[glfx.Light()], objects=[glfx.Object(glfx.meshes.sphere(1.0, 2), glfx.Translucent())])
+    sizes = []
+    for v in values:
+        assert np.isfinite(glfx.render(scene, 16, 16, envmap="procedural" if option == "sss_map_size" else "latlong",
+                                       **{option: v}, **extra)).all()
+        sizes.append(shaderlib.cached_programs(gl))
+    assert sizes[-1] <= sizes[1], sizes        # bounded: no program per value kept for ever
