@@ -210,7 +210,8 @@ def cmd_doctor(a):
         ctx = context.default()
     except Exception as e:  # noqa: BLE001 - the doctor reports whatever stops the context
         print(f"\nno OpenGL context: {e}", file=sys.stderr)
-        if not isinstance(e, ContextError):   # a ContextError says itself what to install or change
+        says_why = any(w in str(e) for w in ("offers OpenGL", "forked", "zink", context.INSTALL_HINT))
+        if not says_why:   # not a driver that is there but too old, not a fork: EGL or Mesa is missing
             print(context.INSTALL_HINT, file=sys.stderr)
         return 1
     info = context.info(ctx)

@@ -293,7 +293,9 @@ def _alive(ctx, st) -> bool:
     egl = _egl()
     if egl is None or st.handle is None:
         return True
-    with st.lock:
+    if not st.lock.acquire(blocking=False):
+        return True           # another thread is using it right now (and waiting here could deadlock)
+    try:
         saved = egl.current()
         if saved[3] == st.handle:
             return True
@@ -303,6 +305,8 @@ def _alive(ctx, st) -> bool:
         finally:
             ctx.mglo.__exit__(None, None, None)
             egl.make_current(saved)
+    finally:
+        st.lock.release()
 
 
 # ----------------------------------------------------------------------------- use

@@ -266,7 +266,7 @@ def _store(ctx, key, prog):
 
 
 def _release_program(ctx, prog):
-    for rk in [rk for rk, v in _requests.items() if v[1] is prog]:
+    for rk in [rk for rk, v in list(_requests.items()) if v[1] is prog]:   # list(): one step, thread-safe
         del _requests[rk]
     _used.pop(id(prog), None)
     for fn in list(_evict_hooks):
@@ -365,7 +365,7 @@ def program(ctx, vertex: str, fragment: str | None = None, geometry: str | None 
         prog = compile_stages(ctx, stages, varyings)
         if key is not None:
             files = {str(SHADER_ROOT / c) for st in stages.values() for c in st.chunks if c not in _overrides}
-            digest = next(k for k, v in _cache[id(ctx)].items() if v is prog)
+            digest = next(k for k, v in list(_cache[id(ctx)].items()) if v is prog)
             _requests[key] = (tuple((f, _mtime(f)) for f in sorted(files) if os.path.isfile(f)), prog, digest)
         return prog
 
@@ -433,9 +433,9 @@ def _previous_line_hint(stages, chunk, ln, msg) -> str:
 def forget(ctx, release: bool = True) -> None:
     """Drop the cached programs of ``ctx``, releasing them unless ``release`` is false (a lost
     context). :func:`glfx.context.close` calls it."""
-    for k in [k for k in _requests if k[0] == id(ctx)]:
-        del _requests[k]
-    for prog in _cache.pop(id(ctx), {}).values():
+    for k in [k for k in list(_requests) if k[0] == id(ctx)]:
+        _requests.pop(k, None)
+    for prog in list(_cache.pop(id(ctx), {}).values()):
         _used.pop(id(prog), None)
         if release:
             with contextlib.suppress(Exception):

@@ -116,9 +116,9 @@ def test_dispersion_a_glass_does_not_have_costs_nothing():
     ({"refraction": "magic"}, "refraction='magic' is not one of"),
     ({"wavelengths": 0}, "outside"),
     ({"wavelengths": 2.5}, "must be an integer"),
-    ({"wavelengths": True}, "must be a int"),          # a bool is not a sample count
-    ({"cube_size": False}, "must be a int"),
-    ({"peel_layers": "many"}, "must be a int"),
+    ({"wavelengths": True}, "must be an? int"),          # a bool is not a sample count
+    ({"cube_size": False}, "must be an? int"),
+    ({"peel_layers": "many"}, "must be an? int"),
     ({"no_such_option": 1}, "unknown render option"),
 ])
 def test_invalid_options_are_clear_errors(options, match):

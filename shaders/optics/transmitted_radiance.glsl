@@ -3,7 +3,7 @@
 // Radiance, not flux: L/n^2 is invariant, so light entering a denser medium is compressed into
 // a smaller solid angle. Through a closed object in air the factors of the two crossings cancel,
 // leaving (1 - R_in)(1 - R_out). Zero under total internal reflection.
-#include "optics/fresnel.glsl"
+#include "optics/fresnel_amplitudes.glsl"   // directly: a student's optics/fresnel.glsl may replace that chunk
 
 // 1 - R is formed as a product ((ts^2 + tp^2)/2, optics/fresnel_amplitudes.glsl), so a huge index
 // ratio gives its large finite value, not (1 - 1) * inf.
