@@ -60,12 +60,17 @@ def absorption_sigma(color, depth):
     return np.maximum(-np.log(clamped), 0.0) / _per_channel("color", c, depth)
 
 
+BEER_LAMBERT_MAX_PATH = 3.0e38
+"""Path lengths are capped here (a finite float32), so no medium transmits everything along any path."""
+
+
 def beer_lambert(sigma, d):
     """Beer-Lambert transmittance ``T = exp(-min(sigma * max(d, 0), 80))`` per channel.
 
     ``d < 0`` (rasterisation noise) counts as 0, so ``d = 0`` and ``sigma = 0`` give
     T = 1 exactly; the cap at 80 keeps T a normal float32 (exp(-88) is denormal).
-    ``sigma = 0`` gives 1 even for ``d = inf``.  The GLSL chunk does the same.
+    ``d`` is capped at ``BEER_LAMBERT_MAX_PATH`` = 3e38, so ``sigma = 0`` (no medium) gives
+    T = 1 even for ``d = inf``: exp(-0 * inf) is defined as 1.  The GLSL chunk does the same.
 
     Source: Beer-Lambert law; PHYSICS.md section 5.
 
@@ -79,8 +84,7 @@ def beer_lambert(sigma, d):
     ndarray float64 in [exp(-80), 1], shape of sigma broadcast with d.
     """
     sigma = _non_negative("sigma", sigma, "an absorption coefficient; clamp colours with absorption_sigma")
-    d = np.maximum(_f64(d), 0.0)
+    d = np.minimum(np.maximum(_f64(d), 0.0), BEER_LAMBERT_MAX_PATH)
     d = _per_channel("sigma", sigma, d)
-    with np.errstate(over="ignore", invalid="ignore"):
-        x = np.where(sigma > 0.0, sigma * d, 0.0)
-    return np.exp(-np.minimum(x, BEER_LAMBERT_MAX_EXPONENT))
+    with np.errstate(over="ignore"):
+        return np.exp(-np.minimum(sigma * d, BEER_LAMBERT_MAX_EXPONENT))

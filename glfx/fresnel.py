@@ -18,18 +18,34 @@ from .refraction import snell_k as _snell_k
 from .numerics import IOR_WHY as _IOR_WHY, f64 as _f64, in_range as _in_range, positive as _positive, safe_div as _safe_div
 
 
-def _fresnel_amplitudes(cos_i, n1, n2):
-    """rs, rp and the named hard conditions, shared by the exact, s and p forms."""
+def _fresnel_amplitudes(cos_i, n1, n2, transmittance=False):
+    """rs, rp and the named hard conditions, shared by the exact, s and p forms.
+
+    The twin of ``optics/fresnel_amplitudes.glsl``: indices scaled by the larger (``a = n1/m``,
+    ``b = n2/m``), TIR when ``a sin(theta_i) >= b``, ``ct = sqrt((1 - st)(1 + st))``, so no
+    ``eta^2`` overflows (ior 1e20 gives R = 1). With ``transmittance`` also ``1 - rs^2`` and
+    ``1 - rp^2`` as products (``4 a b ci ct / (a ci + b ct)^2``), which never cancel."""
     ci = np.clip(_f64(cos_i), 0.0, 1.0)
     n1 = _positive("n1", n1, _IOR_WHY)
     n2 = _positive("n2", n2, _IOR_WHY)
-    index_matched = np.abs(n1 - n2) < 1e-6
-    k = _snell_k(ci, n1 / n2)
-    total_internal_reflection = k <= 0.0
-    ct = np.sqrt(np.maximum(k, 0.0))
-    rs = _safe_div(n1 * ci - n2 * ct, n1 * ci + n2 * ct)
-    rp = _safe_div(n2 * ci - n1 * ct, n2 * ci + n1 * ct)
-    return rs, rp, index_matched, total_internal_reflection
+    m = np.maximum(n1, n2)
+    index_matched = np.abs(n1 - n2) <= 1e-6 * m
+    a, b = n1 / m, n2 / m
+    si = np.sqrt(np.maximum(1.0 - ci * ci, 0.0))
+    total_internal_reflection = ~index_matched & (a * si >= b)
+    st = np.where(total_internal_reflection | (b == 0.0), 0.0, a * si / np.where(b == 0.0, 1.0, b))
+    ct = np.sqrt(np.maximum((1.0 - st) * (1.0 + st), 0.0))
+    ds, dp = a * ci + b * ct, b * ci + a * ct
+    rs = np.where(ds > 0.0, (a * ci - b * ct) / np.where(ds > 0.0, ds, 1.0), -1.0)
+    rp = np.where(dp > 0.0, (b * ci - a * ct) / np.where(dp > 0.0, dp, 1.0), -1.0)
+    if not transmittance:
+        return rs, rp, index_matched, total_internal_reflection
+    q = 4.0 * a * ci * b * ct
+    ts2 = np.where(ds > 0.0, q / np.where(ds > 0.0, ds, 1.0) ** 2, 0.0)
+    tp2 = np.where(dp > 0.0, q / np.where(dp > 0.0, dp, 1.0) ** 2, 0.0)
+    ts2 = np.where(index_matched, 1.0, np.where(total_internal_reflection, 0.0, ts2))
+    tp2 = np.where(index_matched, 1.0, np.where(total_internal_reflection, 0.0, tp2))
+    return ts2, tp2, index_matched, total_internal_reflection
 
 
 def _fresnel_select(r2, index_matched, total_internal_reflection):
@@ -40,9 +56,11 @@ def fresnel_exact(cos_i, n1, n2):
     """Exact unpolarised Fresnel reflectance of a dielectric interface (cosine form).
 
     ``rs = (n1 ci - n2 ct)/(n1 ci + n2 ct)``, ``rp = (n2 ci - n1 ct)/(n2 ci + n1 ct)``,
-    ``R = (rs^2 + rp^2)/2``.  ``|n1 - n2| < 1e-6`` returns 0 (index matched; also avoids
-    0/0 at grazing); ``k <= 0`` (total internal reflection) returns 1.  ``cos_i`` is
-    clamped to [0, 1] first; the GLSL chunk clamps the same way.
+    ``R = (rs^2 + rp^2)/2``.  ``|n1 - n2| <= 1e-6 max(n1, n2)`` returns 0 (index matched;
+    also avoids 0/0 at grazing); total internal reflection returns 1.  ``cos_i`` is clamped
+    to [0, 1] first; the GLSL chunk clamps the same way. Computed with the indices scaled by
+    the larger one (no ``eta^2`` to overflow): any positive finite index works, ior 1e20 gives
+    R = 1 here and in GLSL.
 
     Source: pbrt-v3 section 8.2 ``FrDielectric``; PHYSICS.md section 3.
 
@@ -57,7 +75,7 @@ def fresnel_exact(cos_i, n1, n2):
     ndarray (...) float64 in [0, 1].
     """
     rs, rp, matched, tir = _fresnel_amplitudes(cos_i, n1, n2)
-    return _fresnel_select(0.5 * (rs * rs + rp * rp), matched, tir)
+    return _fresnel_select(np.minimum(0.5 * (rs * rs + rp * rp), 1.0), matched, tir)
 
 
 def fresnel_s(cos_i, n1, n2):
@@ -127,7 +145,7 @@ def fresnel_schlick(cos_i, n1, n2):
 
     ``c = cos_i`` when ``n1 <= n2``; when ``n1 > n2`` (leaving the denser medium)
     ``c = cos(theta_t)``, and beyond the critical angle (``k <= 0``) the result is 1.
-    ``|n1 - n2| < 1e-6`` returns 0, the same early-out as :func:`fresnel_exact` (PHYSICS.md's
+    ``|n1 - n2| <= 1e-6 max(n1, n2)`` returns 0, the same early-out as :func:`fresnel_exact` (PHYSICS.md's
     GLSL lacks it; without it R0 = 0 still gives (1 - c)^5, a rim on an invisible object).
     ``(1 - c)`` is clamped to [0, 1] and the fifth power is multiplied out (GLSL
     ``pow`` is undefined for negative bases).  Maximum error against
@@ -146,14 +164,17 @@ def fresnel_schlick(cos_i, n1, n2):
     ndarray (...) float64 in [0, 1].
     """
     ci = np.clip(_f64(cos_i), 0.0, 1.0)
-    r0 = fresnel_r0(n1, n2)
-    n1 = _f64(n1)
-    n2 = _f64(n2)
-    index_matched = np.abs(n1 - n2) < 1e-6
+    n1 = _positive("n1", n1, _IOR_WHY)
+    n2 = _positive("n2", n2, _IOR_WHY)
+    m = np.maximum(n1, n2)
+    a, b = n1 / m, n2 / m                       # scaled, as the GLSL: no overflow for any finite index
+    r0 = ((a - b) / (a + b)) ** 2
+    index_matched = np.abs(n1 - n2) <= 1e-6 * m
     leaving_denser = n1 > n2
-    k = _snell_k(ci, n1 / n2)
-    total_internal_reflection = leaving_denser & (k <= 0.0)
-    c = np.where(leaving_denser, np.sqrt(np.maximum(k, 0.0)), ci)
+    si = np.sqrt(np.maximum(1.0 - ci * ci, 0.0))
+    total_internal_reflection = leaving_denser & (si >= b)
+    st = np.where(leaving_denser & ~total_internal_reflection, si / np.where(b > 0.0, b, 1.0), 0.0)
+    c = np.where(leaving_denser, np.sqrt(np.maximum((1.0 - st) * (1.0 + st), 0.0)), ci)
     x = np.clip(1.0 - c, 0.0, 1.0)
     x2 = x * x
     return _fresnel_select(r0 + (1.0 - r0) * x2 * x2 * x, index_matched, total_internal_reflection)
@@ -259,9 +280,9 @@ def transmitted_radiance_scale(cos_i, n1, n2):
     -------
     ndarray (...) float64 >= 0.
     """
-    R = fresnel_exact(cos_i, n1, n2)
+    ts2, tp2, _, _ = _fresnel_amplitudes(cos_i, n1, n2, transmittance=True)
     ratio = _f64(n2) / _f64(n1)
-    return (1.0 - R) * ratio * ratio
+    return (0.5 * (ts2 + tp2) * ratio) * ratio
 
 
 def critical_angle(n1, n2):

@@ -37,13 +37,29 @@ def _positive(name, v):
     return f
 
 
+IOR_RANGE = (1e-3, 1e3)
+"""Absolute indices a Glass accepts. Real dielectrics lie between 1 and about 4; beyond this range
+float32 shading (the radiance scale (n2/n1)^2, products of indices) loses the result."""
+ABSORPTION_DEPTH_RANGE = (1e-6, 1e6)
+"""World units: outside it the absorption coefficient -ln(colour)/depth leaves float32's range."""
+
+
+def _ior(name, v):
+    f = _positive(name, v)
+    lo, hi = IOR_RANGE
+    if not lo <= f <= hi:
+        raise ValueError(f"{name} must be in [{lo:g}, {hi:g}]; got {v!r}: real dielectrics lie between 1 and about 4, "
+                         "and beyond this range float32 shading overflows ((n2/n1)^2, products of indices)")
+    return f
+
+
 class Glass(Material):
     """A clear or coloured dielectric.
 
     Parameters
     ----------
     ior : float, str or (r, g, b), default 1.5
-        Absolute index of refraction (air = 1.0, > 0). A catalogue name (``"bk7"``,
+        Absolute index of refraction (air = 1.0), in [0.001, 1000] (:data:`IOR_RANGE`). A catalogue name (``"bk7"``,
         ``"fused_silica"``, ``"sf11"``, ``"water"``, ``"diamond"``) gives a dispersive glass;
         an ``(r, g, b)`` triple is the slide's per-channel index, used as is.
     absorption_color : (r, g, b) or "#rrggbb", optional
@@ -51,7 +67,7 @@ class Glass(Material):
         in (0, 1]. A hex string is an sRGB picker colour and is linearised first. 0 is clamped
         to 1e-4 with a warning; > 1 is rejected. ``None`` means no absorption.
     absorption_depth : float, default 1.0
-        World units, > 0.
+        World units, in [1e-6, 1e6].
     abbe : float, optional
         Abbe number V_d > 0: with a numeric ``ior`` >= 1 (taken as n_d) it gives dispersion by the
         glTF KHR_materials_dispersion model.
@@ -68,13 +84,13 @@ class Glass(Material):
             self.glass = ior
             self.ior_rgb = None
         elif isinstance(ior, (tuple, list, np.ndarray)):
-            v = [_positive("Glass ior component", x) for x in ior]
+            v = [_ior("Glass ior component", x) for x in ior]
             if len(v) != 3:
                 raise ValueError(f"Glass ior as a colour needs 3 values (r, g, b); got {len(v)}")
             self.ior_rgb = tuple(v)
         else:
             self.ior_rgb = None
-            self._nd = _positive("Glass ior", ior)
+            self._nd = _ior("Glass ior", ior)
         self.ior = ior if not isinstance(ior, (list, np.ndarray)) else tuple(ior)
         self.abbe = None if abbe is None else _positive("Glass abbe", abbe)
         if self.abbe is not None and (self.glass is not None or self.ior_rgb is not None):
@@ -84,6 +100,10 @@ class Glass(Material):
             raise ValueError(f"Glass ior={ior!r} with abbe needs ior >= 1: the KHR_materials_dispersion model "
                              "n(lambda) = n_d + (n_d - 1)/V_d (...) reverses the dispersion below 1")
         self.absorption_depth = _positive("Glass absorption_depth", absorption_depth)
+        lo, hi = ABSORPTION_DEPTH_RANGE
+        if not lo <= self.absorption_depth <= hi:
+            raise ValueError(f"Glass absorption_depth must be in [{lo:g}, {hi:g}] world units; got {absorption_depth!r}: "
+                             "the absorption coefficient -ln(colour)/depth would leave float32's range")
         self.absorption_color = None
         if absorption_color is not None:
             self.absorption_color = _absorption_color(absorption_color)
@@ -179,7 +199,10 @@ class Diffuse(Material):
 
 
 def _unit_color(name, c):
-    a = np.asarray(c, np.float64)
+    try:
+        a = np.asarray(c, np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be 3 finite values in [0, 1]; got {c!r}") from None
     if a.shape != (3,) or not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a > 1):
         raise ValueError(f"{name} must be 3 finite values in [0, 1]; got {c!r}")
     return tuple(float(x) for x in a)
@@ -226,6 +249,10 @@ def _translucent_number(name, v, lo=None, hi=None, lo_open=False, hi_open=False,
         raise ValueError(f"Translucent {name} must be finite and in {lo_s or '(-inf'}, {hi_s or 'inf)'}"
                          f"{' (' + why + ')' if why else ''}; got {v!r}")
     return f
+
+
+SIGMA_MAX = 1e6
+"""Largest Translucent sigma_a or sigma_s accepted (1 / world unit): the dipole squares sigma_t' in float32."""
 
 
 def _translucent_rgb(name, v, lo=0.0, hi=None, why=""):
@@ -285,8 +312,10 @@ class Translucent(Material):
     def __init__(self, albedo=None, sigma_a=(0.05, 0.2, 0.6), sigma_s=8.0, g=0.0, ior=1.3, wrap=0.5,
                  scatter_color=None, scatter_width=0.3, distortion=0.2, power=4.0, scale=1.0, ambient=0.0,
                  name=None):
-        self.sigma_a = _translucent_rgb("sigma_a", sigma_a, why="an absorption coefficient, 1 / world unit")
-        self.sigma_s = _translucent_rgb("sigma_s", sigma_s, why="a scattering coefficient, 1 / world unit")
+        self.sigma_a = _translucent_rgb("sigma_a", sigma_a, 0.0, SIGMA_MAX, why="an absorption coefficient, 1 / world "
+                                        "unit; beyond 1e6 float32 shading overflows (sigma_t'^2 in the dipole)")
+        self.sigma_s = _translucent_rgb("sigma_s", sigma_s, 0.0, SIGMA_MAX, why="a scattering coefficient, 1 / world "
+                                        "unit; beyond 1e6 float32 shading overflows (sigma_t'^2 in the dipole)")
         if min(self.sigma_s) <= 0.0:
             raise ValueError(f"Translucent sigma_s must be > 0 in every channel; got {self.sigma_s}: a medium that "
                              "does not scatter has no subsurface light (use glfx.Glass with absorption_color)")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from collections import Counter, OrderedDict
 
 import numpy as np
@@ -91,8 +92,7 @@ class GpuMesh:
     """
 
     def __init__(self, ctx, mesh):
-        import trimesh
-        m = trimesh.graph.smooth_shade(mesh, angle=np.radians(30)) if len(mesh.faces) else mesh
+        m = _smooth_shaded(mesh)
         v = np.asarray(m.vertices, np.float32)
         n = np.asarray(m.vertex_normals, np.float32)
         self.shaded = m
@@ -133,6 +133,26 @@ class GpuMesh:
             buf.release()
         self.vbo.release()
         self.ibo.release()
+
+
+def _smooth_shaded(mesh):
+    """The mesh split at creases sharper than 30 degrees, with vertex normals.
+
+    trimesh's tolerances are absolute (faces below about 1e-12 of area get zero normals, vertices
+    within 1e-8 merge), so a mesh far from unit size is shaded at unit size and scaled back:
+    normals do not depend on scale, and a sphere of radius 1e-7 shades like one of radius 1."""
+    import trimesh
+    if not len(mesh.faces):
+        return mesh
+    size = float(np.ptp(np.asarray(mesh.vertices), axis=0).max())
+    if 1e-3 <= size <= 1e3 or size == 0.0:
+        return trimesh.graph.smooth_shade(mesh, angle=np.radians(30))
+    unit = trimesh.Trimesh(np.asarray(mesh.vertices, np.float64) / size, mesh.faces, process=False)
+    m = trimesh.graph.smooth_shade(unit, angle=np.radians(30))
+    normals = np.asarray(m.vertex_normals, np.float64).copy()
+    out = trimesh.Trimesh(np.asarray(m.vertices) * size, m.faces, process=False)
+    out.vertex_normals = normals
+    return out
 
 
 # ----------------------------------------------------------------------------- frame
@@ -176,6 +196,16 @@ class Frame:
         """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
         w, h = size or (self.width, self.height)
         key = ("target", self.prefix + name, w, h, components, dtype, depth)
+        if key not in self.cache.items:
+            lim = context.limits(self.ctx)
+            for limit_name, limit, v in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(w, h)),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][0], w),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][1], h)):
+                if v > limit:
+                    from .errors import LimitError
+                    raise LimitError(f"the {w}x{h} render target {name!r} is larger than this driver's {limit_name} "
+                                     f"= {limit} (a map size times the number of lights, or the image size): lower it",
+                                     limit=limit_name, needed=int(v), available=limit)
 
         def build():
             tex = self.ctx.texture((w, h), components, dtype=dtype)
@@ -183,9 +213,17 @@ class Frame:
             dep = self.ctx.depth_texture((w, h)) if depth else None
             if dep is not None:
                 dep.compare_func = ""
-            fbo = self.ctx.framebuffer([tex], dep)
+            try:
+                fbo = self.ctx.framebuffer([tex], dep)
+            except Exception:
+                _release([tex, dep])
+                raise
             return {"tex": tex, "depth": dep, "fbo": fbo}
-        return self.cache.get(key, build)
+
+        from .context import gpu_alloc
+        nbytes = w * h * (components * int(dtype[1:]) + (4 if depth else 0))
+        return self.cache.get(key, lambda: gpu_alloc(f"the {w}x{h} render target {name!r}", nbytes, build,
+                                                      "render a smaller image"))
 
     def execute(self, p):
         """Run pass ``p`` on this frame with the executor registered for its kind."""
@@ -215,7 +253,12 @@ class Frame:
         return self.cache.get(key, lambda: GpuMesh(self.ctx, m))
 
     def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
+        check_uniform_limits(self.ctx, defines or {}, vertex=vertex)
         return shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+
+    def check_storage(self, what, nbytes, hint=""):
+        """Raise LimitError when one storage buffer of ``nbytes`` exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE."""
+        context.check_limit(self.ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", int(nbytes), what, hint)
 
     # ---- uniforms
     def set_uniforms(self, prog, **values):
@@ -285,6 +328,8 @@ class Renderer:
         self.ctx = context.get(ctx)
         self.cache = GpuCache(self.ctx)
         self.last_frame = None
+        self.closed = False
+        _all_renderers.add(self)
 
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
@@ -327,7 +372,10 @@ class Renderer:
         return self._run(plan, width, height, (read,) if isinstance(read, str) else tuple(read), timings)
 
     def _run(self, plan, width, height, names, timings, copy=True):
+        if self.closed:
+            raise GlfxError("this Renderer was closed; make a new one (or call glfx.render)")
         width, height = self.check_size(width, height)
+        check_scene(plan.scene)
         passes = needed(plan.passes, names)
         with context.use(self.ctx):
             out = self._sample(plan, passes, width, height, names, timings, copy)
@@ -350,6 +398,35 @@ class Renderer:
         self.last_frame = frame
         return {name: frame.read(name, copy) for name in names}
 
+    def close(self) -> None:
+        """Release every GL object this renderer keeps (meshes, maps, targets). The context stays
+        open (:func:`glfx.context.close` closes it, and every renderer on it)."""
+        if self.closed:
+            return
+        import moderngl
+        if not isinstance(self.ctx.mglo, moderngl.InvalidObject):
+            try:
+                with context.use(self.ctx):
+                    self.cache.clear()
+            except GlfxError:      # a lost context: nothing can be released through it
+                self.cache.items.clear()
+        else:
+            self.cache.items.clear()
+        self._forget()
+
+    def _forget(self):
+        self.closed = True
+        self.last_frame = None
+        if _renderers.get(id(self.ctx)) is self:
+            del _renderers[id(self.ctx)]
+        _all_renderers.discard(self)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
     def check_size(self, width, height):
         """``(width, height)`` as ints, or a ValueError: integers > 0 within the GL maximum."""
         for n, v in (("width", width), ("height", height)):
@@ -357,9 +434,15 @@ class Renderer:
                 raise ValueError(f"{n} must be an integer number of pixels; got {v!r}")
             if v <= 0:
                 raise ValueError(f"{n} must be > 0; got {v}")
-        limit = _max_size(self.ctx)
-        if width > limit or height > limit:
-            raise ValueError(f"image {width}x{height} exceeds this GL's maximum of {limit} pixels per side")
+        lim = context.limits(self.ctx)
+        vw, vh = lim["GL_MAX_VIEWPORT_DIMS"]
+        for name, limit, v, side in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(width, height), "side"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vw, width, "width"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vh, height, "height")):
+            if v > limit:
+                from .errors import LimitError
+                raise LimitError(f"image {width}x{height} exceeds this GL's maximum: its {side} {v} is more than "
+                                 f"{name} = {limit} pixels", limit=name, needed=int(v), available=limit)
         return int(width), int(height)
 
     def _checked(self, img, scene):
@@ -402,24 +485,86 @@ def _black_environment(env) -> bool:
 
 
 def _max_size(ctx):
-    i = ctx.info
-    vals = [i.get("GL_MAX_TEXTURE_SIZE")]
-    vp = i.get("GL_MAX_VIEWPORT_DIMS")
-    if vp:
-        vals += list(vp)
-    vals = [int(v) for v in vals if v]
-    return min(vals) if vals else 8192
+    lim = context.limits(ctx)
+    return int(min(lim["GL_MAX_TEXTURE_SIZE"], *lim["GL_MAX_VIEWPORT_DIMS"]))
 
 
 _renderers: dict = {}
+_all_renderers: "weakref.WeakSet" = weakref.WeakSet()
 
 
 def default_renderer(ctx=None) -> Renderer:
+    """The renderer :func:`render` uses for ``ctx`` (default: the default context)."""
     ctx = context.get(ctx)
     r = _renderers.get(id(ctx))
-    if r is None:
+    if r is None or r.ctx is not ctx:
         r = _renderers[id(ctx)] = Renderer(ctx)
     return r
+
+
+def _on_close(ctx, release):
+    """glfx.context.close (release=True, ctx current) or a lost context: forget its renderers."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        if release:
+            r.cache.clear()
+        else:
+            r.cache.items.clear()
+        r._forget()
+
+
+def _on_evict(ctx, prog):
+    """A program left shaderlib's cache: drop the vertex arrays made for it."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        for k, v in list(r.cache.items.items()):
+            if isinstance(v, GpuMesh):
+                vao = v.vaos.pop(id(prog), None)
+                if vao is not None:
+                    vao.release()
+            elif isinstance(k, tuple) and len(k) == 2 and k[0] == "fullscreen-vao" and k[1] == id(prog):
+                _release(r.cache.items.pop(k))
+
+
+context.on_close(_on_close)
+shaderlib.on_evict(_on_evict)
+
+
+#: Default-block uniform components a surface program needs besides its arrays (matrices, vectors,
+#: material and camera uniforms), and per element of each define-sized array (each element of a
+#: uniform array may take a whole vec4 slot: 4 components).
+UNIFORM_BASE = 256
+UNIFORM_ARRAYS = {  # define -> (arrays of that length in the fragment stage, in the vertex stage, option, what)
+    "NUM_SAMPLES": (2, 1, "wavelengths", "dispersion samples (an index and a weight each)"),
+    "NUM_LIGHTS": (5, 0, "the scene's lights", "lights (direction, colour and a light-space frame each)"),
+}
+
+
+def check_uniform_limits(ctx, defines, vertex="") -> None:
+    """Raise LimitError when the uniform arrays sized by ``defines`` (wavelengths, lights) would not
+    fit GL_MAX_FRAGMENT_UNIFORM_COMPONENTS (GL_MAX_VERTEX_UNIFORM_COMPONENTS per vertex)."""
+    frag = vert = UNIFORM_BASE
+    parts = []
+    for d, (nf, nv, option, what) in UNIFORM_ARRAYS.items():
+        n = defines.get(d)
+        if isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n > 0:
+            frag += 4 * nf * int(n)
+            vert += 4 * nv * int(n) if defines.get("SHADING_VERTEX") else 0
+            parts.append((int(n), option, what))
+    if not parts:
+        return
+    desc = " and ".join(f"{n} {what}" for n, _, what in parts)
+    fix = "use fewer " + " or ".join(option for _, option, _ in parts)
+    context.check_limit(ctx, "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS", frag,
+                        f"a surface program with {desc} (about {frag} uniform components)", fix)
+    context.check_limit(ctx, "GL_MAX_VERTEX_UNIFORM_COMPONENTS", vert,
+                        f"a per-vertex surface program with {desc} (about {vert} uniform components)", fix)
+
+
+def check_scene(scene) -> None:
+    """What may have changed since the scene's objects were made: a mesh edited in place (NaN
+    vertices) or a transform replaced by a bad one is an error, not an object that vanishes."""
+    from .scene import check_object
+    for i, obj in enumerate(getattr(scene, "objects", ())):
+        check_object(obj, i)
 
 
 def render(scene, width=256, height=256, *, ctx=None, **options) -> np.ndarray:

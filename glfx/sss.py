@@ -137,7 +137,9 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ``A = (1 + F_dr)/(1 - F_dr)``, ``d_{r,v} = sqrt(r^2 + z_{r,v}^2)``,
     ``R_d = alpha'/(4 pi) [z_r (1 + sigma_tr d_r) e^(-sigma_tr d_r)/d_r^3
     + z_v (1 + sigma_tr d_v) e^(-sigma_tr d_v)/d_v^3]``.
-    Finite at r = 0 (z_r > 0); sigma_a = 0 is fine.
+    Finite at r = 0 (z_r > 0); sigma_a = 0 is fine. Evaluated in units of z_r, as the GLSL
+    (no z_r^3 to overflow for a thin medium); no medium (sigma_a + sigma_s' = 0) and
+    ``r sigma_t' > 1e18`` give 0.
 
     Source: Jensen, Marschner, Levoy & Hanrahan 2001, SIGGRAPH; PHYSICS.md section 8.
 
@@ -145,7 +147,7 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ----------
     r : array_like (...), float64, length (same unit as 1/sigma), distance on the surface.
     sigma_a : array_like (...), float64, 1/length, >= 0.
-    sigma_s_prime : array_like (...), float64, 1/length, >= 0; sigma_a + sigma_s' > 0.
+    sigma_s_prime : array_like (...), float64, 1/length, >= 0 (both 0: no medium, R_d = 0).
     eta : array_like (...), float64, unitless, relative index in [1, 3].
 
     Returns
@@ -153,17 +155,24 @@ def dipole_rd(r, sigma_a, sigma_s_prime, eta):
     ndarray (...) float64 >= 0, 1/length^2.
     """
     r = _f64(r)
-    alpha = reduced_albedo(sigma_a, sigma_s_prime)
-    sigma_t = _f64(sigma_a) + _f64(sigma_s_prime)
+    sigma_a = _non_negative("sigma_a", sigma_a, "an absorption coefficient")
+    sigma_s_prime = _non_negative("sigma_s_prime", sigma_s_prime, "a scattering coefficient")
+    sigma_t = sigma_a + sigma_s_prime
+    medium = sigma_t > 0.0
+    st = np.where(medium, sigma_t, 1.0)
+    alpha = np.where(medium, sigma_s_prime / st, 0.0)
     A = _dipole_a(eta)
-    sigma_tr = np.sqrt(3.0 * _f64(sigma_a) * sigma_t)
-    z_r = 1.0 / sigma_t
-    z_v = z_r * (1.0 + 4.0 / 3.0 * A)
-    d_r = np.sqrt(r * r + z_r * z_r)
-    d_v = np.sqrt(r * r + z_v * z_v)
-    real = z_r * (1.0 + sigma_tr * d_r) * np.exp(-sigma_tr * d_r) / (d_r * d_r * d_r)
-    virtual = z_v * (1.0 + sigma_tr * d_v) * np.exp(-sigma_tr * d_v) / (d_v * d_v * d_v)
-    return alpha / (4.0 * math.pi) * (real + virtual)
+    tau = np.sqrt(3.0 * np.where(medium, sigma_a / st, 0.0))   # sigma_tr / sigma_t' = sqrt(3 (1 - alpha'))
+    zv = 1.0 + 4.0 / 3.0 * A                               # z_v / z_r
+    rho = np.abs(r) * st                                   # r / z_r
+    far = rho > 1e18
+    rho = np.where(far, 0.0, rho)
+    d_r = np.sqrt(rho * rho + 1.0)
+    d_v = np.sqrt(rho * rho + zv * zv)
+    real = (1.0 + tau * d_r) * np.exp(-tau * d_r) / (d_r * d_r * d_r)
+    virtual = zv * (1.0 + tau * d_v) * np.exp(-tau * d_v) / (d_v * d_v * d_v)
+    rd = alpha * st / (4.0 * math.pi) * st * (real + virtual)
+    return np.where(medium & ~far, rd, 0.0)
 
 
 def dipole_total_reflectance(alpha_prime, eta):

@@ -50,6 +50,10 @@ NEAR_TEXELS = 3.0
 GROW_TEXELS = 0.5
 """Green's growth of the depth map's vertices along their normals, in light-map texels."""
 _EXTENT_MARGIN = 1.02
+DIPOLE_MAX_MAP = 128
+"""Largest ``sss_map_size`` of ``sss="dipole"``: it sums every texel of the map per pixel and light
+(128^2 = 16384 profile evaluations); 1024^2 would run for seconds a frame on a GPU and trip its
+watchdog (a driver reset), so larger maps are refused rather than run."""
 
 
 # ----------------------------------------------------------------------------- light frames (CPU)
@@ -127,6 +131,12 @@ class SssEffect(Effect):
                              "scattering is lit by directional lights, but the scene has none; add "
                              "glfx.Scene(lights=[glfx.Light(direction=(0, -1, 0))])")
         mode = opts["sss"]
+        if mode == "dipole" and opts["sss_map_size"] > DIPOLE_MAX_MAP:
+            raise ValueError(f"sss='dipole' with sss_map_size={opts['sss_map_size']}: the dipole sums every texel of "
+                             f"the map per pixel and light ({opts['sss_map_size']}^2 = {opts['sss_map_size'] ** 2} "
+                             "profile evaluations), which would run for seconds a frame on a GPU and trip its "
+                             f"watchdog; use sss_map_size <= {DIPOLE_MAX_MAP} ({DIPOLE_MAX_MAP ** 2} per pixel), or "
+                             "sss='depth-map' for larger maps")
         d = {_mode_define(mode): True, "NUM_LIGHTS": len(scene.lights)}
         if mode in MAP_MODES:
             d["SSS_MAP_SIZE"] = opts["sss_map_size"]
@@ -243,6 +253,13 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     dirs[:, :3] = cosine_directions(rays)
     scale = float(np.ptp(v, axis=0).max()) or 1.0
     with context.use(ctx):
+        for what, a in (("vertices", verts), ("BVH nodes", nodes), ("triangles", tris)):
+            context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", a.nbytes,
+                                f"Frostbite's local thickness of a {len(f)}-triangle mesh ({what})",
+                                "use a coarser mesh, or sss='depth-map'")
+        context.check_limit(ctx, "GL_MAX_COMPUTE_WORK_GROUP_COUNT", (len(v) + 63) // 64,
+                            f"Frostbite's local thickness of {len(v)} vertices (work groups of 64)",
+                            "use a coarser mesh, or sss='depth-map'")
         cs = shaderlib.compute(ctx, "programs/local_thickness.comp", {"TRACE_BVH_STACK": BVH_STACK})
         bufs = [ctx.buffer(a.tobytes()) for a in (verts, dirs, nodes, tris)]
         out = ctx.buffer(reserve=4 * len(v))
@@ -251,6 +268,7 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
         out.bind_to_storage_buffer(2)
         cs["u_count"].value, cs["u_rays"].value, cs["u_epsilon"].value = len(v), int(rays), 1e-5 * scale
         cs.run((len(v) + 63) // 64)
+        context.read_barrier(ctx)      # the compute shader's storage writes, before the CPU reads them
         result = np.frombuffer(out.read(), np.float32).astype(np.float64)
         for b in bufs + [out]:
             b.release()
