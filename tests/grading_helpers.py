@@ -14,6 +14,18 @@ ROOT = Path(__file__).resolve().parent.parent
 VIS = {"visible", "hidden", "after_due_date", "after_published"}
 
 
+class PytestSandbox(Sandbox):
+    """A sandbox whose grading process is pytest: by the time the grading tests run, the suite's
+    own peak memory (GL contexts, limit tests' arrays) may be gigabytes, which a real grading
+    process never holds. The budget is kept at that peak plus 4 GiB, so each child's allowance
+    stays the same whatever ran before in the session."""
+
+    def measure(self) -> dict:
+        m = super().measure()
+        self.budget_mb = m["budget_mb"] = m["parent_mb"] + m["server_mb"] + m["child_base_mb"] + 4096.0
+        return m
+
+
 @pytest.fixture(scope="session")
 def box(gl, tmp_path_factory):
     """One fork server for the whole session and a private cache of expected results. Its memory
@@ -21,7 +33,7 @@ def box(gl, tmp_path_factory):
     platform are tested on a real grading process, test_grading_sandbox.py)."""
     old = os.environ.get("GLFX_CACHE")
     os.environ["GLFX_CACHE"] = str(tmp_path_factory.mktemp("grading-cache"))
-    yield Sandbox(memory_mb=16384)
+    yield PytestSandbox(memory_mb=16384)
     if old is None:
         os.environ.pop("GLFX_CACHE", None)
     else:

@@ -65,10 +65,11 @@ class Student:
     def load(self):
         """Compose and install the override; the error text, or None."""
         from .. import shaderlib
-        from ..grading import compose as cp
+        from ..grading import compose as cp, source
         try:
-            text = cp.read_student(self.path)
-            comp = cp.compose(self.assignment, text, str(self.path))
+            student = source.load_file(self.assignment, self.path, str(self.path),
+                                       forbid=self.assignment.settings().forbid)
+            comp = cp.compose(self.assignment, student)
         except ValueError as e:        # SubmissionError is a ValueError
             self.error = str(e)
             return self.error

@@ -2,9 +2,9 @@
 // Wyman 2005's d_N for each vertex, as programs/normal_distance.vert computes it, in a compute
 // shader: for drivers without storage buffers in vertex shaders (GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS
 // may be 0 on GL 4.3). The distance to the far side of the mesh along -N through its BVH
-// (refraction/bvh.glsl, object space); 0 when the ray escapes.
+// (multiple_refraction/bvh.glsl, object space); 0 when the ray escapes.
 layout(local_size_x = 64) in;
-#include "refraction/bvh.glsl"
+#include "multiple_refraction/bvh.glsl"
 layout(std430, binding = 0) readonly buffer NormalDistanceVertices { vec4 nd_vertices[]; };  // p, n per vertex
 layout(std430, binding = 2) writeonly buffer NormalDistanceOut { float nd_out[]; };
 uniform int u_count;
