@@ -1,4 +1,4 @@
-"""The ``glfx`` command line: tour | render | plan | bench | peers | view | doctor | check | grade | assignment.
+"""The ``glfx`` command line: tour | render | plan | bench | peers | view | slides | doctor | check | grade | assignment.
 
 Every subcommand is headless (EGL, no window). Exit codes: 0 success, 1 failure (a render or a
 capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
@@ -6,6 +6,7 @@ capability failed), 2 bad usage (unknown scene, bad option, unreadable file).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -45,19 +46,11 @@ def parse_options(items) -> dict:
 
 def load_scene(spec: str):
     """``(scene, options, label)`` from a TOML scene file or a built-in scene name."""
-    from . import scenes
-    p = Path(spec)
-    if p.suffix.lower() == ".toml" or p.is_file():
-        from .scenefile import load_scene as load
-        try:
-            scene, options = load(p)
-        except (FileNotFoundError, ValueError) as e:
-            raise UsageError(str(e)) from None
-        return scene, options, str(p)
-    if spec in scenes.BUILTINS:
-        return scenes.builtin(spec), {}, f"built-in scene {spec!r}"
-    raise UsageError(f"{spec!r} is neither a scene file (.toml) nor a built-in scene "
-                     f"({', '.join(scenes.names())})")
+    from .scenefile import resolve
+    try:
+        return resolve(spec)
+    except (FileNotFoundError, ValueError) as e:
+        raise UsageError(str(e)) from None
 
 
 def _plan(scene, options):
@@ -97,7 +90,7 @@ def read_image(path: Path):
     try:
         if path.suffix.lower() != ".npy" or not path.is_file():
             return gio.read_image(path)
-        img = np.load(path, allow_pickle=False)
+        img = gio.read_npy(path)
     except (ValueError, FileNotFoundError) as e:
         raise UsageError(str(e)) from None
     if img.dtype.kind != "f" or img.ndim not in (2, 3) or (img.ndim == 3 and img.shape[-1] not in (3, 4)):
@@ -225,8 +218,30 @@ def cmd_peers(a):
     return 0
 
 
+def cmd_slides(a):
+    from . import slides
+    if a.slide:
+        try:
+            print(slides.describe(slides.get(a.slide)))
+        except KeyError as e:
+            raise UsageError(e.args[0]) from None
+    else:
+        print(slides.text())
+    gone = slides.missing()
+    if gone and a.check:
+        print(f"{len(gone)} path(s) of the map are missing: {', '.join(gone)}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_view(a):
     from .imageio import READERS
+    if a.window:
+        from .live.window import main as window_main
+        big = (a.width, a.height) == (256, 256)   # the defaults: a lecture room wants more
+        return window_main(a.input, width=512 if big else a.width, height=512 if big else a.height,
+                           options=parse_options(a.option),
+                           max_seconds=a.seconds)
     p = Path(a.input)
     if p.suffix.lower() in READERS:
         img = read_image(p)
@@ -259,7 +274,8 @@ def cmd_doctor(a):
         ctx = context.default()
     except Exception as e:  # noqa: BLE001 - the doctor reports whatever stops the context
         print(f"\nno OpenGL context: {e}", file=sys.stderr)
-        if context.INSTALL_HINT not in str(e):
+        says_why = any(w in str(e) for w in ("offers OpenGL", "forked", "zink", context.INSTALL_HINT))
+        if not says_why:   # not a driver that is there but too old, not a fork: EGL or Mesa is missing
             print(context.INSTALL_HINT, file=sys.stderr)
         return 1
     info = context.info(ctx)
@@ -318,8 +334,19 @@ def _positive_int(s):
     return v
 
 
+def _finite_float(s):
+    try:
+        v = float(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of stops, got {s!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"exposure must be a finite number of stops, got {s!r} "
+                                         "(nan or inf would make every pixel black or white)")
+    return v
+
+
 def _tone_args(p):
-    p.add_argument("--exposure", type=float, default=0.0, help="stops applied before tone mapping (default 0)")
+    p.add_argument("--exposure", type=_finite_float, default=0.0, help="stops applied before tone mapping (default 0)")
     p.add_argument("--operator", choices=("clip", "reinhard"), default="clip", help="tone map for PNG output")
 
 
@@ -388,13 +415,23 @@ def build_parser() -> argparse.ArgumentParser:
     _tone_args(p)
     p.set_defaults(fn=cmd_peers)
 
-    p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats")
+    p = sub.add_parser("view", help="tone-map an image (.npy/.exr/.hdr) or render a scene to PNG, with stats; "
+                       "--window: a live desktop window")
     p.add_argument("input", help="an image file, a .toml scene file or a built-in scene name")
     p.add_argument("--out", help="PNG to write")
+    p.add_argument("--window", action="store_true", help="open a live window (a scene, a lesson such as "
+                   "02_refraction, or your assignment folder: hot reload on save); needs glfw and a display")
+    p.add_argument("--seconds", type=float, default=None, help=argparse.SUPPRESS)  # tests: close after this long
     _size_args(p)
     _option_arg(p)
     _tone_args(p)
     p.set_defaults(fn=cmd_view)
+
+    p = sub.add_parser("slides", help="the lecture as a map: each slide's chunks, twins, effect, options, "
+                       "reference, ladder, figures, lesson, assignment and tests")
+    p.add_argument("slide", nargs="?", help="one slide (envmap, refraction, fresnel, ...; default: all)")
+    p.add_argument("--check", action="store_true", help="exit 1 when a path of the map is missing")
+    p.set_defaults(fn=cmd_slides)
 
     p = sub.add_parser("doctor", help="check the OpenGL context and every capability the lessons need")
     p.set_defaults(fn=cmd_doctor)
@@ -409,6 +446,10 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in GRADING:
         return run_grading(argv[0], argv[1:])
+    # "--exposure -inf": argparse would take "-inf" for an option; glue the value to its flag
+    argv = [f"{a}={argv[i + 1]}" if a == "--exposure" and i + 1 < len(argv) and argv[i + 1].startswith("-")
+            else a for i, a in enumerate(argv)
+            if not (i > 0 and argv[i - 1] == "--exposure" and a.startswith("-"))]
     ap = build_parser()
     args = ap.parse_args(argv)
     try:

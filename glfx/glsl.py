@@ -24,9 +24,10 @@ BUILTINS = {
     "normalize": shaderlib.FunctionSig("normalize", "<builtin>", "vec3", (("vec3", "x"),)),
 }
 
-#: Modules whose ``TWIN_SPECS`` registries tests/test_twins.py walks: each maps a GLSL function
-#: name to how it is compared with the module's float64 twin of the same name.
-TWIN_MODULES = ("glfx.optics", "glfx.envmaps", "glfx.thickness", "glfx.refraction", "glfx.sss", "glfx.caustics")
+#: The modules that hold the float64 twins, one per slide (``glfx.optics`` gathers the first five).
+#: How each twin is compared with its GLSL function: :mod:`glfx.twin_specs` (tests/test_twins.py).
+TWIN_MODULES = ("glfx.refraction", "glfx.fresnel", "glfx.dispersion", "glfx.absorption", "glfx.sss", "glfx.envmap",
+                "glfx.thickness", "glfx.multiple_refraction", "glfx.caustics")
 
 #: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
 #: define (``{dispatcher: {define: target}}``). They have no twin of their own; the
@@ -37,25 +38,26 @@ DISPATCHERS = {
 
 #: GLSL functions that read textures, uniforms or whole-pass state, so ``evaluate`` cannot feed
 #: them from numpy arrays: each is held to a float64 reference at image level instead, in the
-#: named test. tests/test_twins.py requires every chunk function to be in a TWIN_SPECS registry,
+#: named test. tests/test_twins.py requires every chunk function to be in :func:`glfx.twin_specs.registry`,
 #: in DISPATCHERS, or here.
 CHECKED_BY_IMAGE = {
     "camera_ray": "tests/test_camera.py: background rays against the CONVENTIONS ray generator",
-    "environment": "tests/test_envmaps.py: direction maps through the background pass",
-    "environment_lod": "tests/test_envmaps.py: evaluate every kind at explicit levels",
-    "latlong_sample": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
-    "latlong_sample_lod": "tests/test_envmaps.py: latlong twin (latlong_bilinear) against the GPU",
-    "sphere_sample": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
-    "sphere_sample_lod": "tests/test_envmaps.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "environment": "tests/test_envmap.py: direction maps through the background pass",
+    "environment_lod": "tests/test_envmap.py: evaluate every kind at explicit levels",
+    "latlong_sample": "tests/test_envmap.py: latlong twin (latlong_bilinear) against the GPU",
+    "latlong_sample_lod": "tests/test_envmap.py: latlong twin (latlong_bilinear) against the GPU",
+    "sphere_sample": "tests/test_envmap.py: sphere twin (sphere_sample_bilinear) against the GPU",
+    "sphere_sample_lod": "tests/test_envmap.py: sphere twin (sphere_sample_bilinear) against the GPU",
     "view_thickness": "tests/test_thickness.py: every mode against the ray-cast oracle",
     "shade_glass": "tests/test_refraction.py: single interface against the float64 shader twin",
     "shade_glass_vertex": "tests/test_refraction.py: per vertex against per fragment",
-    "shade_mirror": "tests/test_envmaps.py: dynamic cube map in a mirror; tests/test_planner.py",
-    "shade_diffuse": "tests/test_envmaps.py: dynamic cube map sees a diffuse box",
-    "shade_translucent": "tests/test_translucent.py: rungs against their float64 twins",
-    "light_depth_in": "tests/test_translucent.py: depth-map path is the sphere chord",
-    "light_path": "tests/test_translucent.py: depth-map path is the sphere chord",
-    "sss_light": "tests/test_translucent.py: lights add up",
+    "shade_mirror": "tests/test_envmap.py: dynamic cube map in a mirror; tests/test_planner.py",
+    "shade_diffuse": "tests/test_envmap.py: dynamic cube map sees a diffuse box",
+    "caustic_irradiance": "tests/test_caustics.py: a pool floor rendered through the planner is lit by its map",
+    "shade_translucent": "tests/test_sss.py: rungs against their float64 twins",
+    "light_depth_in": "tests/test_sss.py: depth-map path is the sphere chord",
+    "light_path": "tests/test_sss.py: depth-map path is the sphere chord",
+    "sss_light": "tests/test_sss.py: lights add up",
     "heightfield_sample": "tests/test_multiple_refraction.py: back-face layer against the analytic sphere",
     "heightfield_state": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
     "heightfield_pixel_size": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
@@ -65,6 +67,7 @@ CHECKED_BY_IMAGE = {
     "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
     "trace_node_span": "tests/test_multiple_refraction.py: BVH partitions; traced vs reference.trace_glass",
     "trace_max": "tests/test_multiple_refraction.py: traced vs reference.trace_glass",
+    "trace_sample_ior": "tests/test_refraction.py: an index-matched ball inside water vanishes when traced",
     "trace_environment": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",
@@ -143,6 +146,15 @@ def _dummy_fbo(ctx):
     return _fbos[id(ctx)]
 
 
+def _on_close(ctx, release):
+    fbo = _fbos.pop(id(ctx), None)
+    if fbo is not None and release:
+        fbo.release()
+
+
+context.on_close(_on_close)
+
+
 def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     """Evaluate GLSL function ``name`` element-wise over numpy arrays.
 
@@ -174,9 +186,9 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
     text = _vertex_source(sig, defines)
     stage = shaderlib.expand(f"<evaluate {name}>", text=text)
     ctx = context.get(ctx)
-    prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
     out = np.empty((n, k_out), np.float32)
     with context.use(ctx):
+        prog = shaderlib.compile_stages(ctx, {"vertex": stage}, varyings=("result",))
         # Surfaceless EGL has no default framebuffer: without one bound, draw calls (transform
         # feedback included) fail with GL_INVALID_FRAMEBUFFER_OPERATION and write nothing.
         fbo = _dummy_fbo(ctx)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from collections import Counter, OrderedDict
 
 import numpy as np
@@ -91,8 +92,7 @@ class GpuMesh:
     """
 
     def __init__(self, ctx, mesh):
-        import trimesh
-        m = trimesh.graph.smooth_shade(mesh, angle=np.radians(30)) if len(mesh.faces) else mesh
+        m = _smooth_shaded(mesh)
         v = np.asarray(m.vertices, np.float32)
         n = np.asarray(m.vertex_normals, np.float32)
         self.shaded = m
@@ -135,17 +135,42 @@ class GpuMesh:
         self.ibo.release()
 
 
+def _smooth_shaded(mesh):
+    """The mesh split at creases sharper than 30 degrees, with vertex normals.
+
+    trimesh's tolerances are absolute (faces below about 1e-12 of area get zero normals, vertices
+    within 1e-8 merge), so a mesh far from unit size is shaded at unit size and scaled back:
+    normals do not depend on scale, and a sphere of radius 1e-7 shades like one of radius 1."""
+    import trimesh
+    if not len(mesh.faces):
+        return mesh
+    size = float(np.ptp(np.asarray(mesh.vertices), axis=0).max())
+    if 1e-3 <= size <= 1e3 or size == 0.0:
+        return trimesh.graph.smooth_shade(mesh, angle=np.radians(30))
+    unit = trimesh.Trimesh(np.asarray(mesh.vertices, np.float64) / size, mesh.faces, process=False)
+    m = trimesh.graph.smooth_shade(unit, angle=np.radians(30))
+    normals = np.asarray(m.vertex_normals, np.float64).copy()
+    out = trimesh.Trimesh(np.asarray(m.vertices) * size, m.faces, process=False)
+    out.vertex_normals = normals
+    return out
+
+
 # ----------------------------------------------------------------------------- frame
 
 class Frame:
-    """Everything a pass executor needs: context, camera, targets, resources, caches."""
+    """Everything a pass executor needs: context, camera, targets, resources, caches.
 
-    def __init__(self, renderer, scene, plan, width, height):
+    Made by :meth:`Renderer.run` (one per sample of a frame), and by :meth:`subframe` for a
+    view inside a frame (a dynamic cube map's faces); executors never make one themselves.
+    """
+
+    def __init__(self, renderer, scene, plan, width, height, prefix=""):
         self.renderer = renderer
         self.ctx = renderer.ctx
         self.cache = renderer.cache
         self.scene, self.plan, self.opts = scene, plan, plan.options
         self.width, self.height = width, height
+        self.prefix = prefix
         self.res: dict = {}
         cam = scene.camera
         self.near, self.far = scene.clip_planes()
@@ -157,11 +182,30 @@ class Frame:
         self.tan_half = math.tan(math.radians(cam.fov_y) / 2)
         self.timings: dict = {}
 
+    def subframe(self, camera, width, height, prefix):
+        """A sub-frame seeing the same scene through ``camera`` at ``width`` x ``height``: it reads
+        this frame's resources, and its render targets are its own (cached under ``prefix``)."""
+        from dataclasses import replace
+        sub = Frame(self.renderer, replace(self.scene, camera=camera), self.plan, width, height,
+                    prefix=f"{self.prefix}{prefix}/")
+        sub.res = {k: v for k, v in self.res.items() if k != "color"}
+        return sub
+
     # ---- targets
     def target(self, name, components=4, dtype="f4", depth=True, size=None):
         """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
         w, h = size or (self.width, self.height)
-        key = ("target", name, w, h, components, dtype, depth)
+        key = ("target", self.prefix + name, w, h, components, dtype, depth)
+        if key not in self.cache.items:
+            lim = context.limits(self.ctx)
+            for limit_name, limit, v in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(w, h)),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][0], w),
+                                         ("GL_MAX_VIEWPORT_DIMS", lim["GL_MAX_VIEWPORT_DIMS"][1], h)):
+                if v > limit:
+                    from .errors import LimitError
+                    raise LimitError(f"the {w}x{h} render target {name!r} is larger than this driver's {limit_name} "
+                                     f"= {limit} (a map size times the number of lights, or the image size): lower it",
+                                     limit=limit_name, needed=int(v), available=limit)
 
         def build():
             tex = self.ctx.texture((w, h), components, dtype=dtype)
@@ -169,9 +213,36 @@ class Frame:
             dep = self.ctx.depth_texture((w, h)) if depth else None
             if dep is not None:
                 dep.compare_func = ""
-            fbo = self.ctx.framebuffer([tex], dep)
+            try:
+                fbo = self.ctx.framebuffer([tex], dep)
+            except Exception:
+                _release([tex, dep])
+                raise
             return {"tex": tex, "depth": dep, "fbo": fbo}
-        return self.cache.get(key, build)
+
+        from .context import gpu_alloc
+        nbytes = w * h * (components * int(dtype[1:]) + (4 if depth else 0))
+        return self.cache.get(key, lambda: gpu_alloc(f"the {w}x{h} render target {name!r}", nbytes, build,
+                                                      "render a smaller image"))
+
+    def execute(self, p):
+        """Run pass ``p`` on this frame with the executor registered for its kind."""
+        fn = EXECUTORS.get(p.kind)
+        if fn is None:
+            raise GlfxError(f"no executor registered for pass kind {p.kind!r} (pass {p.name})")
+        fn(self, p)
+
+    def read(self, name, copy=True) -> np.ndarray:
+        """Resource ``name`` of this frame as numpy, row 0 at the top.
+
+        A render target or texture gives (H, W, C) (float32 for float textures); a list of them
+        (L, H, W, C); anything else is read by its own ``read_back(frame)`` method (the
+        k-buffer's slots, for instance).
+        """
+        if name not in self.res:
+            have = ", ".join(sorted(self.res)) or "none"
+            raise GlfxError(f"this frame has no resource {name!r} (it has {have}): the plan does not write it")
+        return read_resource(self, self.res[name], copy)
 
     def mesh(self, index):
         obj = self.scene.objects[index]
@@ -182,7 +253,12 @@ class Frame:
         return self.cache.get(key, lambda: GpuMesh(self.ctx, m))
 
     def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
+        check_uniform_limits(self.ctx, defines or {}, vertex=vertex)
         return shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+
+    def check_storage(self, what, nbytes, hint=""):
+        """Raise LimitError when one storage buffer of ``nbytes`` exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE."""
+        context.check_limit(self.ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", int(nbytes), what, hint)
 
     # ---- uniforms
     def set_uniforms(self, prog, **values):
@@ -198,6 +274,35 @@ class Frame:
         for k, v in base.items():
             if k in prog:
                 set_uniform(prog, k, v)
+
+
+def read_texture(tex, copy=True) -> np.ndarray:
+    """A 2-D texture's level 0 as (H, W, C), row 0 at the top (GL row 0 is the bottom); with
+    ``copy=False``, a read-only flipped view of the bytes read."""
+    dtype = {"f4": np.float32, "f1": np.uint8, "u4": np.uint32, "i4": np.int32}.get(tex.dtype, np.float32)
+    w, h = tex.size
+    a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)[::-1]
+    return np.ascontiguousarray(a) if copy else a
+
+
+def read_resource(frame, r, copy=True):
+    if hasattr(r, "read_back"):
+        return r.read_back(frame)
+    if isinstance(r, (list, tuple)):
+        return np.stack([read_resource(frame, x) for x in r])
+    return read_texture(r["tex"] if isinstance(r, dict) else r, copy)
+
+
+def needed(passes, read) -> list:
+    """The passes that produce the resources in ``read``: a pass is needed when it writes a
+    resource that is read, or that a needed pass reads (a pass that declares no writes always
+    runs). The order is kept."""
+    want, keep = set(read), []
+    for p in reversed(passes):
+        if not p.writes or want.intersection(p.writes):
+            keep.append(p)
+            want.update(p.reads)
+    return keep[::-1]
 
 
 def set_uniform(prog, name, value):
@@ -223,49 +328,124 @@ class Renderer:
         self.ctx = context.get(ctx)
         self.cache = GpuCache(self.ctx)
         self.last_frame = None
+        self.closed = False
+        _all_renderers.add(self)
 
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
-        width, height = self._check_size(width, height)
         p = plan if plan is not None else make_plan(scene, **options)
-        frame = Frame(self, scene, p, width, height)
-        with context.use(self.ctx):
-            for ps in p.passes:
-                fn = EXECUTORS.get(ps.kind)
-                if fn is None:
-                    raise GlfxError(f"no executor registered for pass kind {ps.kind!r} (pass {ps.name})")
-                if timings:
-                    q = self.ctx.query(time=True)
-                    t0 = time.perf_counter()
-                    with q:
-                        fn(frame, ps)
-                    self.ctx.finish()
-                    frame.timings[ps.name] = {"gpu_ms": q.elapsed / 1e6, "wall_ms": (time.perf_counter() - t0) * 1e3}
-                else:
-                    fn(frame, ps)
-            img = self._read(frame)
-            self.cache.trim()
-        self.last_frame = frame
-        return img
+        img = self._run(p, width, height, ("color",), timings, copy=False)["color"]
+        return self._checked(np.ascontiguousarray(img[..., :3]), p.scene)      # one copy of the read-back
 
-    def _check_size(self, width, height):
+    def run(self, plan, width, height, *, read=("color",), timings=False) -> dict:
+        """Run ``plan`` at ``width`` x ``height`` and read back the resources named in ``read``.
+
+        The one way a plan runs: :func:`glfx.render`, the probes (thickness maps, refraction
+        exits, light paths, the G-buffer), the ladders and the figures all come here. Only the
+        passes the read resources need run (:func:`needed`), so reading a thickness map or a
+        caustic map costs that pass and what it reads, not the whole frame.
+
+        Parameters
+        ----------
+        plan : glfx.planner.Plan
+            From :func:`glfx.plan` (its passes may be replaced by probes: :meth:`Plan.with_passes`).
+        width, height : int
+            Pixels, > 0 and within the GL maximum.
+        read : str or sequence of str, default ("color",)
+            Resources to read back (``"color"``, ``"thickness[0]"``, ``"caustics[1]"``, ...).
+        timings : bool, default False
+            Record each pass's GPU and wall time in ``self.last_frame.timings``.
+
+        Returns
+        -------
+        dict
+            Resource name -> numpy array, row 0 at the top (:meth:`Frame.read`); ``"color"`` is
+            (H, W, 4) float32 linear RGB and the coverage alpha.
+
+        Notes
+        -----
+        Sampling lives here and only here: a frame is one :class:`Frame` per sample, and a later
+        ``samples=N`` (jittered sub-pixel camera offsets, every pass run per sample, the reads
+        averaged with a box filter) or a live view's progressive accumulation loops over
+        :meth:`_sample` with the offsets and averages what it returns.
+        """
+        return self._run(plan, width, height, (read,) if isinstance(read, str) else tuple(read), timings)
+
+    def _run(self, plan, width, height, names, timings, copy=True):
+        if self.closed:
+            raise GlfxError("this Renderer was closed; make a new one (or call glfx.render)")
+        width, height = self.check_size(width, height)
+        check_scene(plan.scene)
+        passes = needed(plan.passes, names)
+        with context.use(self.ctx):
+            out = self._sample(plan, passes, width, height, names, timings, copy)
+            self.cache.trim()
+        return out
+
+    def _sample(self, plan, passes, width, height, names, timings, copy=True):
+        """One sample of a frame: run ``passes`` on a fresh :class:`Frame`, read ``names``."""
+        frame = Frame(self, plan.scene, plan, width, height)
+        for ps in passes:
+            if timings:
+                q = self.ctx.query(time=True)
+                t0 = time.perf_counter()
+                with q:
+                    frame.execute(ps)
+                self.ctx.finish()
+                frame.timings[ps.name] = {"gpu_ms": q.elapsed / 1e6, "wall_ms": (time.perf_counter() - t0) * 1e3}
+            else:
+                frame.execute(ps)
+        self.last_frame = frame
+        return {name: frame.read(name, copy) for name in names}
+
+    def close(self) -> None:
+        """Release every GL object this renderer keeps (meshes, maps, targets). The context stays
+        open (:func:`glfx.context.close` closes it, and every renderer on it)."""
+        if self.closed:
+            return
+        import moderngl
+        if not isinstance(self.ctx.mglo, moderngl.InvalidObject):
+            try:
+                with context.use(self.ctx):
+                    self.cache.clear()
+            except GlfxError:      # a lost context: nothing can be released through it
+                self.cache.items.clear()
+        else:
+            self.cache.items.clear()
+        self._forget()
+
+    def _forget(self):
+        self.closed = True
+        self.last_frame = None
+        if _renderers.get(id(self.ctx)) is self:
+            del _renderers[id(self.ctx)]
+        _all_renderers.discard(self)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def check_size(self, width, height):
+        """``(width, height)`` as ints, or a ValueError: integers > 0 within the GL maximum."""
         for n, v in (("width", width), ("height", height)):
             if not isinstance(v, (int, np.integer)) or isinstance(v, bool):
                 raise ValueError(f"{n} must be an integer number of pixels; got {v!r}")
             if v <= 0:
                 raise ValueError(f"{n} must be > 0; got {v}")
-        limit = _max_size(self.ctx)
-        if width > limit or height > limit:
-            raise ValueError(f"image {width}x{height} exceeds this GL's maximum of {limit} pixels per side")
+        lim = context.limits(self.ctx)
+        vw, vh = lim["GL_MAX_VIEWPORT_DIMS"]
+        for name, limit, v, side in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(width, height), "side"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vw, width, "width"),
+                                     ("GL_MAX_VIEWPORT_DIMS", vh, height, "height")):
+            if v > limit:
+                from .errors import LimitError
+                raise LimitError(f"image {width}x{height} exceeds this GL's maximum: its {side} {v} is more than "
+                                 f"{name} = {limit} pixels", limit=name, needed=int(v), available=limit)
         return int(width), int(height)
 
-    def _read(self, frame):
-        t = frame.res.get("color")
-        if t is None:
-            raise GlfxError("the plan produced no 'color' output")
-        tex = t["tex"] if isinstance(t, dict) else t
-        data = np.frombuffer(tex.read(), np.float32).reshape(frame.height, frame.width, -1)
-        img = np.ascontiguousarray(data[::-1, :, :3])
+    def _checked(self, img, scene):
         bad = ~np.isfinite(img)
         if bad.any():
             raise RenderError(f"render produced {int(bad.any(-1).sum())} pixels with NaN or inf "
@@ -273,11 +453,31 @@ class Renderer:
                               "a shader divided by zero or normalised a zero vector")
         if not img.any():
             import warnings
-            src = "its environment is black" if _black_environment(frame.scene.environment) else \
+            src = "its environment is black" if _black_environment(scene.environment) else \
                 "the environment is not black, so a pass or shader wrote zeros"
-            warnings.warn(f"render is entirely black ({frame.width}x{frame.height}): {src}", RuntimeWarning,
+            warnings.warn(f"render is entirely black ({img.shape[1]}x{img.shape[0]}): {src}", RuntimeWarning,
                           stacklevel=3)
         return img
+
+
+@executor("upload")
+def run_upload(frame, p):
+    """Put an image made elsewhere into resource ``p.writes[0]``: how a plan uses a named
+    reference (the ray-cast thickness, the photon histogram) in place of a pass.
+
+    ``p.params["image"]`` is (H, W) or (H, W, C) float32 with C <= 4, row 0 at the top, the
+    frame's size (or ``p.params["size"]``); ``p.params["what"]`` names it in errors.
+    """
+    img = np.asarray(p.params["image"], np.float32)
+    img = img[..., None] if img.ndim == 2 else img
+    w, h = p.params.get("size") or (frame.width, frame.height)
+    if img.ndim != 3 or img.shape[:2] != (h, w) or not 1 <= img.shape[2] <= 4:
+        raise ValueError(f"{p.params.get('what', p.name)} is {img.shape[1:2] and img.shape[1]}x{img.shape[0]} "
+                         f"pixels with {img.shape[2:] or 0} channel(s); the frame needs {w}x{h}, 1 to 4 channels")
+    name = p.writes[0]
+    out = frame.target(f"upload/{name}", components=img.shape[2], depth=False, size=(w, h))
+    out["tex"].write(np.ascontiguousarray(img[::-1]).tobytes())
+    frame.res[name] = out
 
 
 def _black_environment(env) -> bool:
@@ -285,24 +485,86 @@ def _black_environment(env) -> bool:
 
 
 def _max_size(ctx):
-    i = ctx.info
-    vals = [i.get("GL_MAX_TEXTURE_SIZE")]
-    vp = i.get("GL_MAX_VIEWPORT_DIMS")
-    if vp:
-        vals += list(vp)
-    vals = [int(v) for v in vals if v]
-    return min(vals) if vals else 8192
+    lim = context.limits(ctx)
+    return int(min(lim["GL_MAX_TEXTURE_SIZE"], *lim["GL_MAX_VIEWPORT_DIMS"]))
 
 
 _renderers: dict = {}
+_all_renderers: "weakref.WeakSet" = weakref.WeakSet()
 
 
 def default_renderer(ctx=None) -> Renderer:
+    """The renderer :func:`render` uses for ``ctx`` (default: the default context)."""
     ctx = context.get(ctx)
     r = _renderers.get(id(ctx))
-    if r is None:
+    if r is None or r.ctx is not ctx:
         r = _renderers[id(ctx)] = Renderer(ctx)
     return r
+
+
+def _on_close(ctx, release):
+    """glfx.context.close (release=True, ctx current) or a lost context: forget its renderers."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        if release:
+            r.cache.clear()
+        else:
+            r.cache.items.clear()
+        r._forget()
+
+
+def _on_evict(ctx, prog):
+    """A program left shaderlib's cache: drop the vertex arrays made for it."""
+    for r in [r for r in list(_all_renderers) if r.ctx is ctx]:
+        for k, v in list(r.cache.items.items()):
+            if isinstance(v, GpuMesh):
+                vao = v.vaos.pop(id(prog), None)
+                if vao is not None:
+                    vao.release()
+            elif isinstance(k, tuple) and len(k) == 2 and k[0] == "fullscreen-vao" and k[1] == id(prog):
+                _release(r.cache.items.pop(k))
+
+
+context.on_close(_on_close)
+shaderlib.on_evict(_on_evict)
+
+
+#: Default-block uniform components a surface program needs besides its arrays (matrices, vectors,
+#: material and camera uniforms), and per element of each define-sized array (each element of a
+#: uniform array may take a whole vec4 slot: 4 components).
+UNIFORM_BASE = 256
+UNIFORM_ARRAYS = {  # define -> (arrays of that length in the fragment stage, in the vertex stage, option, what)
+    "NUM_SAMPLES": (2, 1, "wavelengths", "dispersion samples (an index and a weight each)"),
+    "NUM_LIGHTS": (5, 0, "the scene's lights", "lights (direction, colour and a light-space frame each)"),
+}
+
+
+def check_uniform_limits(ctx, defines, vertex="") -> None:
+    """Raise LimitError when the uniform arrays sized by ``defines`` (wavelengths, lights) would not
+    fit GL_MAX_FRAGMENT_UNIFORM_COMPONENTS (GL_MAX_VERTEX_UNIFORM_COMPONENTS per vertex)."""
+    frag = vert = UNIFORM_BASE
+    parts = []
+    for d, (nf, nv, option, what) in UNIFORM_ARRAYS.items():
+        n = defines.get(d)
+        if isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n > 0:
+            frag += 4 * nf * int(n)
+            vert += 4 * nv * int(n) if defines.get("SHADING_VERTEX") else 0
+            parts.append((int(n), option, what))
+    if not parts:
+        return
+    desc = " and ".join(f"{n} {what}" for n, _, what in parts)
+    fix = "use fewer " + " or ".join(option for _, option, _ in parts)
+    context.check_limit(ctx, "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS", frag,
+                        f"a surface program with {desc} (about {frag} uniform components)", fix)
+    context.check_limit(ctx, "GL_MAX_VERTEX_UNIFORM_COMPONENTS", vert,
+                        f"a per-vertex surface program with {desc} (about {vert} uniform components)", fix)
+
+
+def check_scene(scene) -> None:
+    """What may have changed since the scene's objects were made: a mesh edited in place (NaN
+    vertices) or a transform replaced by a bad one is an error, not an object that vanishes."""
+    from .scene import check_object
+    for i, obj in enumerate(getattr(scene, "objects", ())):
+        check_object(obj, i)
 
 
 def render(scene, width=256, height=256, *, ctx=None, **options) -> np.ndarray:

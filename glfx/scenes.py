@@ -13,6 +13,7 @@ wine_glass      a wine glass of absorbing, wine-coloured glass (Beer-Lambert)
 prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection)
 mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
 torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
+pool            a pool floor inside wavy water, lit by the sun (caustics)
 knot            a clear glass tube along a trefoil knot (38400 triangles): strands seen through
                 strands, light piped along the tube by total internal reflection
 knot_absorbing  the same knot in blue absorbing glass (Beer-Lambert along every path)
@@ -135,6 +136,13 @@ def _sphere_capsule():
                                  name="red capsule")])
 
 
+def _pool():
+    from .caustics import WaterCaustics, WaterSurface
+    from .scene import Light
+    return WaterCaustics(WaterSurface.pool(1.0), 1.0, light=Light(direction=(0.1, -1.0, 0.05), color=(3.0, 3.0, 3.0))
+                         ).scene()
+
+
 BUILTINS = {
     "empty": lambda: Scene(camera=Camera(), environment=Environment.procedural("studio"), objects=[]),
     "sphere": _sphere,
@@ -145,6 +153,7 @@ BUILTINS = {
     "knot": _knot,
     "knot_absorbing": _knot_absorbing,
     "sphere_capsule": _sphere_capsule,
+    "pool": _pool,
 }
 
 
@@ -160,7 +169,7 @@ def builtin(name: str) -> Scene:
     ----------
     name : str
         One of :func:`names` (``"empty"``, ``"sphere"``, ``"wine_glass"``, ``"prism"``,
-        ``"mirror_diffuse"``, ``"torus"``, ``"knot"``, ``"knot_absorbing"``, ``"sphere_capsule"``).
+        ``"mirror_diffuse"``, ``"torus"``, ``"pool"``, ``"knot"``, ``"knot_absorbing"``, ``"sphere_capsule"``).
 
     Returns
     -------

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import glfx
-from glfx import envmaps, meshes, metrics, scenes
+from glfx import envmap as envmaps, meshes, metrics, scenes
 from glfx.peers import compare, convert, install
 
 
@@ -103,7 +103,7 @@ def test_nested_object_takes_the_surrounding_index_and_medium():
     assert d[0]["bsdf"]["ext_ior"] == 1.0 and d[0]["outside"] is None
     stray = glfx.Object(meshes.sphere(0.2, 1), glfx.Glass())
     stray.inside = glfx.Object(meshes.sphere(), glfx.Glass())
-    with pytest.raises(ValueError, match="not in the scene"):
+    with pytest.raises(ValueError, match="not in this scene"):
         convert.describe(glfx.Scene(objects=[stray]))
 
 

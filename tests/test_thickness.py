@@ -347,8 +347,8 @@ def test_absorption_only_removes_light_and_oracle_render_agrees(gl, oracle):
 # ----------------------------------------------------------------------------- bench and tour
 
 def test_ladders_build_and_measure(gl):
-    from glfx.ladders import thickness as lad
-    for build in (lad.build_thickness, lad.build_transmittance):
+    from glfx.ladders import absorption, thickness as lad
+    for build in (lad.build_thickness, absorption.build_transmittance):
         ref, rungs = build(32, 32, True)
         assert ref.shape == (32, 32, 3) and np.all(np.isfinite(ref))
         names = [r.name for r in rungs]
@@ -360,9 +360,10 @@ def test_ladders_build_and_measure(gl):
 
 def test_lesson_figures_render(gl):
     from glfx import tour
-    from glfx.figures import transmittance
-    figs = [f for f in tour.FIGURES.values() if f.lesson == transmittance.LESSON]
-    assert len(figs) >= 4
+    from glfx.figures import absorption, thickness
+    assert absorption.LESSON == thickness.LESSON
+    figs = [f for f in tour.FIGURES.values() if f.lesson == thickness.LESSON]
+    assert len(figs) >= 5
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -1,7 +1,7 @@
 """The environment-map ladder: how much each map kind and resolution costs in error and time.
 
 The procedural studio environment is exact per direction (``envmap="procedural"`` evaluates
-the GLSL twin of :func:`glfx.envmaps.env_studio` for every ray), so a glass sphere in front of
+the GLSL twin of :func:`glfx.envmap.env_studio` for every ray), so a glass sphere in front of
 the background rendered that way is the reference, with 4 x 4 rays per pixel averaged (the
 pixel's mean radiance: a single ray per pixel aliases the sun's glint on the glass, and that
 point-sampled render is a rung of its own). Every map rung's error is the map's: its
@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-import glfx
-from glfx.bench import Rung, ladder
+from ..bench import Rung, ladder
+from ..renderer import render
 
 #: map kind -> (option that sets its resolution, sizes of the full ladder, sizes with quick=True)
 SIZES = {
@@ -34,13 +34,13 @@ SUPERSAMPLE = 4
 
 def supersampled(scene, width, height, k, **options):
     """The exact procedural render with k x k rays per pixel, box-filtered: (H, W, 3) float32."""
-    big = glfx.render(scene, width * k, height * k, envmap="procedural", **options).astype(np.float64)
+    big = render(scene, width * k, height * k, envmap="procedural", **options).astype(np.float64)
     return big.reshape(height, k, width, k, 3).mean((1, 3)).astype(np.float32)
 
 
 def glass_sphere_scene():
     """A glass sphere (n = 1.5) in the studio, seen by the default camera."""
-    from glfx.scenes import glass_sphere
+    from ..scenes import glass_sphere
     return glass_sphere()
 
 

@@ -15,7 +15,7 @@ Conventions matched (CONVENTIONS.md on the glfx side, Mitsuba 3's plugin sources
   with texel centres at ``u = (k + 0.5)/W`` (as glfx does) but rows at ``v = i/(H - 1)``, poles
   included (glfx: ``(i + 0.5)/H``), so every environment, procedural or a map, is baked anew at
   Mitsuba's texel directions (:func:`texel_directions`) from glfx's own float64 evaluation
-  (:func:`glfx.envmaps.evaluate`), by default 3072 rows (0.06 degrees per texel).
+  (:func:`glfx.envmap.evaluate`), by default 3072 rows (0.06 degrees per texel).
 * **Meshes** go in world space as drawn by glfx (split at creases over 30 degrees, vertex normals
   interpolated), wound outward; a mirroring transform flips the winding as glfx's tracer does.
 * **Materials.** ``Glass``: ``dielectric`` with ``int_ior`` = the glass's index and ``ext_ior`` =
@@ -83,7 +83,7 @@ def texel_directions(height: int) -> np.ndarray:
     h = int(height)
     if h < 3:
         raise ValueError(f"a Mitsuba environment map needs at least 3 rows; got {height}")
-    from ..envmaps import latlong_dir
+    from ..envmap import latlong_dir
     u = (np.arange(2 * h) + 0.5) / (2 * h)
     v = np.arange(h) / (h - 1)
     uv = np.stack(np.broadcast_arrays(u[None, :], v[:, None]), -1)
@@ -101,7 +101,7 @@ def bake_environment(env, height: int = ENV_HEIGHT, camera=None, evaluate=None) 
     camera : glfx.Camera, optional
         For a sphere map, whose directions are in the camera's view space.
     evaluate : callable, optional
-        ``evaluate(dirs) -> (..., 3)`` radiance; by default :func:`glfx.envmaps.evaluate` in
+        ``evaluate(dirs) -> (..., 3)`` radiance; by default :func:`glfx.envmap.evaluate` in
         float64 (exact for procedural environments, glfx's bilinear twin for maps), row block
         by row block.
 
@@ -110,7 +110,7 @@ def bake_environment(env, height: int = ENV_HEIGHT, camera=None, evaluate=None) 
     (height, 2 height, 3) float32
         Linear radiance, finite and >= 0.
     """
-    from .. import envmaps
+    from .. import envmap as envmaps
     view = camera.view_matrix() if (camera is not None and env.kind == "sphere") else None
     fn = evaluate or (lambda d: envmaps.evaluate(env, d, view=view))
     dirs = texel_directions(height)
@@ -203,7 +203,7 @@ def _glass_ior(material, channel):
 def _ior(material, channel) -> float:
     """Index of refraction of an object's material (1.0 for opaque ones)."""
     from ..materials import Glass
-    from ..translucent import Translucent
+    from ..materials import Translucent
     if isinstance(material, Glass):
         return _glass_ior(material, channel)
     if isinstance(material, Translucent):
@@ -214,7 +214,7 @@ def _ior(material, channel) -> float:
 def _medium(material):
     """``(sigma_t, albedo, g)`` of the medium inside a material, or None (clear or opaque)."""
     from ..materials import Glass
-    from ..translucent import Translucent
+    from ..materials import Translucent
     if isinstance(material, Glass) and material.absorbs:
         return np.asarray(material.sigma(), float), np.zeros(3), 0.0
     if isinstance(material, Translucent):
@@ -247,7 +247,7 @@ def describe(scene, channel=None, roughness: float = 0.0) -> list:
         A material Mitsuba cannot be given (named), or an ``inside`` that is not in the scene.
     """
     from ..materials import Diffuse, Glass, Mirror
-    from ..translucent import Translucent
+    from ..materials import Translucent
     index = {id(o): k for k, o in enumerate(scene.objects)}
     out = []
     for k, o in enumerate(scene.objects):
@@ -421,7 +421,7 @@ def to_mitsuba(scene, width: int, height: int, *, env_map=None, env_height: int 
         warnings.warn("the scene's glass is dispersive; a single Mitsuba RGB render gives it n_d "
                       "(render once per channel with channel=0, 1, 2 for rgb dispersion)", UserWarning, stacklevel=2)
     mi = _mi()
-    from ..translucent import Translucent
+    from ..materials import Translucent
     scatters = any(isinstance(o.material, Translucent) for o in scene.objects)
     if max_depth is None:
         max_depth = -1 if scatters else 64

@@ -83,7 +83,7 @@ def _env_key(env, camera) -> str:
 
 def _gl_evaluate(name):
     """GPU evaluation of procedural environment ``name`` (its GLSL twin), checked against float64."""
-    from .. import envmaps, glsl
+    from .. import envmap as envmaps, glsl
 
     def fn(d):
         return glsl.evaluate(f"env_{name}", d=np.asarray(d, np.float32)).astype(np.float64)
@@ -126,7 +126,7 @@ def _lighting(scene, lighting):
         raise ValueError(f"lighting must be one of {LIGHTING}; got {lighting!r}")
     if lighting != "auto":
         return lighting
-    from ..translucent import Translucent
+    from ..materials import Translucent
     objs = scene.objects
     return "lights" if objs and scene.lights and all(isinstance(o.material, Translucent) for o in objs) else "all"
 
@@ -174,7 +174,7 @@ class Session:
         self.versions = [str(v) for v in info["versions"]]
         self._background = None
         if self.light == "lights":
-            from ..envmaps import evaluate
+            from ..envmap import evaluate
             bg = evaluate(scene.environment, scene.camera.rays(self.width, self.height),
                           view=scene.camera.view_matrix()).astype(np.float32)
             self._background = (1.0 - self.coverage)[..., None] * bg    # the environment, where no object is

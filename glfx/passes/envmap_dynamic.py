@@ -1,0 +1,106 @@
+"""Dynamic cube maps: the slide's "generated in real time" (Greene 1986's cube, rendered per frame).
+
+A distant environment cannot show the other objects of a scene in a glass or a mirror. A
+dynamic cube map renders the background and the other objects (with their own materials)
+into the six faces of a cube from the object's centre, with 90-degree cameras whose up vectors
+follow PHYSICS.md section 9, and that object's surface program reads it instead of the scene's
+map (``ENVMAP_TYPE_CUBE``, resource ``env_dynamic[i]``).
+
+Option ``dynamic_cube``: ``"on"`` gives every glass or mirror object one; ``"auto"`` (default)
+only when the scene has other objects for it to see; ``"off"`` never. Face size: ``cube_size``.
+
+Approximations: the cube is seen from the centre, so reflections of nearby objects have
+parallax error (they are exact only for points at the centre). The other objects are drawn as
+the planner plans them for a cube face (:func:`glfx.planner.plan_object` with ``cube=True``):
+each effect declares how it looks there (:meth:`glfx.planner.Effect.in_cube`): the screen-space
+resources of the main camera do not exist in a cube face, so thickness is left out,
+image-space and traced refraction become a single interface, Green's light-space maps become
+wrap lighting, and no nested dynamic maps are made; view-independent resources (a mesh's
+local thickness, a floor's caustic map) are planned before the cube and used as they are.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import envmap
+from ..materials import Glass, Mirror
+from ..planner import Effect, Option, Pass, plan_object, register_effect
+from ..renderer import executor
+from ..scene import Camera
+from .envmap import background_pass
+from .envmap_bake import copy_to_cube_face
+
+DYNAMIC_CUBE = Option("dynamic_cube", "auto", ("auto", "on", "off"),
+                      doc="render a cube map from each glass or mirror object's centre "
+                          "('auto': when the scene has other objects for it to see)")
+
+
+def wants_dynamic_cube(scene, index, opts) -> bool:
+    """True when object ``index`` gets a dynamic cube map under ``opts["dynamic_cube"]``."""
+    if not isinstance(scene.objects[index].material, (Glass, Mirror)):
+        return False
+    if isinstance(scene.objects[index].material, Glass) and opts["refraction"] == "traced":
+        return False            # the tracer sees the other objects themselves
+    mode = opts["dynamic_cube"]
+    return mode == "on" or (mode == "auto" and len(scene.objects) > 1)
+
+
+@register_effect
+class DynamicCubeEffect(Effect):
+    """A glass or mirror object reads a cube map rendered from its centre each frame."""
+    name = "dynamic_cube"
+    order = 50
+    options = (DYNAMIC_CUBE,)
+
+    def applies(self, scene, index, obj, opts):
+        return wants_dynamic_cube(scene, index, opts)
+
+    def in_cube(self, scene, index, obj, opts):
+        return False            # no nested dynamic maps
+
+    def defines(self, scene, index, obj, opts):
+        d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
+        d.update(ENVMAP_TYPE_CUBE=True, ENV_PROCEDURAL=None)
+        return d
+
+    def params(self, scene, index, obj, opts):
+        return {"env_resource": f"env_dynamic[{index}]"}
+
+    def object_passes(self, scene, index, obj, opts):
+        n, size = len(scene.objects) - 1, opts["cube_size"]
+        before, faces = [], [background_pass(scene, opts)]
+        for j in range(len(scene.objects)):
+            if j != index:
+                pre, surface = plan_object(scene, j, opts, cube=True)
+                before += pre
+                faces.append(surface)
+        reads = sorted({r for q in faces for r in q.reads} | {"env"})
+        return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
+                              f"render the background and {n} other object(s) into a {size}x{size} cube map from "
+                              f"object {index}'s centre, for its reflection and refraction",
+                              object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
+                              writes=(f"env_dynamic[{index}]",))]
+
+
+def face_camera(eye, face) -> Camera:
+    """The 90-degree camera at ``eye`` that sees cube face ``face`` (GL order, PHYSICS.md section 9)."""
+    major, up = np.asarray(envmap.CUBE_FACES[face][0], float), envmap.CUBE_UP[face]
+    return Camera(eye=tuple(eye), target=tuple(np.asarray(eye) + major), up=up, fov_y=90.0)
+
+
+@executor("dynamic_cube")
+def run_dynamic_cube(frame, p):
+    """Run the planned face passes (background, then the other objects) for each of the six
+    faces and copy them into the cube."""
+    ctx, i, size = frame.ctx, p.object, p.params["size"]
+    cube = frame.cache.get(("dynamic-cube", frame.scene.objects[i].uid, size),
+                           lambda: ctx.texture_cube((size, size), 4, dtype="f4"))
+    centre = frame.scene.objects[i].centre()
+    for face in range(6):
+        sub = frame.subframe(face_camera(centre, face), size, size, prefix="dynamic_cube")
+        for q in p.params["faces"]:
+            sub.execute(q)
+        copy_to_cube_face(ctx, sub.res["color"]["tex"], cube, face)
+    cube.build_mipmaps()
+    cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+    frame.res[f"env_dynamic[{i}]"] = {"tex": cube, "view": None, "kind": "cube"}
