@@ -24,7 +24,8 @@ from .numerics import dot as _dot, f64 as _f64, in_range as _in_range, non_negat
 
 __all__ = ["scattering_albedo", "reduced_albedo", "wrap_diffuse", "jensen_fdr", "dipole_rd",
            "dipole_total_reflectance", "wrap_diffuse_normalised", "scatter_band", "frostbite_back_light",
-           "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative"]
+           "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
+           "pcg_hash", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
 
 
 def _positive(name, x, why):
@@ -398,3 +399,94 @@ def dipole_cumulative(r, sigma_tr, z_r, z_v, alpha_prime):
         d, e = _pole_terms(r, s, z)
         total = total + np.exp(-s * z) - z * e / d
     return 0.5 * _f64(alpha_prime) * total
+
+
+# ----------------------------------------------------------------------------- sss="traced" (shaders/sss/traced.glsl)
+
+def pcg_hash(v):
+    """O'Neill's PCG hash of 32-bit unsigned integers (Jarzynski & Olano 2020, "Hash functions for GPU
+    rendering"): the random-walk's seeds are ``pcg_hash(x + pcg_hash(y + pcg_hash(path + pcg_hash(seed))))``.
+
+    Parameters
+    ----------
+    v : array_like (...) of integers in [0, 2^32).
+
+    Returns
+    -------
+    ndarray (...) uint32, bit-identical to the GLSL.
+    """
+    v = np.asarray(v).astype(np.uint64) & 0xFFFFFFFF
+    state = (v * 747796405 + 2891336453) & 0xFFFFFFFF
+    word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & 0xFFFFFFFF
+    return ((word >> 22) ^ word).astype(np.uint32)
+
+
+def hg_phase(cos_theta, g):
+    """Henyey-Greenstein phase function ``(1 - g^2) / (4 pi (1 + g^2 - 2 g cos)^(3/2))``, per steradian.
+
+    Source: Henyey & Greenstein 1941; PBRT 3rd ed. 11.3.1.
+
+    Parameters
+    ----------
+    cos_theta : array_like (...), float64, cosine between the light's travel before and after, [-1, 1].
+    g : array_like (...), float64, mean cosine in (-1, 1).
+
+    Returns
+    -------
+    ndarray (...) float64 > 0, 1/sr; integrates to 1 over the sphere.
+    """
+    c = _f64(cos_theta)
+    g = _in_range("g", g, -1.0, 1.0, "the phase function's mean cosine")
+    d = 1.0 + g * g - 2.0 * g * c
+    return (1.0 - g * g) / (4.0 * math.pi) / (d * np.sqrt(np.maximum(d, 1e-30)))
+
+
+def hg_sample_cos(u, g):
+    """Inverse CDF of Henyey-Greenstein in the cosine: ``(1 + g^2 - ((1 - g^2)/(1 - g + 2 g u))^2) / (2 g)``
+    (isotropic ``1 - 2u`` for ``|g| < 1e-3``); u = 1 is forward for g > 0.
+
+    Parameters
+    ----------
+    u : array_like (...), float64, uniform in [0, 1).
+    g : array_like (...), float64, in (-1, 1).
+
+    Returns
+    -------
+    ndarray (...) float64 in [-1, 1].
+    """
+    u = _f64(u)
+    g = _in_range("g", g, -1.0, 1.0, "the phase function's mean cosine") + 0.0 * u
+    small = np.abs(g) < 1e-3
+    gs = np.where(small, 0.5, g)
+    q = (1.0 - gs * gs) / (1.0 - gs + 2.0 * gs * u)
+    c = (1.0 + gs * gs - q * q) / (2.0 * gs)
+    return np.clip(np.where(small, 1.0 - 2.0 * u, c), -1.0, 1.0)
+
+
+SSS_MIN_SPREAD = 1e-2
+"""The cap of :func:`refracted_beam_ratio`: a beam focused below 1 % of its area (a caustic) stays there."""
+
+
+def refracted_beam_ratio(ya, yb, dta, dtb, t, s):
+    """Area of a surface element over the cross-section of the beam refracted through it, after distance s.
+
+    ``|ya x yb| / max(|((ya + s dta) x (yb + s dtb)) . t|, SSS_MIN_SPREAD |ya x yb|)``: the Jacobian of the
+    refracted collimated light's irradiance (``1/cos(theta_t)`` at s = 0 for a planar boundary; a convex
+    boundary focuses, so the ratio grows with s).
+
+    Parameters
+    ----------
+    ya, yb : array_like (..., 3), float64, edges of the surface element (world units).
+    dta, dtb : array_like (..., 3), float64, derivatives of the refracted direction along them.
+    t : array_like (..., 3), float64, unit refracted direction.
+    s : array_like (...), float64, distance travelled inside, >= 0.
+
+    Returns
+    -------
+    ndarray (...) float64 in (0, 1 / SSS_MIN_SPREAD].
+    """
+    ya, yb, dta, dtb, t = (_f64(a) for a in (ya, yb, dta, dtb, t))
+    s = _f64(s)[..., None]
+    surface = np.linalg.norm(np.cross(ya, yb), axis=-1)
+    beam = np.abs(_dot(np.cross(ya + s * dta, yb + s * dtb), t))
+    return surface / np.maximum(beam, SSS_MIN_SPREAD * surface)

@@ -35,12 +35,17 @@ from ..renderer import executor
 from ..reference.sss import cosine_directions
 from .surface import bind_textures, object_uniforms
 
-SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole"),
+SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole", "traced"),
              doc="how light scattered below a Translucent surface is approximated")
 SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole"),
                          doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s")
 SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
                       doc="texels per side of the light-space map of sss='depth-map' and 'dipole'")
+SSS_SAMPLES = Option("sss_samples", 16, low=1, high=4096, kind=int,
+                     doc="sss='traced': random-walk paths per pixel in one frame")
+SSS_SEED = Option("sss_seed", 0, low=0, high=2 ** 31 - 1, kind=int,
+                  doc="sss='traced': seed of the frame's paths (hash of pixel, path and seed); frames with "
+                      "different seeds average to a progressive image")
 SSS_MODES = SSS.choices
 MAP_MODES = {"depth-map": "light-depth", "dipole": "irradiance-map"}
 LOCAL_THICKNESS_RAYS = 64
@@ -50,6 +55,8 @@ NEAR_TEXELS = 3.0
 GROW_TEXELS = 0.5
 """Green's growth of the depth map's vertices along their normals, in light-map texels."""
 _EXTENT_MARGIN = 1.02
+TRACED_MAX_EVENTS = 1024
+"""Most collisions of one ``sss="traced"`` path (the walk's loop bound; Russian roulette ends most before)."""
 DIPOLE_MAX_MAP = 128
 """Largest ``sss_map_size`` of ``sss="dipole"``: it sums every texel of the map per pixel and light
 (128^2 = 16384 profile evaluations); 1024^2 would run for seconds a frame on a GPU and trip its
@@ -116,11 +123,11 @@ class SssEffect(Effect):
     """Light scattered below the surface of ``Translucent`` objects, by the rung ``sss`` picks."""
     name = "sss"
     order = 30
-    options = (SSS, SSS_ATTENUATION, SSS_MAP_SIZE)
+    options = (SSS, SSS_ATTENUATION, SSS_MAP_SIZE, SSS_SAMPLES, SSS_SEED)
 
     def in_cube(self, scene, index, obj, opts):
-        # the light-space maps are not planned for a cube face's view of this object: wrap lighting there
-        return {"sss": "wrap"} if opts["sss"] in MAP_MODES else True
+        # the light-space maps and the tracer's buffers are not planned for a cube face's view: wrap lighting there
+        return {"sss": "wrap"} if opts["sss"] in MAP_MODES or opts["sss"] == "traced" else True
 
     def applies(self, scene, index, obj, opts):
         return isinstance(obj.material, Translucent)
@@ -140,6 +147,9 @@ class SssEffect(Effect):
         d = {_mode_define(mode): True, "NUM_LIGHTS": len(scene.lights)}
         if mode in MAP_MODES:
             d["SSS_MAP_SIZE"] = opts["sss_map_size"]
+        if mode == "traced":
+            from .multiple_refraction_traced import BVH_STACK
+            d.update({"TRACE_BVH_STACK": BVH_STACK, "SSS_MAX_EVENTS": TRACED_MAX_EVENTS})
         if mode == "depth-map":
             d[f"SSS_ATTENUATION_{opts['sss_attenuation'].upper()}"] = True
         return d
@@ -156,6 +166,11 @@ class SssEffect(Effect):
              "u_dipole_total": optics.dipole_total_reflectance(m.reduced_albedo, m.ior),
              "u_dipole_sigma_tr": co["sigma_tr"], "u_dipole_z_r": co["z_r"], "u_dipole_z_v": co["z_v"],
              "u_dipole_alpha": co["alpha_prime"]}
+        if mode == "traced":
+            from .multiple_refraction_traced import EPSILON, scene_size
+            u.update({"u_sigma_a": m.sigma_a, "u_sigma_s": m.sigma_s, "u_g": m.g, "u_sss_self": index,
+                      "u_sss_samples": opts["sss_samples"], "u_sss_seed": opts["sss_seed"],
+                      "u_sss_epsilon": EPSILON * scene_size(scene)})
         if mode in MAP_MODES:
             size = opts["sss_map_size"]
             frames = _frames(scene, obj, _grow(obj, mode, size))
@@ -168,6 +183,12 @@ class SssEffect(Effect):
 
     def object_passes(self, scene, index, obj, opts):
         mode = opts["sss"]
+        if mode == "traced":
+            n = sum(len(o.mesh.faces) for o in scene.objects)
+            return [Pass(f"sss-trace-scene[{index}]", "sss-trace-scene",
+                         f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s "
+                         f"random walk ({opts['sss_samples']} paths per pixel)", object=index,
+                         writes=("sss-trace-scene",))]
         if mode == "frostbite":
             return [Pass(f"local-thickness[{index}]", "local-thickness",
                          f"Frostbite's local thickness of object {index}'s vertices: {LOCAL_THICKNESS_RAYS} "
@@ -274,6 +295,16 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
             b.release()
     _LOCAL_THICKNESS[key] = result
     return result
+
+
+@executor("sss-trace-scene")
+def run_sss_trace_scene(frame, p):
+    """Bind the scene's triangles and BVH (glfx.passes.multiple_refraction_traced.scene_buffers) for the walk."""
+    from .multiple_refraction_traced import BINDINGS, scene_buffers
+    bufs = scene_buffers(frame)
+    bufs["nodes"].bind_to_storage_buffer(BINDINGS["nodes"])
+    bufs["triangles"].bind_to_storage_buffer(BINDINGS["triangles"])
+    frame.res["sss-trace-scene"] = bufs
 
 
 @executor("local-thickness")

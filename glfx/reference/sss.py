@@ -22,7 +22,7 @@ from .. import optics, sss
 
 __all__ = ["random_walk_slab", "sphere_dipole_exitance", "dipole_sphere_image", "sphere_pixels",
            "wrap_sphere_image", "frostbite_sphere_image", "local_thickness_raycast", "cosine_directions",
-           "SPHERE_LOCAL_THICKNESS"]
+           "SPHERE_LOCAL_THICKNESS", "chandrasekhar_h", "half_space_radiance", "slab_radiance"]
 
 SPHERE_LOCAL_THICKNESS = 4.0 / 3.0
 """Cosine-weighted mean inward chord of a sphere, in radii: E[2R cos theta] = 4R/3 everywhere."""
@@ -367,3 +367,130 @@ def local_thickness_raycast(mesh, vertices, directions, epsilon=None):
     dist = np.where(hit, dist + eps, 0.0).reshape(len(idx), len(dirs))
     count = hit.reshape(len(idx), len(dirs)).sum(1)
     return np.where(count > 0, dist.sum(1) / np.maximum(count, 1), 0.0)
+
+
+# ----------------------------------------------------------------------------- index-matched half space (exact)
+
+@functools.lru_cache(maxsize=32)
+def _h_nodes(albedo, n):
+    x, wq = np.polynomial.legendre.leggauss(int(n))
+    mu, wq = 0.5 * (x + 1.0), 0.5 * wq
+    H = np.ones(len(mu))
+    kernel = wq[None, :] / (mu[:, None] + mu[None, :])
+    for _ in range(20000):
+        new = 1.0 / (1.0 - 0.5 * albedo * mu * (kernel @ H))
+        if np.max(np.abs(new - H)) < 1e-14:
+            H = new
+            break
+        H = new
+    return mu, wq, H
+
+
+def chandrasekhar_h(mu, albedo, nodes=96):
+    """Chandrasekhar's H function of isotropic scattering with single-scattering albedo ``albedo``.
+
+    Solves ``H(mu) = 1 / (1 - a/2 mu int_0^1 H(mu') / (mu + mu') dmu')`` by iteration on
+    Gauss-Legendre nodes (float64; it rises monotonically from H = 1), then evaluates that form at
+    ``mu`` (Chandrasekhar 1960, "Radiative Transfer", ch. V). H(1) = 2.9078 for a = 1.
+
+    Parameters
+    ----------
+    mu : array_like (...), float64, cosines in [0, 1].
+    albedo : float, in [0, 1].
+    nodes : int, default 96
+
+    Returns
+    -------
+    ndarray (...) float64 >= 1.
+    """
+    a = float(albedo)
+    if not 0.0 <= a <= 1.0:
+        raise ValueError(f"chandrasekhar_h albedo must lie in [0, 1]; got {albedo!r}")
+    m, wq, H = _h_nodes(a, int(nodes))
+    mu = np.clip(np.asarray(mu, np.float64), 0.0, 1.0)
+    s = np.sum(wq * H / (mu[..., None] + m), axis=-1)
+    return 1.0 / (1.0 - 0.5 * a * mu * s)
+
+
+def half_space_radiance(mu, mu0, albedo):
+    """Radiance leaving an index-matched, isotropically scattering half space, per unit irradiance.
+
+    ``L(mu) = a mu0 H(mu) H(mu0) / (4 pi (mu + mu0))`` for a collimated beam at cosine mu0 with
+    irradiance 1 across the beam, all orders of scattering (Chandrasekhar 1960, ch. VI, the diffuse
+    reflection of a semi-infinite atmosphere). Exact: the reference of ``sss="traced"`` with ior = 1.
+
+    Parameters
+    ----------
+    mu, mu0 : array_like, float64, cosines of the view and the light from the normal, in (0, 1].
+    albedo : float, sigma_s / sigma_t in [0, 1].
+
+    Returns
+    -------
+    ndarray float64 >= 0, 1/sr.
+    """
+    mu, mu0 = np.asarray(mu, np.float64), np.asarray(mu0, np.float64)
+    return albedo * mu0 * chandrasekhar_h(mu, albedo) * chandrasekhar_h(mu0, albedo) / (4.0 * math.pi * (mu + mu0))
+
+
+def slab_radiance(sigma_a, sigma_s, g=0.0, eta=1.3, thickness=math.inf, mu_edges=(0.0, 0.5, 0.75, 1.0),
+                  n_paths=20000, seed=0):
+    """Radiance leaving a slab lit at normal incidence, per unit irradiance, in bands of the outside cosine.
+
+    The float64 random walk of :func:`random_walk_slab` (same boundary, phase function and roulette),
+    tallying each photon's weight leaving the top by the cosine of its REFRACTED direction outside:
+    ``L_band = flux_band / (pi (mu_2^2 - mu_1^2))`` (the cosine-weighted solid angle of the band),
+    and the bottom's likewise (transmitted radiance).
+
+    Parameters
+    ----------
+    sigma_a, sigma_s, g, eta, thickness, n_paths, seed : as :func:`random_walk_slab`.
+    mu_edges : sequence of float, increasing in [0, 1]
+        Band edges in the outside cosine.
+
+    Returns
+    -------
+    dict
+        ``mu_edges`` (B + 1,), ``reflected`` (B,) and ``transmitted`` (B,) 1/sr, per unit irradiance
+        (single and multiple scattering, no specular), ``R`` and ``T`` the totals.
+    """
+    sigma_a, sigma_s, g, eta = float(sigma_a), float(sigma_s), float(g), float(eta)
+    _check_coefficients(sigma_a, sigma_s, g, eta)
+    edges = np.asarray(mu_edges, np.float64)
+    if edges.ndim != 1 or len(edges) < 2 or np.any(np.diff(edges) <= 0) or edges[0] < 0 or edges[-1] > 1:
+        raise ValueError(f"slab_radiance mu_edges must increase within [0, 1]; got {mu_edges!r}")
+    rng = np.random.default_rng(seed)
+    sigma_t = sigma_a + sigma_s
+    albedo = sigma_s / sigma_t
+    n_paths = int(n_paths)
+    z = np.zeros(n_paths)
+    dx, dy, dz = np.zeros(n_paths), np.zeros(n_paths), np.ones(n_paths)
+    w = np.full(n_paths, 1.0 - float(optics.fresnel_r0(1.0, eta)))
+    bands = {"reflected": np.zeros(len(edges) - 1), "transmitted": np.zeros(len(edges) - 1)}
+    while len(w):
+        step = -np.log1p(-rng.random(len(w))) / sigma_t
+        z_new = z + dz * step
+        top, bottom = z_new < 0.0, z_new > thickness
+        out = top | bottom
+        z = np.where(top, 0.0, np.where(bottom, thickness, z_new))
+        if out.any():
+            ci = np.abs(dz[out])
+            R = optics.fresnel_exact(ci, eta, 1.0)
+            leave = w[out] * (1.0 - R)
+            co = np.sqrt(np.maximum(1.0 - eta * eta * (1.0 - ci * ci), 0.0))
+            for key, m in (("reflected", top[out]), ("transmitted", ~top[out])):
+                bands[key] += np.histogram(co[m], edges, weights=leave[m])[0]
+            w[out] *= R
+            dz[out] = -dz[out]
+        inside = ~out
+        if inside.any():
+            dx[inside], dy[inside], dz[inside] = _scatter(dx[inside], dy[inside], dz[inside], g, rng)
+            w[inside] *= albedo
+        low = w < 1e-3
+        if low.any():
+            w[low] = np.where(rng.random(int(low.sum())) < 0.1, w[low] * 10.0, 0.0)
+        keep = w > 0.0
+        z, dx, dy, dz, w = (a[keep] for a in (z, dx, dy, dz, w))
+    solid = math.pi * (edges[1:] ** 2 - edges[:-1] ** 2)
+    return {"mu_edges": edges, "reflected": bands["reflected"] / n_paths / solid,
+            "transmitted": bands["transmitted"] / n_paths / solid,
+            "R": float(bands["reflected"].sum()) / n_paths, "T": float(bands["transmitted"].sum()) / n_paths}

@@ -20,15 +20,21 @@ uniform float u_ior;
 #include "sss/depth_map_lighting.glsl"
 #elif defined(SSS_DIPOLE)
 #include "sss/dipole_lighting.glsl"
+#elif defined(SSS_TRACED)
+#include "sss/traced.glsl"
 #else
-#error "no SSS_* mode defined (SSS_WRAP, SSS_FROSTBITE, SSS_DEPTH_MAP or SSS_DIPOLE)"
+#error "no SSS_* mode defined (SSS_WRAP, SSS_FROSTBITE, SSS_DEPTH_MAP, SSS_DIPOLE or SSS_TRACED)"
 #endif
 
 vec3 shade_translucent(vec3 P, vec3 I, vec3 N) {
+#if defined(SSS_TRACED)
+    return sss_traced(P, I, N);       // every light, through the boundary, by the random walk
+#else
     vec3 V = -I;
     vec3 c = vec3(0.0);
     for (int j = 0; j < NUM_LIGHTS; ++j) {
         c += u_light_color[j] * sss_light(j, P, V, N, u_light_to[j]);
     }
     return c;
+#endif
 }
