@@ -334,6 +334,12 @@ class Renderer:
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
         p = plan if plan is not None else make_plan(scene, **options)
+        from .passes.sss import traced_draws           # sss="traced" accumulates its paths over short draws
+        draws = traced_draws(p)
+        if draws:
+            img = sum(self._run(d, width, height, ("color",), timings, copy=True)["color"][..., :3] * k
+                      for d, k in draws) / sum(k for _, k in draws)
+            return self._checked(np.ascontiguousarray(img, np.float32), p.scene)
         img = self._run(p, width, height, ("color",), timings, copy=False)["color"]
         return self._checked(np.ascontiguousarray(img[..., :3]), p.scene)      # one copy of the read-back
 

@@ -43,7 +43,7 @@ SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
                       doc="texels per side of the light-space map of sss='depth-map' and 'dipole'")
 SSS_SAMPLES = Option("sss_samples", 16, low=1, high=4096, kind=int,
                      doc="sss='traced': random-walk paths per pixel in one frame")
-SSS_SEED = Option("sss_seed", 0, low=0, high=2 ** 31 - 1, kind=int,
+SSS_SEED = Option("sss_seed", 0, low=0, high=2 ** 19 - 1, kind=int,
                   doc="sss='traced': seed of the frame's paths (hash of pixel, path and seed); frames with "
                       "different seeds average to a progressive image")
 SSS_MODES = SSS.choices
@@ -295,6 +295,32 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
             b.release()
     _LOCAL_THICKNESS[key] = result
     return result
+
+
+PATHS_PER_DRAW = 4
+"""Most random-walk paths per pixel in one draw of ``sss="traced"``: llvmpipe ends a shader's loops after
+65535 iterations in all (a draw of 32 wax paths lost a fifth of its light), so more paths are more draws."""
+
+
+def traced_draws(plan) -> list:
+    """The draws ``sss="traced"`` accumulates: ``[(plan, paths), ...]``, or ``[]`` for other plans.
+
+    Each draw's surface passes trace at most :data:`PATHS_PER_DRAW` paths per pixel, with seeds
+    ``sss_seed * 4096 + draw`` (deterministic; frames of different ``sss_seed`` are independent), and
+    the renderer averages the draws weighted by their paths.
+    """
+    from dataclasses import replace
+    if not any("u_sss_samples" in p.params for p in plan.passes):
+        return []
+    total = max(p.params["u_sss_samples"] for p in plan.passes if "u_sss_samples" in p.params)
+    seed = next(p.params["u_sss_seed"] for p in plan.passes if "u_sss_samples" in p.params)
+    draws = []
+    for k, start in enumerate(range(0, total, PATHS_PER_DRAW)):
+        n = min(PATHS_PER_DRAW, total - start)
+        passes = [replace(p, params={**p.params, "u_sss_samples": n, "u_sss_seed": seed * 4096 + k})
+                  if "u_sss_samples" in p.params else p for p in plan.passes]
+        draws.append((plan.with_passes(passes), n))
+    return draws
 
 
 @executor("sss-trace-scene")

@@ -17,7 +17,8 @@
 // per light (the first the iteration converges to; a concave boundary can focus several), none where it does not
 // converge (beyond the refraction's shadow line, deep behind caustics) and light reaching y through other
 // translucent parts is not connected (it is attenuated by exp(-sigma_t chord)). Paths stop after SSS_MAX_EVENTS
-// collisions (Russian roulette below weight 0.25 keeps them unbiased otherwise).
+// collisions (Russian roulette below weight 0.25 keeps them unbiased otherwise). A path on the boundary traces
+// from u_sss_epsilon ahead along its direction and counts the distance from the boundary: no medium is skipped.
 #include "multiple_refraction/bvh.glsl"
 #include "optics/fresnel.glsl"
 #ifndef SSS_MAX_EVENTS
@@ -145,12 +146,15 @@ vec3 sss_walk(vec3 x, vec3 d, vec3 w, inout uint rng) {
     vec3 color = vec3(0.0);
     vec3 guess[NUM_LIGHTS];
     for (int j = 0; j < NUM_LIGHTS; ++j) guess[j] = u_light_to[j];
+    float skip = u_sss_epsilon;      // x on the boundary: trace from skip ahead, count the distance from x
     for (int event = 0; event < SSS_MAX_EVENTS; ++event) {
-        TraceHit h = trace_closest(x, d);
+        TraceHit h = trace_closest(x + skip * d, d);
         if (h.tri < 0) break;                                           // a crack: the path is lost
+        h.t += skip;
         float t = -log(1.0 - sss_random(rng)) / sigma_bar;
         if (t < h.t) {                                                  // a collision inside
             x += t * d;
+            skip = 0.0;
             w *= exp(-min((sigma_t - sigma_bar) * t, vec3(80.0))) * u_sigma_s / sigma_bar;
             for (int j = 0; j < NUM_LIGHTS; ++j) {
                 vec3 tl, E;
@@ -169,13 +173,14 @@ vec3 sss_walk(vec3 x, vec3 d, vec3 w, inout uint rng) {
         vec3 y = x + h.t * d;
         if (sss_tri_object(h.tri) != u_sss_self) break;                  // objects must not overlap
         vec3 Ng = sss_geometric_normal(h.tri);
-        if (dot(d, Ng) <= 0.0) { x = y + u_sss_epsilon * d; continue; } // a front face from inside: numerical
+        if (dot(d, Ng) <= 0.0) { x = y; skip = u_sss_epsilon; continue; } // a front face from inside: numerical
         vec3 N = sss_shading_normal(h.tri, h.uv, Ng);
         float R = fresnel_exact(dot(d, N), u_ior, 1.0);
         if (sss_random(rng) < R) {                                      // reflected back in (TIR: R = 1)
             vec3 r = reflect(d, N);
             d = dot(r, Ng) < 0.0 ? r : reflect(d, Ng);
-            x = y - u_sss_epsilon * Ng;
+            x = y;
+            skip = u_sss_epsilon;
             continue;
         }
         vec3 out_d = refract(d, -N, u_ior);
@@ -189,7 +194,8 @@ vec3 sss_walk(vec3 x, vec3 d, vec3 w, inout uint rng) {
         w *= 1.0 - fresnel_exact(-dot(out_d, N2), 1.0, u_ior);         // the eta^2 of leaving and entering cancel
         vec3 in_d = refract(out_d, N2, 1.0 / u_ior);
         d = dot(in_d, Ng2) < 0.0 ? normalize(in_d) : out_d;
-        x = y2 - u_sss_epsilon * Ng2;
+        x = y2;
+        skip = u_sss_epsilon;
     }
     return color;
 }
@@ -207,7 +213,7 @@ vec3 sss_traced(vec3 P, vec3 I, vec3 N) {
     vec3 sum = vec3(0.0);
     for (int s = 0; s < u_sss_samples; ++s) {
         uint rng = pcg_hash(px.x + pcg_hash(px.y + pcg_hash(uint(s) + pcg_hash(uint(u_sss_seed)))));
-        sum += sss_walk(P - u_sss_epsilon * N, d, w, rng);
+        sum += sss_walk(P, d, w, rng);
     }
     return sum / float(max(u_sss_samples, 1));
 }
