@@ -297,9 +297,10 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     return result
 
 
-PATHS_PER_DRAW = 4
+PATHS_PER_DRAW = 2
 """Most random-walk paths per pixel in one draw of ``sss="traced"``: llvmpipe ends a shader's loops after
-65535 iterations in all (a draw of 32 wax paths lost a fifth of its light), so more paths are more draws."""
+65535 iterations in all (a draw of 32 paths lost a fifth of its light, one of 8 wax paths a tenth;
+2 and 4 agree with 1), so more paths are more draws."""
 
 
 def traced_draws(plan) -> list:

@@ -182,3 +182,56 @@ TWIN_SPECS = {
                                rtol=1e-4),
 }
 """Cross-language test registry: GLSL function name -> how to compare it with its twin."""
+
+_HG_ROWS = [("isotropic g = 0", 0.3, 0.0), ("forward peak g = 0.9", 1.0, 0.9), ("backward g = 0.9", -1.0, 0.9),
+            ("g = -0.5 backward peak", -1.0, -0.5), ("grazing cos 0, g = 0.5", 0.0, 0.5), ("tiny g", 0.7, 1e-4)]
+_HG_LABELS, _hg_hard = table(_HG_ROWS, ("cos_theta", "g"))
+
+
+def _hg_sample(rng, n):
+    return f32_grid({"cos_theta": rng.uniform(-1.0, 1.0, n), "g": rng.uniform(-0.9, 0.9, n)})
+
+
+_HGS_ROWS = [("u = 0, g = 0 (backward)", 0.0, 0.0), ("u -> 1, g = 0.9 (forward)", 0.9999, 0.9),
+             ("u = 0.5, g = -0.5", 0.5, -0.5), ("g just above the isotropic cut", 0.3, 1.5e-3),
+             ("g just below it", 0.3, 5e-4)]
+_HGS_LABELS, _hgs_hard = table(_HGS_ROWS, ("u", "g"))
+
+
+def _hgs_sample(rng, n):
+    return f32_grid({"u": rng.random(n), "g": rng.uniform(-0.9, 0.9, n)})
+
+
+_BEAM_ROWS = [
+    ("planar, normal incidence (1)", (1, 0, 0), (0, 0, 1), (0, 0, 0), (0, 0, 0), (0, -1, 0), 0.5),
+    ("planar, oblique (1/cos)", (1, 0, 0), (0, 0, 1), (0, 0, 0), (0, 0, 0), (0.6, -0.8, 0), 2.0),
+    ("converging beam", (1, 0, 0), (0, 0, 1), (-0.2, 0, 0), (0, 0, -0.2), (0, -1, 0), 1.0),
+    ("at the caustic (capped)", (1, 0, 0), (0, 0, 1), (-1, 0, 0), (0, 0, -1), (0, -1, 0), 1.0),
+    ("s = 0", (0.3, 0, 0), (0, 0, 0.2), (-1, 0, 0), (0, 0, -1), (0, -1, 0), 0.0),
+]
+_BEAM_LABELS, _beam_hard = table(_BEAM_ROWS, ("ya", "yb", "dta", "dtb", "t", "s"))
+
+
+def _beam_sample(rng, n):
+    t = unit(rng, n)
+    t[:, 1] = -np.abs(t[:, 1]) - 0.3
+    t /= np.linalg.norm(t, axis=-1, keepdims=True)
+    return f32_grid({"ya": rng.normal(size=(n, 3)), "yb": rng.normal(size=(n, 3)),
+                     "dta": 0.3 * rng.normal(size=(n, 3)), "dtb": 0.3 * rng.normal(size=(n, 3)), "t": t,
+                     "s": rng.uniform(0.0, 1.0, n)})
+
+
+def _pcg_sample(rng, n):
+    return {"v": rng.integers(0, 2 ** 32, n, dtype=np.uint64).astype(np.uint32)}
+
+
+def _pcg_hard():
+    return {"v": np.array([0, 1, 2 ** 31, 2 ** 32 - 1, 12345], np.uint32)}
+
+
+TWIN_SPECS.update({
+    "hg_phase": spec(_hg_sample, _hg_hard, _HG_LABELS, 1e-6, "sss/random_walk.glsl", rtol=2e-5),
+    "hg_sample_cos": spec(_hgs_sample, _hgs_hard, _HGS_LABELS, 2e-5, "sss/random_walk.glsl"),
+    "refracted_beam_ratio": spec(_beam_sample, _beam_hard, _BEAM_LABELS, 1e-5, "sss/random_walk.glsl", rtol=2e-4),
+    "pcg_hash": spec(_pcg_sample, _pcg_hard, ("0", "1", "2^31", "2^32 - 1", "12345"), 0.0, "sss/random_walk.glsl"),
+})
