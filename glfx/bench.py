@@ -160,6 +160,7 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
                           "gpu_ms": statistics.median(gpus), "rmse": metrics.rmse(img, ref),
                           "rel_rmse": metrics.relative_rmse(img, ref), "max_abs": metrics.max_abs(img, ref),
                           "ssim": metrics.ssim(img, ref), "note": rung.note,
+                          "energy": "/".join(f"{e:.2f}" for e in metrics.energy_ratio(img, ref)),
                           "reference": rung.reference, "_img": img})
         fastest = min(r["ms"] for r in lrows) if lrows else 1.0
         for r in lrows:
@@ -191,7 +192,7 @@ def _save_images(out, name, ref, lrows):
         metrics.save_png(d / f"{i:02d}.png", r["_img"])
 
 
-COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "ssim_mitsuba",
+COLUMNS = ("ladder", "rung", "ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "energy", "ssim_mitsuba",
            "reference", "note")
 
 
@@ -217,12 +218,12 @@ def markdown(rows, width, height, frames, regs=None) -> str:
              "Errors are against each ladder's reference: RMSE of linear radiance, and SSIM after tone mapping.", ""]
     for lad in dict.fromkeys(r["ladder"] for r in rows):
         title = regs[lad].title if regs and lad in regs else lad
-        lines += [f"## {title}", "", "| rung | ms (wall) | ms (GPU query) | ratio | RMSE | rel. RMSE | max abs | SSIM |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        lines += [f"## {title}", "", "| rung | ms (wall) | ms (GPU query) | ratio | RMSE | rel. RMSE | max abs | SSIM | energy r/g/b |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for r in rows:
             if r["ladder"] == lad:
                 lines.append(f"| {r['rung']}{' (reference)' if r.get('reference') else ''} | {r['ms']:.2f} | {r['gpu_ms']:.2f} | {r['ratio']:.2f} | "
-                             f"{r['rmse']:.3g} | {r['rel_rmse']:.3g} | {r['max_abs']:.3g} | {r['ssim']:.4f} |")
+                             f"{r['rmse']:.3g} | {r['rel_rmse']:.3g} | {r['max_abs']:.3g} | {r['ssim']:.4f} | {r.get('energy', '')} |")
         lines.append("")
     return "\n".join(lines)
 

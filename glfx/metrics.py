@@ -193,3 +193,11 @@ def assert_image_close(actual, expected, *, ssim_min=None, max_abs=None, rmse_ma
         np.save(d / f"{name}_actual.npy", a)
         raise ImageMismatch(f"{name}: " + "; ".join(fails) + f" (images in {d})", paths)
     return got
+
+
+def energy_ratio(a, b) -> np.ndarray:
+    """Per channel, the image's total over the reference's: ``sum(a) / sum(b)`` (3,), float64; nan where b sums to 0."""
+    sa = np.asarray(a, np.float64).reshape(-1, np.shape(a)[-1]).sum(0)
+    sb = np.asarray(b, np.float64).reshape(-1, np.shape(b)[-1]).sum(0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(sb > 0, sa / np.where(sb > 0, sb, 1.0), np.nan)

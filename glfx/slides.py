@@ -177,7 +177,7 @@ SLIDES = (
                   "sss/dipole_lighting.glsl", "sss/random_walk.glsl", "sss/traced.glsl", "surface/translucent.glsl", "programs/light_map.vert",
                   "programs/light_map.frag", "programs/local_thickness.comp", "programs/sss_path_probe.frag"),
           twins=("glfx.sss",), passes=("glfx.passes.sss",), effects=("SssEffect",),
-          options=("sss", "sss_attenuation", "sss_map_size", "sss_samples", "sss_seed"), reference=("glfx.reference.sss",), ladders=("sss",),
+          options=("sss", "sss_attenuation", "sss_wrap", "sss_map_size", "sss_samples", "sss_seed"), reference=("glfx.reference.sss",), ladders=("sss",),
           figures=("glfx.figures.sss",), tests=("tests/test_sss.py",),
           note="the material is glfx.Translucent; the assignment is named subsurface"),
 )

@@ -69,3 +69,13 @@ def test_traced_plan_binds_the_bvh_and_says_why():
     assert "sss-trace-scene[0]" in text and "4 paths per pixel" in text
     with pytest.raises(ValueError, match="sss_samples"):
         glfx.plan(sc, sss="traced", sss_samples=0)
+
+
+def test_dipole_where_it_holds(gl):
+    """High albedo (alpha' ~ 0.99), thick, front lit and seen head on: Jensen's (1 - F)^2 P(inf) / pi."""
+    from glfx import optics
+    m = glfx.Translucent(sigma_a=(0.01, 0.02, 0.05), sigma_s=5.0, g=0.0, ior=1.3)
+    img = glfx.render(slab_scene(m, 1.0, 1.0), 8, 8, sss="traced", sss_samples=16)
+    ft = 1.0 - optics.fresnel_exact(1.0, 1.0, 1.3)
+    dipole = ft * ft * optics.dipole_total_reflectance(m.reduced_albedo, 1.3) / math.pi
+    np.testing.assert_allclose(img.reshape(-1, 3).mean(0), dipole, rtol=0.12)    # measured 1.04-1.07

@@ -1,10 +1,14 @@
-"""Subsurface-scattering ladder: wrap, Frostbite, Green's depth map and the dipole, against the dipole.
+"""Subsurface-scattering ladders: wrap, Frostbite, Green's depth map and the dipole, against ``sss="traced"``.
 
 Slides "Sub-surface Scattering", "Real-time BSSRDF Approximation" (PHYSICS.md section 8). The scene
 is a wax-like ``Translucent`` sphere of radius 1 in a black environment, lit from behind and to the
 side, so that both the lit crescent and the light coming through the object show.
 
-Reference: Jensen et al. 2001's dipole BSSRDF integrated over the EXACT sphere by float64
+Reference: ``sss="traced"``, the volumetric random walk (glfx/shaders/sss/traced.glsl; checked against
+Chandrasekhar's half space, the float64 slab walk and the dipole in its regime, tests/test_sss_traced.py),
+with :data:`REFERENCE_SAMPLES` paths per pixel (:data:`QUICK_SAMPLES` with ``quick``). The ladder ``sss-torus``
+is a tilted torus lit from behind (g = 0.5), where light crosses thin parts and air gaps. The former reference,
+Jensen et al. 2001's dipole BSSRDF integrated over the EXACT sphere by float64
 quadrature (:func:`glfx.reference.sss.dipole_sphere_image`: multiple scattering only, Fresnel
 transmittance at entry and exit, r the straight distance between entry and exit). It is the
 dipole model computed exactly, not a light-transport ground truth: on flat slabs the random walk
@@ -19,7 +23,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..bench import Rung, ladder
-from ..meshes import sphere
+from ..meshes import sphere, torus
+from ..renderer import render
 from ..scene import Camera, Environment, Light, Object, Scene
 from ..reference.sss import dipole_sphere_image
 from ..materials import Translucent
@@ -31,7 +36,12 @@ RUNGS = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
          ("depth-map exp(-sigma_t s)", {"sss": "depth-map", "sss_attenuation": "extinction"}),
          ("depth-map dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole"})] + \
     [(f"dipole map {m}", {"sss": "dipole", "sss_map_size": m}) for m in (8, 16, 32)]
-QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "dipole map 8")
+QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "dipole map 8", "traced 2 paths")
+RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
+REFERENCE_SAMPLES = 32
+QUICK_SAMPLES = 8
+TORUS_LIGHT = Light(direction=(0.15, -0.2, -1.0), color=(4.0, 4.0, 4.0))
+TORUS_TRANSFORM = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.5, -0.866, 0.0], [0.0, 0.866, 0.5, 0.0], [0.0, 0.0, 0.0, 1.0]])
 
 
 def ladder_scene(material=None, lights=(LIGHT,), subdivisions=4) -> Scene:
@@ -41,10 +51,30 @@ def ladder_scene(material=None, lights=(LIGHT,), subdivisions=4) -> Scene:
                  objects=[Object(sphere(1.0, subdivisions), material or Translucent(), name="wax sphere")])
 
 
-@ladder("sss", title="Subsurface scattering (back-lit wax sphere) vs the dipole integrated exactly", order=60)
+def torus_scene(material=None, segments=64, rings=32) -> Scene:
+    """The torus ladder's scene: a torus (major 0.7, minor 0.3) tilted 60 degrees, lit from behind, g = 0.5."""
+    black = Environment.latlong(np.zeros((8, 16, 3), np.float32), name="black")
+    m = material or Translucent(g=0.5, sigma_s=12.0)
+    return Scene(camera=Camera(eye=(0.0, 0.0, 3.2), fov_y=40.0), environment=black, lights=[TORUS_LIGHT],
+                 objects=[Object(torus(0.7, 0.3, segments, rings), m, transform=TORUS_TRANSFORM, name="wax torus")])
+
+
+def traced_reference(scene, width, height, quick):
+    """``sss="traced"`` with :data:`REFERENCE_SAMPLES` (or :data:`QUICK_SAMPLES`) paths per pixel."""
+    return render(scene, width, height, sss="traced", sss_samples=QUICK_SAMPLES if quick else REFERENCE_SAMPLES)
+
+
+@ladder("sss", title="Subsurface scattering (wax sphere lit from behind and the side) vs sss='traced'", order=60)
 def build(width, height, quick):
-    """Reference: the float64 dipole on the exact sphere; rungs: the four ``sss`` modes."""
+    """Reference: the random walk; rungs: every ``sss`` mode."""
     scene = ladder_scene()
-    reference = dipole_sphere_image(CAMERA, width, height, scene.objects[0].material, scene.lights)
     rungs = [Rung(n, scene, o) for n, o in RUNGS if not quick or n in QUICK]
-    return reference, rungs
+    return traced_reference(scene, width, height, quick), rungs
+
+
+@ladder("sss-torus", title="Subsurface scattering (back-lit tilted torus, g = 0.5) vs sss='traced'", order=61)
+def build_torus(width, height, quick):
+    """Reference: the random walk; rungs: every ``sss`` mode on the torus."""
+    scene = torus_scene()
+    rungs = [Rung(n, scene, o) for n, o in RUNGS if not quick or n in QUICK]
+    return traced_reference(scene, width, height, quick), rungs

@@ -39,6 +39,8 @@ SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole", "t
              doc="how light scattered below a Translucent surface is approximated")
 SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole"),
                          doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s")
+SSS_WRAP = Option("sss_wrap", "normalised", ("normalised", "slide"),
+                  doc="sss='wrap': Hill's energy-conserving (N.L + w)/(1 + w)^2, or the slide's (N.L + w)/(1 + w)")
 SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
                       doc="texels per side of the light-space map of sss='depth-map' and 'dipole'")
 SSS_SAMPLES = Option("sss_samples", 16, low=1, high=4096, kind=int,
@@ -123,7 +125,7 @@ class SssEffect(Effect):
     """Light scattered below the surface of ``Translucent`` objects, by the rung ``sss`` picks."""
     name = "sss"
     order = 30
-    options = (SSS, SSS_ATTENUATION, SSS_MAP_SIZE, SSS_SAMPLES, SSS_SEED)
+    options = (SSS, SSS_ATTENUATION, SSS_WRAP, SSS_MAP_SIZE, SSS_SAMPLES, SSS_SEED)
 
     def in_cube(self, scene, index, obj, opts):
         # the light-space maps and the tracer's buffers are not planned for a cube face's view: wrap lighting there
@@ -152,6 +154,8 @@ class SssEffect(Effect):
             d.update({"TRACE_BVH_STACK": BVH_STACK, "SSS_MAX_EVENTS": TRACED_MAX_EVENTS})
         if mode == "depth-map":
             d[f"SSS_ATTENUATION_{opts['sss_attenuation'].upper()}"] = True
+        if mode == "wrap":
+            d[f"SSS_WRAP_{opts['sss_wrap'].upper()}"] = True
         return d
 
     def params(self, scene, index, obj, opts):

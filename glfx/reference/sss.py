@@ -279,13 +279,16 @@ def dipole_sphere_image(camera, width, height, material, lights, centre=(0.0, 0.
     return np.where(mask[..., None], out, 0.0).astype(np.float32)
 
 
-def wrap_sphere_image(camera, width, height, material, lights, centre=(0.0, 0.0, 0.0), radius=1.0):
+def wrap_sphere_image(camera, width, height, material, lights, centre=(0.0, 0.0, 0.0), radius=1.0,
+                      energy="normalised"):
     """The ``wrap`` rung's formula on the exact sphere (float64 twin of the GPU image):
-    ``E/pi [albedo D + scatter_color s(D)]``, D = wrap_diffuse(N.L, w), s = scatter_band(D, W)."""
+    ``E/pi [albedo D + scatter_color s(D)]``, D = wrap_diffuse_normalised(N.L, w) (``energy="slide"``:
+    wrap_diffuse(N.L, w)), s = scatter_band(D, W)."""
     mask, P, N, V = sphere_pixels(camera, width, height, centre, radius)
     out = np.zeros((height, width, 3))
+    wrap = sss.wrap_diffuse_normalised if energy == "normalised" else optics.wrap_diffuse
     for L, E in _lights(lights):
-        D = optics.wrap_diffuse(np.clip(N @ L, -1, 1), material.wrap)
+        D = wrap(np.clip(N @ L, -1, 1), material.wrap)
         band = sss.scatter_band(D, material.scatter_width)
         out += E * (np.asarray(material.albedo) * D[..., None] + np.asarray(material.scatter_color) * band[..., None])
     return np.where(mask[..., None], out / math.pi, 0.0).astype(np.float32)

@@ -2,7 +2,9 @@
 // surface the light meets (programs/light_map.frag); the light reaching P has travelled s = max(0, depth(P) - d_in)
 // inside (sss/light_space.glsl), read with a bilinear weight over covered texels only. Lambert in front,
 // and the light that came through leaves the back:
-//   sss_light = 1/pi [albedo max(N.L, 0) + T(s) max(-N.L, 0)]
+//   sss_light = 1/pi [albedo wrap_diffuse_normalised(N.L, w) + T(s) max(-N.L, 0)]
+// (the front term wraps with Hill's energy-conserving wrap: with Lambert's max(N.L, 0) both terms vanish at the
+// terminator, N.L = 0, and a dark crease runs along it where the truth is bright and continuous)
 // with T(s) = albedo exp(-sigma_t s), Green's attenuation of the unscattered beam (SSS_ATTENUATION_EXTINCTION),
 // or T(s) = (1 - R0)^2 (P(inf) - P(s)), the dipole's reflectance carried beyond distance s (Green's "1D texture
 // indexed by distance", made from Jensen's profile; SSS_ATTENUATION_DIPOLE). Both equal the albedo at s = 0.
@@ -10,6 +12,8 @@
 #include "optics/beer_lambert.glsl"
 #include "sss/light_space.glsl"
 #include "sss/dipole_profile.glsl"
+#include "optics/wrap_diffuse.glsl"
+uniform float u_wrap;
 uniform sampler2D u_light_map;
 uniform vec3 u_light_origin[NUM_LIGHTS];
 uniform vec3 u_light_right[NUM_LIGHTS];
@@ -63,5 +67,5 @@ vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
 #error "no SSS_ATTENUATION_* defined (EXTINCTION or DIPOLE)"
 #endif
     float c = dot(N, L);
-    return INV_PI * (u_albedo * max(c, 0.0) + T * max(-c, 0.0));
+    return INV_PI * (u_albedo * wrap_diffuse_normalised(c, u_wrap) + T * max(-c, 0.0));
 }
