@@ -25,7 +25,7 @@ from .numerics import dot as _dot, f64 as _f64, in_range as _in_range, non_negat
 __all__ = ["scattering_albedo", "reduced_albedo", "wrap_diffuse", "jensen_fdr", "dipole_rd",
            "dipole_total_reflectance", "wrap_diffuse_normalised", "scatter_band", "frostbite_back_light",
            "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
-           "pcg_hash", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
+           "pcg_hash", "pcg_unit", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
 
 
 def _positive(name, x, why):
@@ -419,6 +419,20 @@ def pcg_hash(v):
     state = (v * 747796405 + 2891336453) & 0xFFFFFFFF
     word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & 0xFFFFFFFF
     return ((word >> 22) ^ word).astype(np.uint32)
+
+
+def pcg_unit(v):
+    """``pcg_hash(v) >> 8`` over 2^24: the walk's uniform numbers in [0, 1), exact in float32.
+
+    Parameters
+    ----------
+    v : array_like (...) of integers in [0, 2^32).
+
+    Returns
+    -------
+    ndarray (...) float64 in [0, 1).
+    """
+    return (pcg_hash(v) >> np.uint32(8)).astype(np.float64) / 16777216.0
 
 
 def hg_phase(cos_theta, g):

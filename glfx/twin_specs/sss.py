@@ -231,7 +231,8 @@ def _pcg_hard():
 
 TWIN_SPECS.update({
     "hg_phase": spec(_hg_sample, _hg_hard, _HG_LABELS, 1e-6, "sss/random_walk.glsl", rtol=2e-5),
-    "hg_sample_cos": spec(_hgs_sample, _hgs_hard, _HGS_LABELS, 2e-5, "sss/random_walk.glsl"),
+    # float32 cancellation in (1 + g^2 - q^2) / (2 g): about 6e-8 / |g|, at most 6e-5 above the isotropic cut 1e-3
+    "hg_sample_cos": spec(_hgs_sample, _hgs_hard, _HGS_LABELS, 1e-4, "sss/random_walk.glsl"),
     "refracted_beam_ratio": spec(_beam_sample, _beam_hard, _BEAM_LABELS, 1e-5, "sss/random_walk.glsl", rtol=2e-4),
-    "pcg_hash": spec(_pcg_sample, _pcg_hard, ("0", "1", "2^31", "2^32 - 1", "12345"), 0.0, "sss/random_walk.glsl"),
+    "pcg_unit": spec(_pcg_sample, _pcg_hard, ("0", "1", "2^31", "2^32 - 1", "12345"), 0.0, "sss/random_walk.glsl"),
 })

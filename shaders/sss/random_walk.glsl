@@ -10,6 +10,11 @@ uint pcg_hash(uint v) {
     return (word >> 22u) ^ word;
 }
 
+// The top 24 bits of pcg_hash(v) as a float in [0, 1) (exact in float32).
+float pcg_unit(uint v) {
+    return float(pcg_hash(v) >> 8u) * (1.0 / 16777216.0);
+}
+
 // Uniform in [0, 1): the top 24 bits of the next state.
 float sss_random(inout uint state) {
     state = pcg_hash(state);
