@@ -10,10 +10,10 @@ import numpy as np
 
 from .. import metrics, optics, sss
 from ..renderer import render
-from ..ladders.sss import CAMERA, LIGHT, ladder_scene
+from ..ladders.sss import ladder_scene
 from ..passes.sss import light_path_map
 from ..scene import Light
-from ..reference.sss import dipole_sphere_image, random_walk_slab
+from ..reference.sss import random_walk_slab
 from ..tour import figure
 from ..materials import Translucent
 
@@ -82,22 +82,28 @@ def dipole_profile():
     return fig
 
 
-@figure(LESSON, "ladder", title="The subsurface ladder",
-        caption="A wax sphere lit from behind and to the side: wrap, Frostbite, Green's depth map (with the "
-                "dipole's tail as its lookup) and the dipole summed over a 16 x 16 light map, against the "
-                "dipole integrated exactly over the sphere (float64). Titles give the relative RMSE.", order=30)
+TRUTH_SIZE = 64
+TRUTH_SAMPLES = 8
+
+
+@figure(LESSON, "ladder", title="The subsurface ladder against the truth",
+        caption="A wax sphere lit from behind and to the side: wrap (energy-normalised), Frostbite, Green's depth map "
+                "(with the dipole's tail as its lookup) and the dipole summed over a 16 x 16 light map, against "
+                "sss='traced', the volumetric random walk (8 paths per pixel). Titles give each rung's energy over the "
+                "truth's (r/g/b) and its relative RMSE.", order=30)
 def ladder():
     import matplotlib.pyplot as plt
     scene = ladder_scene(subdivisions=3)
-    ref = dipole_sphere_image(CAMERA, SIZE, SIZE, scene.objects[0].material, [LIGHT])
+    ref = render(scene, TRUTH_SIZE, TRUTH_SIZE, sss="traced", sss_samples=TRUTH_SAMPLES)
     rungs = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
              ("depth map", {"sss": "depth-map", "sss_attenuation": "dipole"}),
              ("dipole 16", {"sss": "dipole", "sss_map_size": 16})]
-    fig, axes = plt.subplots(1, 5, figsize=(9.0, 2.2))
+    fig, axes = plt.subplots(1, 5, figsize=(9.6, 2.4))
     for ax, (name, opts) in zip(axes, rungs):
-        img = render(scene, SIZE, SIZE, **opts)
-        _show(ax, img, f"{name}: {metrics.relative_rmse(img, ref):.2f}")
-    _show(axes[-1], ref, "reference (float64)")
+        img = render(scene, TRUTH_SIZE, TRUTH_SIZE, **opts)
+        e = metrics.energy_ratio(img, ref)
+        _show(ax, img, f"{name}\nenergy {e[0]:.2f}/{e[1]:.2f}/{e[2]:.2f}, err {metrics.relative_rmse(img, ref):.2f}")
+    _show(axes[-1], ref, "truth: sss='traced'")
     fig.tight_layout()
     return fig
 

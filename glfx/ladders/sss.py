@@ -39,7 +39,7 @@ RUNGS = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
 QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "dipole map 8", "traced 2 paths")
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
-QUICK_SAMPLES = 8
+QUICK_SAMPLES = 4
 TORUS_LIGHT = Light(direction=(0.15, -0.2, -1.0), color=(4.0, 4.0, 4.0))
 TORUS_TRANSFORM = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.5, -0.866, 0.0], [0.0, 0.866, 0.5, 0.0], [0.0, 0.0, 0.0, 1.0]])
 

@@ -22,7 +22,8 @@ from .. import optics, sss
 
 __all__ = ["random_walk_slab", "sphere_dipole_exitance", "dipole_sphere_image", "sphere_pixels",
            "wrap_sphere_image", "frostbite_sphere_image", "local_thickness_raycast", "cosine_directions",
-           "SPHERE_LOCAL_THICKNESS", "chandrasekhar_h", "half_space_radiance", "slab_radiance"]
+           "SPHERE_LOCAL_THICKNESS", "chandrasekhar_h", "half_space_radiance", "slab_radiance",
+           "sphere_light_connection", "sphere_single_scatter_image"]
 
 SPHERE_LOCAL_THICKNESS = 4.0 / 3.0
 """Cosine-weighted mean inward chord of a sphere, in radii: E[2R cos theta] = 4R/3 everywhere."""
@@ -497,3 +498,87 @@ def slab_radiance(sigma_a, sigma_s, g=0.0, eta=1.3, thickness=math.inf, mu_edges
     return {"mu_edges": edges, "reflected": bands["reflected"] / n_paths / solid,
             "transmitted": bands["transmitted"] / n_paths / solid,
             "R": float(bands["reflected"].sum()) / n_paths, "T": float(bands["transmitted"].sum()) / n_paths}
+
+
+# ----------------------------------------------------------------------------- single scattering in a sphere
+
+def _sphere_exit(x, d, radius):
+    """Distance from x (inside) along unit d to the sphere of ``radius`` about the origin."""
+    b = np.sum(x * d, -1)
+    return -b + np.sqrt(np.maximum(b * b - np.sum(x * x, -1) + radius * radius, 0.0))
+
+
+def _refract_in(L, n, eta):
+    return optics.refract(np.broadcast_to(-L, n.shape), n, 1.0 / eta)
+
+
+def sphere_light_connection(x, L, radius, eta, iterations=60):
+    """Where refracted directional light reaches points ``x`` inside a sphere: float64 and exact geometry.
+
+    The boundary point y whose refracted light direction t passes through x (fixed point
+    ``y = exit(x, -t(y))`` from the unrefracted light, as shaders/sss/traced.glsl), and the collimated beam's
+    irradiance across t per unit incident irradiance, ``(1 - F(N.L)) N.L dA_y / dA_beam`` (the beam's
+    cross-section from finite differences of the exact normals, :func:`glfx.sss.refracted_beam_ratio`).
+
+    Returns
+    -------
+    t : (..., 3) unit travel direction inside; s : (...) distance |x - y|; E : (...) irradiance, 0 where
+    the iteration does not converge or the boundary faces away from the light.
+    """
+    L = np.asarray(L, np.float64)
+    d = np.broadcast_to(L, x.shape).copy()
+    for _ in range(int(iterations)):
+        y = x + _sphere_exit(x, d, radius)[..., None] * d
+        t = _refract_in(L, y / radius, eta)
+        new = -t
+        step = 1.0 - np.sum(new * d, -1)
+        d = new
+    s = _sphere_exit(x, d, radius)
+    y = x + s[..., None] * d
+    n = y / radius
+    c = n @ L
+    t = _refract_in(L, n, eta)
+    ok = (step < 1e-12) & (c > 0.0)
+    h = 1e-5 * radius
+    ta, tb = tangent_frames(n)
+    ya, yb = h * ta, h * tb
+    dta = (_refract_in(L, (y + ya) / np.linalg.norm(y + ya, axis=-1, keepdims=True), eta) - t) / h
+    dtb = (_refract_in(L, (y + yb) / np.linalg.norm(y + yb, axis=-1, keepdims=True), eta) - t) / h
+    ratio = sss.refracted_beam_ratio(ta, tb, dta, dtb, t, s)
+    E = np.where(ok, (1.0 - optics.fresnel_exact(np.clip(c, 0, 1), 1.0, eta)) * np.maximum(c, 0) * ratio, 0.0)
+    return t, s, E
+
+
+def sphere_single_scatter_image(camera, width, height, material, light, radius=1.0, steps=400):
+    """Singly scattered light of a Translucent sphere (origin, ``radius``) under one directional light, float64.
+
+    ``L = (1 - F(N.V))/eta^2 int_0^l sigma_s p(t . -d) E_in(x) e^(-sigma_t (s + |x - y|)) ds`` along the refracted
+    eye ray d (midpoint rule, ``steps`` nodes up to the far side or 40 / min(sigma_t)), with
+    :func:`sphere_light_connection`; no internal reflection of the eye ray (negligible when the sphere is optically
+    thick). ``sss="traced"`` with one collision per path (``glfx.passes.sss.TRACED_MAX_EVENTS = 1``) computes the same.
+
+    Returns
+    -------
+    ndarray (H, W, 3) float32.
+    """
+    mask, P, N, V = sphere_pixels(camera, width, height, (0.0, 0.0, 0.0), radius)
+    eta = float(material.ior)
+    sig_t, sig_s = np.asarray(material.sigma_t), np.asarray(material.sigma_s)
+    L = -np.asarray(light.direction, np.float64)
+    L /= np.linalg.norm(L)
+    p, n, v = P[mask], N[mask], V[mask]
+    cos_v = np.sum(n * v, -1)
+    weight = (1.0 - optics.fresnel_exact(cos_v, 1.0, eta)) / (eta * eta)
+    d = optics.refract(-v, n, 1.0 / eta)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    length = np.minimum(_sphere_exit(p, d, radius), 40.0 / float(sig_t.min()))
+    out = np.zeros((len(p), 3))
+    for k in range(int(steps)):
+        s = (k + 0.5) / steps * length
+        x = p + s[:, None] * d
+        t, chord, E = sphere_light_connection(x, L, radius, eta)
+        phase = sss.hg_phase(np.clip(np.sum(t * -d, -1), -1, 1), material.g)
+        out += (sig_s * (phase * E)[:, None] * np.exp(-sig_t * (s + chord)[:, None])) * (length / steps)[:, None]
+    img = np.zeros((height, width, 3))
+    img[mask] = out * (weight * 1.0)[:, None] * np.asarray(light.color, np.float64)
+    return img.astype(np.float32)
