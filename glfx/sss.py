@@ -25,7 +25,7 @@ from .numerics import dot as _dot, f64 as _f64, in_range as _in_range, non_negat
 __all__ = ["scattering_albedo", "reduced_albedo", "wrap_diffuse", "jensen_fdr", "dipole_rd",
            "dipole_total_reflectance", "wrap_diffuse_normalised", "scatter_band", "frostbite_back_light",
            "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
-           "pcg_hash", "pcg_unit", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
+           "pcg_hash", "pcg_unit", "slab_transmittance", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
 
 
 def _positive(name, x, why):
@@ -504,3 +504,33 @@ def refracted_beam_ratio(ya, yb, dta, dtb, t, s):
     surface = np.linalg.norm(np.cross(ya, yb), axis=-1)
     beam = np.abs(_dot(np.cross(ya + s * dta, yb + s * dtb), t))
     return surface / np.maximum(beam, SSS_MIN_SPREAD * surface)
+
+
+def slab_transmittance(s, sigma_tr, z_r, z_v, alpha_prime):
+    """Diffuse transmittance of a slab of thickness s in diffusion theory (exponential source, extrapolated faces).
+
+    ``T = alpha' sigma' / sinh(k (s + 2 z_b)) int_0^s e^(-sigma' z) sinh(k (z + z_b)) dz`` with
+    ``sigma' = 1/z_r``, ``z_b = (z_v - z_r)/2`` and ``k = sigma_tr`` clamped to [1e-3, 0.999] sigma' (see
+    shaders/sss/slab_transmittance.glsl for the closed form), plus ``e^(-sigma' s)``, the light that crosses
+    without a reduced scattering event. The ``depth-map`` rung's ``sss_attenuation="slab"``.
+
+    Source: Ishimaru 1978, "Wave Propagation and Scattering in Random Media", ch. 9; Farrell et al. 1992.
+
+    Parameters
+    ----------
+    s : array_like (...), float64, slab thickness (length), >= 0.
+    sigma_tr, z_r, z_v, alpha_prime : array_like (..., 3), float64, from :func:`dipole_coefficients`.
+
+    Returns
+    -------
+    ndarray (..., 3) float64 in [0, 1] (1 at s = 0).
+    """
+    d = np.maximum(_f64(s), 0.0)[..., None]
+    tr, zr, zv, ap = (_f64(a) for a in (sigma_tr, z_r, z_v, alpha_prime))
+    sp = 1.0 / _positive("z_r", zr, "the depth of the first scattering")
+    k = np.clip(tr, 1e-3 * sp, 0.999 * sp)
+    zb = 0.5 * (zv - zr)
+    L = d + 2.0 * zb
+    grow = np.exp(-k * (d + zb)) * np.expm1((k - sp) * d) / (k - sp)
+    decay = np.exp(-k * (L + zb)) * np.expm1(-(k + sp) * d) / (k + sp)
+    return ap * sp * (grow + decay) / -np.expm1(-2.0 * k * L) + np.exp(-sp * d)

@@ -79,3 +79,19 @@ def test_dipole_where_it_holds(gl):
     ft = 1.0 - optics.fresnel_exact(1.0, 1.0, 1.3)
     dipole = ft * ft * optics.dipole_total_reflectance(m.reduced_albedo, 1.3) / math.pi
     np.testing.assert_allclose(img.reshape(-1, 3).mean(0), dipole, rtol=0.12)    # measured 1.04-1.07
+
+
+def test_single_scattering_through_a_curved_boundary(gl, monkeypatch):
+    """One collision per path on a sphere (ior 1.3, g = 0.5) against float64 quadrature on the exact sphere,
+    whose light connection solves the refraction exactly (glfx.reference.sss.sphere_light_connection)."""
+    import glfx.passes.sss as sss_pass
+    from glfx.ladders.sss import CAMERA, ladder_scene
+    from glfx.reference.sss import sphere_pixels, sphere_single_scatter_image
+    m = glfx.Translucent(sigma_a=(6.0, 8.0, 12.0), sigma_s=3.0, g=0.5, ior=1.3)
+    light = glfx.Light(direction=(-0.8, -0.25, 0.55), color=(4.0, 4.0, 4.0))
+    want = sphere_single_scatter_image(CAMERA, 20, 20, m, light, steps=120)
+    monkeypatch.setattr(sss_pass, "TRACED_MAX_EVENTS", 1)
+    img = glfx.render(ladder_scene(m, lights=(light,)), 20, 20, sss="traced", sss_samples=32)
+    inner = sphere_pixels(CAMERA, 20, 20, radius=0.93)[0]               # away from the mesh's silhouette
+    got, ref_sum = img[inner].sum(0), want[inner].sum(0)
+    np.testing.assert_allclose(got / ref_sum, 1.0, atol=0.08)           # measured 1.01/1.03/1.06 (6400 paths)

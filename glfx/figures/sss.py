@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import metrics, optics, sss
 from ..renderer import render
-from ..ladders.sss import ladder_scene
+from ..ladders.sss import ladder_scene, traced_reference
 from ..passes.sss import light_path_map
 from ..scene import Light
 from ..reference.sss import random_walk_slab
@@ -94,7 +94,7 @@ TRUTH_SAMPLES = 8
 def ladder():
     import matplotlib.pyplot as plt
     scene = ladder_scene(subdivisions=3)
-    ref = render(scene, TRUTH_SIZE, TRUTH_SIZE, sss="traced", sss_samples=TRUTH_SAMPLES)
+    ref = traced_reference(scene, TRUTH_SIZE, TRUTH_SIZE, False, samples=TRUTH_SAMPLES)
     rungs = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
              ("depth map", {"sss": "depth-map", "sss_attenuation": "dipole"}),
              ("dipole 16", {"sss": "dipole", "sss_map_size": 16})]

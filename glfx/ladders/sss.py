@@ -40,7 +40,7 @@ QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "dipole map 8", "trac
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
 QUICK_SAMPLES = 4
-TORUS_LIGHT = Light(direction=(0.15, -0.2, -1.0), color=(4.0, 4.0, 4.0))
+TORUS_LIGHT = Light(direction=(0.25, -0.3, 0.92), color=(4.0, 4.0, 4.0))      # from behind, above, left
 TORUS_TRANSFORM = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.5, -0.866, 0.0], [0.0, 0.866, 0.5, 0.0], [0.0, 0.0, 0.0, 1.0]])
 
 
@@ -59,9 +59,59 @@ def torus_scene(material=None, segments=64, rings=32) -> Scene:
                  objects=[Object(torus(0.7, 0.3, segments, rings), m, transform=TORUS_TRANSFORM, name="wax torus")])
 
 
-def traced_reference(scene, width, height, quick):
-    """``sss="traced"`` with :data:`REFERENCE_SAMPLES` (or :data:`QUICK_SAMPLES`) paths per pixel."""
-    return render(scene, width, height, sss="traced", sss_samples=QUICK_SAMPLES if quick else REFERENCE_SAMPLES)
+TRUTH_CHUNKS = ("sss/traced.glsl", "sss/random_walk.glsl", "multiple_refraction/bvh.glsl",
+                "multiple_refraction/ray_triangle.glsl", "optics/fresnel.glsl", "surface/translucent.glsl",
+                "programs/surface.frag", "programs/surface.vert")
+
+
+def truth_key(scene, width, height, samples) -> str:
+    """A digest of everything the traced image depends on: the shaders' text, the plan, the meshes, the size."""
+    import hashlib
+
+    from .. import shaderlib
+    from ..passes import sss as sss_pass
+    from ..planner import plan
+    h = hashlib.sha1()
+    for c in TRUTH_CHUNKS:
+        h.update(shaderlib.source(c)[1].encode())
+    p = plan(scene, sss="traced", sss_samples=samples)
+    for ps in p.passes:
+        h.update(repr((ps.name, sorted(ps.defines.items()),
+                       sorted((k, np.asarray(v).tobytes()) for k, v in ps.params.items() if k.startswith("u_")))).encode())
+    for o in scene.objects:
+        h.update(np.asarray(o.mesh.vertices, np.float64).tobytes() + np.asarray(o.mesh.faces, np.int64).tobytes())
+        h.update(np.asarray(o.transform, np.float64).tobytes())
+    h.update(repr((scene.camera, width, height, samples, sss_pass.PATHS_PER_DRAW, sss_pass.TRACED_MAX_EVENTS)).encode())
+    return h.hexdigest()
+
+
+def traced_reference(scene, width, height, quick, samples=None):
+    """``sss="traced"`` with :data:`REFERENCE_SAMPLES` (or :data:`QUICK_SAMPLES`) paths per pixel.
+
+    The image is deterministic, so it is kept on disk (``$GLFX_CACHE`` or ``~/.cache/glfx``, folder
+    ``sss-truth``) under :func:`truth_key`: the first bench run traces it, later ones read it.
+    """
+    import os
+    from pathlib import Path
+    n = samples or (QUICK_SAMPLES if quick else REFERENCE_SAMPLES)
+    root = Path(os.environ.get("GLFX_CACHE") or Path.home() / ".cache" / "glfx") / "sss-truth"
+    path = root / f"{truth_key(scene, width, height, n)}.npy"
+    if path.is_file():
+        try:
+            img = np.load(path, allow_pickle=False)
+            if img.shape == (height, width, 3) and img.dtype == np.float32 and np.isfinite(img).all():
+                return img
+        except (OSError, ValueError):
+            pass
+    img = render(scene, width, height, sss="traced", sss_samples=n)
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
+        np.save(tmp, img)
+        os.replace(tmp, path)
+    except OSError:
+        pass                                  # a read-only home: trace every time
+    return img
 
 
 @ladder("sss", title="Subsurface scattering (wax sphere lit from behind and the side) vs sss='traced'", order=60)

@@ -37,8 +37,12 @@ from .surface import bind_textures, object_uniforms
 
 SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole", "traced"),
              doc="how light scattered below a Translucent surface is approximated")
-SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole"),
-                         doc="sss='depth-map': Green's exp(-sigma_t s), or the dipole's reflectance beyond s")
+SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole", "slab"),
+                         doc="sss='depth-map': Green's exp(-sigma_t s), the dipole's reflectance beyond s, or "
+                             "the diffuse transmittance of a slab s thick")
+SSS_PATH = Option("sss_path", "light-map", ("light-map", "traced"),
+                  doc="sss='depth-map': the path inside from Green's light-space depth map, or by one ray through the "
+                      "scene's BVH toward the light (no air gaps between parts)")
 SSS_WRAP = Option("sss_wrap", "normalised", ("normalised", "slide"),
                   doc="sss='wrap': Hill's energy-conserving (N.L + w)/(1 + w)^2, or the slide's (N.L + w)/(1 + w)")
 SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
@@ -125,11 +129,11 @@ class SssEffect(Effect):
     """Light scattered below the surface of ``Translucent`` objects, by the rung ``sss`` picks."""
     name = "sss"
     order = 30
-    options = (SSS, SSS_ATTENUATION, SSS_WRAP, SSS_MAP_SIZE, SSS_SAMPLES, SSS_SEED)
+    options = (SSS, SSS_ATTENUATION, SSS_PATH, SSS_WRAP, SSS_MAP_SIZE, SSS_SAMPLES, SSS_SEED)
 
     def in_cube(self, scene, index, obj, opts):
         # the light-space maps and the tracer's buffers are not planned for a cube face's view: wrap lighting there
-        return {"sss": "wrap"} if opts["sss"] in MAP_MODES or opts["sss"] == "traced" else True
+        return {"sss": "wrap"} if _uses_map(opts) or _uses_bvh(opts) else True
 
     def applies(self, scene, index, obj, opts):
         return isinstance(obj.material, Translucent)
@@ -147,8 +151,13 @@ class SssEffect(Effect):
                              f"watchdog; use sss_map_size <= {DIPOLE_MAX_MAP} ({DIPOLE_MAX_MAP ** 2} per pixel), or "
                              "sss='depth-map' for larger maps")
         d = {_mode_define(mode): True, "NUM_LIGHTS": len(scene.lights)}
-        if mode in MAP_MODES:
+        if _uses_map(opts):
             d["SSS_MAP_SIZE"] = opts["sss_map_size"]
+        if mode == "depth-map":
+            d[f"SSS_PATH_{opts['sss_path'].upper().replace('-', '_')}"] = True
+            if opts["sss_path"] == "traced":
+                from .multiple_refraction_traced import BVH_STACK
+                d["TRACE_BVH_STACK"] = BVH_STACK
         if mode == "traced":
             from .multiple_refraction_traced import BVH_STACK
             d.update({"TRACE_BVH_STACK": BVH_STACK, "SSS_MAX_EVENTS": TRACED_MAX_EVENTS})
@@ -175,7 +184,10 @@ class SssEffect(Effect):
             u.update({"u_sigma_a": m.sigma_a, "u_sigma_s": m.sigma_s, "u_g": m.g, "u_sss_self": index,
                       "u_sss_samples": opts["sss_samples"], "u_sss_seed": opts["sss_seed"],
                       "u_sss_epsilon": EPSILON * scene_size(scene)})
-        if mode in MAP_MODES:
+        if _uses_bvh(opts):
+            from .multiple_refraction_traced import EPSILON, scene_size
+            u["u_sss_epsilon"] = EPSILON * scene_size(scene)
+        if _uses_map(opts):
             size = opts["sss_map_size"]
             frames = _frames(scene, obj, _grow(obj, mode, size))
             u.update({"u_light_origin": _stack(frames, "origin"), "u_light_right": _stack(frames, "right"),
@@ -187,18 +199,19 @@ class SssEffect(Effect):
 
     def object_passes(self, scene, index, obj, opts):
         mode = opts["sss"]
-        if mode == "traced":
+        if _uses_bvh(opts):
             n = sum(len(o.mesh.faces) for o in scene.objects)
+            what = (f"random walk ({opts['sss_samples']} paths per pixel)" if mode == "traced"
+                    else "path to the light (one ray per pixel and light)")
             return [Pass(f"sss-trace-scene[{index}]", "sss-trace-scene",
-                         f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s "
-                         f"random walk ({opts['sss_samples']} paths per pixel)", object=index,
-                         writes=("sss-trace-scene",))]
+                         f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s {what}",
+                         object=index, writes=("sss-trace-scene",))]
         if mode == "frostbite":
             return [Pass(f"local-thickness[{index}]", "local-thickness",
                          f"Frostbite's local thickness of object {index}'s vertices: {LOCAL_THICKNESS_RAYS} "
                          "inward rays each, traced once per mesh", object=index,
                          writes=(f"local-thickness[{index}]",))]
-        if mode in MAP_MODES:
+        if _uses_map(opts):
             size, n = opts["sss_map_size"], len(scene.lights)
             grow = _grow(obj, mode, size)
             what = ("depth to the first surface (vertices grown half a texel)" if mode == "depth-map"
@@ -209,6 +222,16 @@ class SssEffect(Effect):
                                                "ior": obj.material.ior},
                          writes=(name,))]
         return []
+
+
+def _uses_map(opts):
+    """Whether the rung reads a light-space map (the dipole; the depth map unless its path is traced)."""
+    return opts["sss"] == "dipole" or (opts["sss"] == "depth-map" and opts["sss_path"] == "light-map")
+
+
+def _uses_bvh(opts):
+    """Whether the rung traces the scene's BVH (the random walk; the depth map's traced path)."""
+    return opts["sss"] == "traced" or (opts["sss"] == "depth-map" and opts["sss_path"] == "traced")
 
 
 def _grow(obj, mode, size):

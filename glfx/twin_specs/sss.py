@@ -230,6 +230,8 @@ def _pcg_hard():
 
 
 TWIN_SPECS.update({
+    "slab_transmittance": spec(_dipole_sample, _dipole_hard, _DIPOLE_LABELS, 2e-6, "sss/slab_transmittance.glsl",
+                               rtol=2e-4),
     "hg_phase": spec(_hg_sample, _hg_hard, _HG_LABELS, 1e-6, "sss/random_walk.glsl", rtol=2e-5),
     # float32 cancellation in (1 + g^2 - q^2) / (2 g): about 6e-8 / |g|, at most 6e-5 above the isotropic cut 1e-3
     "hg_sample_cos": spec(_hgs_sample, _hgs_hard, _HGS_LABELS, 1e-4, "sss/random_walk.glsl"),

@@ -8,17 +8,16 @@
 // with T(s) = albedo exp(-sigma_t s), Green's attenuation of the unscattered beam (SSS_ATTENUATION_EXTINCTION),
 // or T(s) = (1 - R0)^2 (P(inf) - P(s)), the dipole's reflectance carried beyond distance s (Green's "1D texture
 // indexed by distance", made from Jensen's profile; SSS_ATTENUATION_DIPOLE). Both equal the albedo at s = 0.
-// Exact chord only for convex objects; no lateral spread (the terminator stays dark).
+// SSS_ATTENUATION_SLAB: T(s) = (1 - R0)^2 slab_transmittance(s), the light diffusing THROUGH a slab of thickness s
+// (what a thin part passes on), not the half space's reflectance beyond distance s.
+// Exact chord only for convex objects with the light map (SSS_PATH_LIGHT_MAP: Green's); SSS_PATH_TRACED measures
+// it with one ray, so parts in front of P along the light and the air between them are not counted.
 #include "optics/beer_lambert.glsl"
 #include "sss/light_space.glsl"
 #include "sss/dipole_profile.glsl"
 #include "optics/wrap_diffuse.glsl"
+#include "sss/slab_transmittance.glsl"
 uniform float u_wrap;
-uniform sampler2D u_light_map;
-uniform vec3 u_light_origin[NUM_LIGHTS];
-uniform vec3 u_light_right[NUM_LIGHTS];
-uniform vec3 u_light_up[NUM_LIGHTS];
-uniform float u_light_extent;
 uniform vec3 u_sigma_t;
 uniform vec3 u_dipole_sigma_tr;
 uniform vec3 u_dipole_z_r;
@@ -26,6 +25,25 @@ uniform vec3 u_dipole_z_v;
 uniform vec3 u_dipole_alpha;
 uniform vec3 u_dipole_total;   // P(inf), glfx.optics.dipole_total_reflectance
 uniform float u_r0;
+#if defined(SSS_PATH_TRACED)
+// sss_path="traced": s is the distance from P toward the light to the surface where the light entered P's own
+// body, by one ray through the scene's BVH (multiple_refraction/bvh.glsl): exact for any shape, and air gaps
+// between parts (a torus seen through its hole) are not counted; 0 where P faces the light.
+#include "multiple_refraction/bvh.glsl"
+uniform float u_sss_epsilon;
+
+float light_path(int j, vec3 P, vec3 L) {
+    TraceHit h = trace_closest(P + u_sss_epsilon * L, L);
+    if (h.tri < 0) return 0.0;
+    vec3 Ng = cross(trace_tris[6 * h.tri + 1].xyz, trace_tris[6 * h.tri + 2].xyz);
+    return dot(Ng, L) > 0.0 ? h.t + u_sss_epsilon : 0.0;      // leaving a body toward the light: P was inside it
+}
+#elif defined(SSS_PATH_LIGHT_MAP)
+uniform sampler2D u_light_map;
+uniform vec3 u_light_origin[NUM_LIGHTS];
+uniform vec3 u_light_right[NUM_LIGHTS];
+uniform vec3 u_light_up[NUM_LIGHTS];
+uniform float u_light_extent;
 #ifndef SSS_MAP_SIZE
 #error "SSS_MAP_SIZE (light-map texels per side) must be defined by the planner"
 #endif
@@ -56,6 +74,10 @@ float light_path(int j, vec3 P, vec3 L) {
     return d_in < 0.0 ? 0.0 : depth_map_path(ls.z, d_in);
 }
 
+#else
+#error "no SSS_PATH_* defined (LIGHT_MAP or TRACED)"
+#endif
+
 vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
     float s = light_path(j, P, L);
 #if defined(SSS_ATTENUATION_EXTINCTION)
@@ -63,8 +85,11 @@ vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
 #elif defined(SSS_ATTENUATION_DIPOLE)
     vec3 beyond = u_dipole_total - dipole_cumulative(s, u_dipole_sigma_tr, u_dipole_z_r, u_dipole_z_v, u_dipole_alpha);
     vec3 T = (1.0 - u_r0) * (1.0 - u_r0) * max(beyond, vec3(0.0));
+#elif defined(SSS_ATTENUATION_SLAB)
+    vec3 T = (1.0 - u_r0) * (1.0 - u_r0) * slab_transmittance(s, u_dipole_sigma_tr, u_dipole_z_r, u_dipole_z_v,
+                                                               u_dipole_alpha);
 #else
-#error "no SSS_ATTENUATION_* defined (EXTINCTION or DIPOLE)"
+#error "no SSS_ATTENUATION_* defined (EXTINCTION, DIPOLE or SLAB)"
 #endif
     float c = dot(N, L);
     return INV_PI * (u_albedo * wrap_diffuse_normalised(c, u_wrap) + T * max(-c, 0.0));
