@@ -229,8 +229,20 @@ def _pcg_hard():
     return {"v": np.array([0, 1, 2 ** 31, 2 ** 32 - 1, 12345], np.uint32)}
 
 
+def _slab_sample(rng, n):
+    d = _dipole_sample(rng, n)
+    d["s"] = d.pop("r")
+    return d
+
+
+def _slab_hard():
+    d = _dipole_hard()
+    d["s"] = d.pop("r")
+    return d
+
+
 TWIN_SPECS.update({
-    "slab_transmittance": spec(_dipole_sample, _dipole_hard, _DIPOLE_LABELS, 2e-6, "sss/slab_transmittance.glsl",
+    "slab_transmittance": spec(_slab_sample, _slab_hard, _DIPOLE_LABELS, 2e-6, "sss/slab_transmittance.glsl",
                                rtol=2e-4),
     "hg_phase": spec(_hg_sample, _hg_hard, _HG_LABELS, 1e-6, "sss/random_walk.glsl", rtol=2e-5),
     # float32 cancellation in (1 + g^2 - q^2) / (2 g): about 6e-8 / |g|, at most 6e-5 above the isotropic cut 1e-3
