@@ -95,3 +95,27 @@ def test_single_scattering_through_a_curved_boundary(gl, monkeypatch):
     inner = sphere_pixels(CAMERA, 20, 20, radius=0.93)[0]               # away from the mesh's silhouette
     got, ref_sum = img[inner].sum(0), want[inner].sum(0)
     np.testing.assert_allclose(got / ref_sum, 1.0, atol=0.08)           # measured 1.01/1.03/1.06 (6400 paths)
+
+
+@pytest.mark.parametrize("mode", ["wrap", "frostbite", "depth-map"])
+def test_no_sparkle_on_the_unlit_silhouette(gl, mode):
+    """A normal interpolated just past the silhouette (N.V slightly < 0) is tilted back into view, not negated:
+    negating it flipped N.L from about -1 to +1 and lit pixels on the silhouette of the sphere's unlit side."""
+    from glfx.ladders.sss import ladder_scene
+    m = glfx.Translucent(wrap=0.0, scatter_color=(0.0, 0.0, 0.0), scale=0.0)
+    light = glfx.Light(direction=(1.0, 0.0, 0.25), color=(4.0, 4.0, 4.0))   # from the left, a little behind
+    img = glfx.render(ladder_scene(m, lights=(light,), subdivisions=2), 64, 64, sss=mode)
+    lum = img.sum(-1)
+    assert lum[:, :28].max() > 0.1                                           # the lit left side is drawn
+    assert lum[:, 40:].max() < 1e-3 * lum.max(), np.argwhere(lum[:, 40:] > 1e-3 * lum.max())[:5]
+
+
+def test_no_crease_at_the_depth_map_terminator(gl):
+    """Lit from the side, the depth map's radiance along the equator does not dip to zero where N.L = 0."""
+    from glfx.ladders.sss import ladder_scene
+    img = glfx.render(ladder_scene(lights=(glfx.Light(direction=(-1.0, 0.0, 0.0), color=(4.0, 4.0, 4.0)),)), 64, 64,
+                      sss="depth-map", sss_attenuation="dipole")
+    row = img[32, :, 0]
+    inside = np.flatnonzero(row > 0)
+    mid = (inside[0] + inside[-1]) // 2                        # the terminator is the sphere's centre line
+    assert row[mid] > 0.5 * row[mid - 4]                      # no dark crease: the lit side falls off smoothly
