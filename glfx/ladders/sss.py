@@ -26,17 +26,20 @@ from ..bench import Rung, ladder
 from ..meshes import sphere, torus
 from ..renderer import render
 from ..scene import Camera, Environment, Light, Object, Scene
-from ..reference.sss import dipole_sphere_image
 from ..materials import Translucent
 
 LIGHT = Light(direction=(-0.8, -0.25, 0.55), color=(4.0, 4.0, 4.0))
 CAMERA = Camera(eye=(0.0, 0.0, 4.0), fov_y=36.0)
 
-RUNGS = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
+RUNGS = [("wrap", {"sss": "wrap"}), ("wrap, the slide's", {"sss": "wrap", "sss_wrap": "slide"}),
+         ("frostbite", {"sss": "frostbite"}),
          ("depth-map exp(-sigma_t s)", {"sss": "depth-map", "sss_attenuation": "extinction"}),
-         ("depth-map dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole"})] + \
+         ("depth-map dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole"}),
+         ("depth-map slab", {"sss": "depth-map", "sss_attenuation": "slab"}),
+         ("traced path, dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole", "sss_path": "traced"}),
+         ("traced path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "traced"})] + \
     [(f"dipole map {m}", {"sss": "dipole", "sss_map_size": m}) for m in (8, 16, 32)]
-QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "dipole map 8", "traced 2 paths")
+QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "dipole map 8", "traced 2 paths")
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
 QUICK_SAMPLES = 4
