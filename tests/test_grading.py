@@ -28,7 +28,7 @@ from glfx.grading import cli as gcli
 from glfx.grading.grader import Grader, Sources, sources
 from glfx.grading.sandbox import Sandbox
 
-from grading_helpers import ROOT, box, by_name, reference_text, replaced, submit, valid_results  # noqa: F401
+from grading_helpers import ROOT, PytestSandbox, box, by_name, reference_text, replaced, submit, valid_results  # noqa: F401
 
 
 # ----------------------------------------------------------------------------- reference
@@ -439,7 +439,9 @@ def test_batch_grades_a_folder_with_two_workers(box, tmp_path):
 
 # ----------------------------------------------------------------------------- check, edition, CLI
 
-def test_check_writes_images_and_a_report(box, tmp_path, capsys):
+def test_check_writes_images_and_a_report(box, tmp_path, capsys, monkeypatch):
+    # glfx check runs in pytest's process here: its sandbox budget follows pytest's own memory
+    monkeypatch.setattr("glfx.grading.grader.Sandbox", PytestSandbox)
     a = registry.get("envmap")
     d = submit(tmp_path, a, reference_text(a))
     shutil.copy(a.public_tests, d / "tests.toml")

@@ -34,7 +34,7 @@ def test_a_probe_on_a_hidden_parameter_learns_nothing_before_the_deadline(box, t
     a = registry.get("fresnel")
     text = reference_text(a)
     probe = text.replace("    float ci = clamp(cos_i, 0.0, 1.0);\n", PROBE + "    float ci = clamp(cos_i, 0.0, 1.0);\n", 1)
-    probe = probe.replace("    float r0 = (n1 - n2) / (n1 + n2);\n", PROBE + "    float r0 = (n1 - n2) / (n1 + n2);\n", 1)
+    probe = probe.replace("    float r0 = (a - b) / (a + b);\n", PROBE + "    float r0 = (a - b) / (a + b);\n", 1)
     assert probe.count(PROBE) == 2
     g = Grader(a, sources(a), sandbox=box, only="fresnel_")      # the function tests, public and hidden
     views, early, full = [], [], []

@@ -92,9 +92,9 @@ def test_partial_credit_is_per_row():
 
 def test_an_error_in_part_of_the_domain_costs_part_of_the_points(box):
     a = registry.get("fresnel")
-    wrong_leaving = replaced(a, "    float eta = n1 / n2;\n    float k = 1.0 - eta * eta * (1.0 - ci * ci);",
-                             "    float eta = n1 / n2;\n    if (n1 > n2) { eta = 1.0; }\n"
-                             "    float k = 1.0 - eta * eta * (1.0 - ci * ci);")
+    # eta = 1 on the way out: no bending and no total internal reflection when n1 > n2
+    tir = "    bool total_internal_reflection = a * si >= b;"
+    wrong_leaving = replaced(a, tir, "    if (n1 > n2) { a = b; }\n" + tir)
     (res,) = score_texts(box, a, {"leaving": wrong_leaving}).values()
     both = res["fresnel_exact, random indices on both sides"]
     assert 0.3 * both.max_score < both.score < 0.7 * both.max_score, both.output    # about the rows with n1 < n2
@@ -102,9 +102,9 @@ def test_an_error_in_part_of_the_domain_costs_part_of_the_points(box):
 
 
 HARD_CODED = {   # assignment -> {what is hard-coded: (old, new)} in glfx's answer
-    "fresnel": {"r0 = 0.04": ("    float r0 = (n1 - n2) / (n1 + n2);\n    r0 *= r0;", "    float r0 = 0.04;"),
-                "n2 = 1.5": ("    float eta = n1 / n2;\n    float k = 1.0 - eta * eta",
-                             "    n2 = 1.5;\n    float eta = n1 / n2;\n    float k = 1.0 - eta * eta")},
+    "fresnel": {"r0 = 0.04": ("    float r0 = (a - b) / (a + b);\n    r0 *= r0;", "    float r0 = 0.04;"),
+                "n2 = 1.5": ("float fresnel_exact(float cos_i, float n1, float n2) {\n",
+                             "float fresnel_exact(float cos_i, float n1, float n2) {\n    n2 = 1.5;\n")},
     "refract": {"n = 1/1.5": ("    float w = n * dot(L, N);", "    n = 0.6666667;\n    float w = n * dot(L, N);")},
     "subsurface": {"w = 0.5": ("    return max((n_dot_l + w) / (1.0 + w), 0.0);",
                                "    return max((n_dot_l + 0.5) / 1.5, 0.0);")},
@@ -124,11 +124,17 @@ def test_hard_coding_a_constant_fails_a_public_test(box, name):
 
 MISTAKES = {   # (assignment, old, new, the hint it must get)
     "cos(theta_t) entering the denser medium": (
-        "fresnel", "    if (n1 > n2) {                                        // leaving the denser medium: use theta_t",
-        "    if (true) {", "belongs to the way OUT"),
+        "fresnel", "    if (n1 > n2) {                                        // leaving the denser medium: use theta_t\n"
+                   "        float si = sqrt(max(1.0 - c * c, 0.0));\n"
+                   "        bool total_internal_reflection = si >= b;         // a = 1: sin(theta_t) = si / b >= 1\n"
+                   "        if (total_internal_reflection) return 1.0;\n"
+                   "        float st = si / b;",
+        "    if (true) {\n        float si = sqrt(max(1.0 - c * c, 0.0));\n"
+        "        bool total_internal_reflection = a * si >= b;\n        if (total_internal_reflection) return 1.0;\n"
+        "        float st = a * si / b;", "belongs to the way OUT"),
     "Schlick without the matched-index case": (
-        "fresnel", "    if (abs(n1 - n2) < 1e-6) return 0.0;                 // eta == 1: no interface, no rim\n"
-                   "    float r0", "    float r0", "Equal indices"),
+        "fresnel", "    if (abs(n1 - n2) <= 1e-6 * m) return 0.0;             // eta == 1: no interface, no rim\n"
+                   "    float a = n1 / m;", "    float a = n1 / m;", "Equal indices"),
     "total internal reflection clamped with max(k, 0)": (
         "refract", "    if (total_internal_reflection) return vec3(0.0);\n    float k = sqrt(radicand);",
         "    float k = sqrt(max(radicand, 0.0));", "clamped away"),
