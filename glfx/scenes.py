@@ -14,9 +14,16 @@ prism           a 45 degree prism of dense flint glass (dispersion, total intern
 mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
 torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
 pool            a pool floor inside wavy water, lit by the sun (caustics)
+knot            a clear glass tube along a trefoil knot (38400 triangles): strands seen through
+                strands, light piped along the tube by total internal reflection
+knot_absorbing  the same knot in blue absorbing glass (Beer-Lambert along every path)
+sphere_capsule  a clear glass sphere in front of an absorbing red glass capsule (glass seen
+                through glass)
 =============== =======================================================================
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -90,6 +97,45 @@ def _torus():
                  objects=[Object(mesh("torus", major=0.8, minor=0.3), amber, rot, name="amber torus")])
 
 
+KNOT_CAMERA = dict(eye=(0.0, 0.6, 4.0), target=(0.0, 0.0, 0.0), fov_y=36.0)
+
+
+def knot(material=None, triangles: int = 38400) -> Scene:
+    """The trefoil-knot glass tube (:func:`glfx.meshes.trefoil`) seen slightly from above.
+
+    Parameters
+    ----------
+    material : Material, default ``Glass(ior=1.5)``
+    triangles : int, default 38400
+        About how many triangles (>= 300): rings and sides keep the default's proportions
+        (600 x 32), for measuring how a rung's cost grows with the triangle count.
+    """
+    if int(triangles) < 300:
+        raise ValueError(f"knot needs at least 300 triangles; got {triangles}")
+    sides = max(3, round(math.sqrt(int(triangles) / 37.5)))
+    params = {} if int(triangles) == 38400 else {"segments": round(sides * 18.75), "sides": sides}
+    return Scene(camera=Camera(**KNOT_CAMERA),
+                 objects=[Object(mesh("trefoil", **params), material or Glass(ior=1.5), name="glass knot")])
+
+
+def _knot(material=None):
+    return knot(material)
+
+
+def _knot_absorbing():
+    blue = Glass(ior=1.5, absorption_color=(0.25, 0.55, 0.9), absorption_depth=0.3, name="blue glass")
+    return _knot(blue)
+
+
+def _sphere_capsule():
+    red = Glass(ior=1.5, absorption_color=(0.9, 0.2, 0.15), absorption_depth=0.4, name="red glass")
+    return Scene(camera=Camera(eye=(0.0, 0.3, 4.0), target=(0.0, 0.0, 0.0), fov_y=38.0),
+                 objects=[Object(mesh("sphere", radius=0.55, subdivisions=5), Glass(ior=1.5), translate(-0.2, -0.1, 0.6),
+                                 name="clear sphere"),
+                          Object(mesh("capsule", radius=0.3, height=0.9), red, translate(0.2, 0.0, -0.6),
+                                 name="red capsule")])
+
+
 def _pool():
     from .caustics import WaterCaustics, WaterSurface
     from .scene import Light
@@ -104,6 +150,9 @@ BUILTINS = {
     "prism": _prism,
     "mirror_diffuse": _mirror_diffuse,
     "torus": _torus,
+    "knot": _knot,
+    "knot_absorbing": _knot_absorbing,
+    "sphere_capsule": _sphere_capsule,
     "pool": _pool,
 }
 
@@ -120,7 +169,7 @@ def builtin(name: str) -> Scene:
     ----------
     name : str
         One of :func:`names` (``"empty"``, ``"sphere"``, ``"wine_glass"``, ``"prism"``,
-        ``"mirror_diffuse"``, ``"torus"``, ``"pool"``).
+        ``"mirror_diffuse"``, ``"torus"``, ``"pool"``, ``"knot"``, ``"knot_absorbing"``, ``"sphere_capsule"``).
 
     Returns
     -------
