@@ -119,3 +119,12 @@ def test_no_crease_at_the_depth_map_terminator(gl):
     inside = np.flatnonzero(row > 0)
     mid = (inside[0] + inside[-1]) // 2                        # the terminator is the sphere's centre line
     assert row[mid] > 0.5 * row[mid - 4]                      # no dark crease: the lit side falls off smoothly
+
+
+def test_progressive_frames_average_independent_seeds(gl):
+    from glfx.passes.sss import progressive
+    sc = slab_scene(glfx.Translucent(sigma_a=(0.5, 1.0, 2.0), sigma_s=10.0, ior=1.3), 30.0, 10.0)
+    frames = [img for _, img in progressive(sc, 6, 6, frames=3, sss_samples=2)]
+    singles = [glfx.render(sc, 6, 6, sss="traced", sss_samples=2, sss_seed=k) for k in range(3)]
+    np.testing.assert_allclose(frames[-1], np.mean(singles, axis=0), rtol=1e-6)
+    assert not np.array_equal(frames[0], frames[-1])

@@ -430,3 +430,36 @@ def run_sss_path_probe(frame, p):
     frame.mesh(p.object).vao(c, prog).render(c.TRIANGLES)
     c.disable(c.DEPTH_TEST)
     frame.res["sss-path-probe"] = target
+
+
+# ----------------------------------------------------------------------------- progressive frames of the truth
+
+def progressive(scene, width=128, height=128, frames=8, *, ctx=None, **options):
+    """Running means of ``sss="traced"`` frames with seeds 0, 1, 2, ...: the live view's progressive truth.
+
+    Parameters
+    ----------
+    scene : Scene
+        With at least one Translucent object.
+    width, height : int, default 128
+    frames : int, default 8
+        How many frames to yield, >= 1.
+    ctx : moderngl.Context, optional
+    **options
+        Render options; ``sss`` is ``"traced"``, ``sss_samples`` the paths of each frame (default 16).
+
+    Yields
+    ------
+    (frame, image) : int, ndarray (H, W, 3) float32
+        The mean of frames 0 .. ``frame``: deterministic, and independent of how many frames are asked.
+    """
+    from ..renderer import default_renderer
+    if int(frames) < 1:
+        raise ValueError(f"progressive needs frames >= 1; got {frames!r}")
+    options = {**options, "sss": "traced"}
+    r = default_renderer(ctx)
+    total = None
+    for k in range(int(frames)):
+        img = r.render(scene, width, height, **{**options, "sss_seed": k}).astype(np.float64)
+        total = img if total is None else total + img
+        yield k, (total / (k + 1)).astype(np.float32)
