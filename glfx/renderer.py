@@ -334,7 +334,7 @@ class Renderer:
     def render(self, scene, width=256, height=256, *, timings=False, plan=None, **options):
         """Render ``scene``; see :func:`render`."""
         p = plan if plan is not None else make_plan(scene, **options)
-        from .passes.sss import traced_draws           # sss="traced" accumulates its paths over short draws
+        from .passes.sss_draws import traced_draws     # sss="traced" accumulates its paths over short draws
         draws = traced_draws(p)
         if draws:
             img = sum(self._run(d, width, height, ("color",), timings, copy=True)["color"][..., :3] * k

@@ -82,7 +82,7 @@ def dipole_profile():
     return fig
 
 
-TRUTH_SIZE = 64
+TRUTH_SIZE = 48
 TRUTH_SAMPLES = 8
 
 
