@@ -346,7 +346,9 @@ NOTES = {
     "dispersion": "Mitsuba's RGB mode has one index per interface: it renders once per channel's index "
                   "(glfx's dispersion='rgb'); the ladder's reference is 64 wavelengths",
     "sss": "Mitsuba: volumetric path tracing of the same medium behind the same boundary, lit by the light "
-           "only; the ladder's reference is glfx's float64 dipole",
+           "only; the ladder's reference is glfx's own random walk, sss='traced'",
+    "sss-torus": "Mitsuba: volumetric path tracing of the same medium behind the same boundary, lit by the light "
+                 "only; the ladder's reference is glfx's own random walk, sss='traced'",
     "envmap": "Mitsuba samples each pixel's square (box filter), like the ladder's 4x4-ray reference",
 }
 
