@@ -30,9 +30,13 @@ vec3 shading_normal(vec3 I, out bool entering) {
     Ns = len > 1e-8 ? Ns / len : Ng;
     entering = gl_FrontFacing;                          // front face: the ray comes from outside
     vec3 N = entering ? Ns : -Ns;
+#if defined(MATERIAL_TRANSLUCENT)
     // An interpolated normal just past the silhouette (N.V slightly < 0) is tilted back into view, not negated:
-    // negating it flipped N.L (-0.43 to +0.43) and lit isolated pixels on a back-lit torus.
+    // negating it flipped N.L (-0.43 to +0.43) and lit isolated pixels on a back-lit torus (tests/test_sss_traced.py).
     if (dot(N, I) > 0.0) N = normalize(N - (dot(N, I) + 1e-4) * I);
+#else
+    if (dot(N, I) > 0.0) N = faceforward(N, I, N);      // an interpolated normal facing away
+#endif
     return N;
 }
 
