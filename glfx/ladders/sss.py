@@ -39,7 +39,7 @@ RUNGS = [("wrap", {"sss": "wrap"}), ("wrap, the slide's", {"sss": "wrap", "sss_w
          ("traced path, dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole", "sss_path": "traced"}),
          ("traced path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "traced"})] + \
     [(f"dipole map {m}", {"sss": "dipole", "sss_map_size": m}) for m in (8, 16, 32)]
-QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "dipole map 8", "traced 2 paths")
+QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "dipole map 8")
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
 QUICK_SAMPLES = 4
