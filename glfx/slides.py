@@ -17,8 +17,23 @@ import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-"""The repository (or, installed, the folder that holds the package)."""
+def find_root() -> Path:
+    """The checkout the map's paths are relative to: the one holding this package when it has the
+    lessons (an editable install), else the nearest checkout at or above the working directory
+    (glfx installed from a wheel, run inside its repository), else the folder holding the package
+    (an installed wheel alone: lessons, tests and shader sources are then reported missing)."""
+    here = Path(__file__).resolve().parent.parent
+    if (here / "lessons").is_dir():
+        return here
+    cwd = Path.cwd().resolve()
+    for d in (cwd, *cwd.parents):
+        if (d / "lessons").is_dir() and (d / "glfx" / "slides.py").is_file():
+            return d
+    return here
+
+
+ROOT = find_root()
+"""The repository (see :func:`find_root`)."""
 
 
 @dataclass(frozen=True)

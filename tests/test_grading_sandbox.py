@@ -341,7 +341,8 @@ def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
     assert code == 0, err[-3000:]
     assert 0 < peak < budget, f"the grading tree reached {peak:.0f} MB (budget {budget} MB)"
     summary = json.loads((tmp_path / "results" / "summary.json").read_text())
-    assert summary["children_died"] == 2 and summary["workers_died"] == 0
+    outputs = {n: json.loads((tmp_path / "results" / f"{n}.json").read_text()) for n in ("bomb", "huge_array")}
+    assert summary["children_died"] == 2 and summary["workers_died"] == 0, (summary, outputs)
     for name in ("bomb", "huge_array"):
         data = json.loads((tmp_path / "results" / f"{name}.json").read_text())
         valid_results(data)

@@ -91,8 +91,9 @@ def test_get_names_the_known_slides():
 
 
 def test_cli_prints_every_slide(tmp_path):
+    sub = ROOT / "lessons"                   # from inside the checkout, as glfx installed from a wheel runs
     out = subprocess.run([sys.executable, "-m", "glfx.cli", "slides", "--check"], capture_output=True, text=True,
-                         timeout=120, cwd=tmp_path)
+                         timeout=120, cwd=sub)
     assert out.returncode == 0, out.stderr
     for s in slides.SLIDES:
         assert f"{s.key}: " in out.stdout and f"lessons/{s.lesson}.ipynb" in out.stdout
