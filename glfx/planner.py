@@ -304,6 +304,8 @@ def plan(scene, **options) -> Plan:
     unused = [k for k in options if k not in opts.read]
     notes = [f"option {k}={options[k]!r} changes nothing here: nothing in this scene calls for it"
              for k in unused]
+    for eff in EFFECTS:      # an effect may explain what an option costs (samples=N)
+        notes += getattr(eff, "plan_notes", lambda scene, opts: [])(scene, opts)
     return Plan(passes, dict(opts), scene, notes)
 
 

@@ -164,7 +164,7 @@ class Frame:
     view inside a frame (a dynamic cube map's faces); executors never make one themselves.
     """
 
-    def __init__(self, renderer, scene, plan, width, height, prefix=""):
+    def __init__(self, renderer, scene, plan, width, height, prefix="", jitter=(0.0, 0.0)):
         self.renderer = renderer
         self.ctx = renderer.ctx
         self.cache = renderer.cache
@@ -177,6 +177,13 @@ class Frame:
         self.aspect = width / height
         self.view = cam.view_matrix()
         self.proj = cam.projection(self.aspect, self.near, self.far)
+        # a sub-pixel sample (samples=N): the image shifted by ``jitter`` pixels (x right, y up), so
+        # the fragment at a pixel centre sees the point at centre - jitter; camera_ray agrees
+        self.jitter = (float(jitter[0]), float(jitter[1]))
+        if self.jitter != (0.0, 0.0):
+            shift = np.eye(4)
+            shift[0, 3], shift[1, 3] = 2.0 * self.jitter[0] / width, 2.0 * self.jitter[1] / height
+            self.proj = shift @ self.proj
         self.right, self.up, self.forward = cam.basis()
         self.eye = np.asarray(cam.eye, np.float64)
         self.tan_half = math.tan(math.radians(cam.fov_y) / 2)
@@ -268,7 +275,7 @@ class Frame:
             "u_cam_right": self.right, "u_cam_up": self.up, "u_cam_forward": self.forward,
             "u_tan_half_fov": self.tan_half, "u_aspect": self.aspect,
             "u_resolution": (float(self.width), float(self.height)),
-            "u_near": self.near, "u_far": self.far,
+            "u_near": self.near, "u_far": self.far, "u_pixel_offset": self.jitter,
         }
         base.update(values)
         for k, v in base.items():
@@ -377,14 +384,41 @@ class Renderer:
         width, height = self.check_size(width, height)
         check_scene(plan.scene)
         passes = needed(plan.passes, names)
+        n = int(plan.options.get("samples", 1))
         with context.use(self.ctx):
-            out = self._sample(plan, passes, width, height, names, timings, copy)
+            if n == 1:
+                out = self._sample(plan, passes, width, height, names, timings, copy)
+            else:
+                out = self._supersample(plan, passes, width, height, names, timings, n)
             self.cache.trim()
         return out
 
-    def _sample(self, plan, passes, width, height, names, timings, copy=True):
-        """One sample of a frame: run ``passes`` on a fresh :class:`Frame`, read ``names``."""
-        frame = Frame(self, plan.scene, plan, width, height)
+    def _supersample(self, plan, passes, width, height, names, timings, n):
+        """``samples=n``: one :meth:`_sample` per sub-pixel offset, float reads averaged (a box
+        filter, float64 in a fixed order: deterministic); other reads are the first sample's."""
+        from .passes.antialias import offsets
+        acc, total = {}, {}
+        for k, off in enumerate(offsets(n)):
+            got = self._sample(plan, passes, width, height, names, timings, True, jitter=off)
+            for name, a in got.items():
+                if isinstance(a, np.ndarray) and a.dtype.kind == "f":
+                    acc[name] = a.astype(np.float64) if k == 0 else acc[name] + a
+                elif k == 0:
+                    acc[name] = a
+            if timings:
+                for pname, t in self.last_frame.timings.items():
+                    s = total.setdefault(pname, {"gpu_ms": 0.0, "wall_ms": 0.0})
+                    s["gpu_ms"] += t["gpu_ms"]
+                    s["wall_ms"] += t["wall_ms"]
+        if timings:
+            self.last_frame.timings = total
+        return {name: (a / n).astype(np.float32) if isinstance(a, np.ndarray) and a.dtype.kind == "f" else a
+                for name, a in acc.items()}
+
+    def _sample(self, plan, passes, width, height, names, timings, copy=True, jitter=(0.0, 0.0)):
+        """One sample of a frame: run ``passes`` on a fresh :class:`Frame` whose camera is shifted by
+        ``jitter`` pixels (x right, y up), read ``names``."""
+        frame = Frame(self, plan.scene, plan, width, height, jitter=jitter)
         for ps in passes:
             if timings:
                 q = self.ctx.query(time=True)

@@ -186,8 +186,10 @@ SLIDES = (
 SHARED = {
     "chunks": ("common/camera.glsl", "common/constants.glsl", "programs/surface.vert", "programs/surface.frag",
                "programs/fullscreen.vert", "programs/gbuffer.frag"),
-    "passes": ("glfx.passes.surface", "glfx.passes.gbuffer"),
-    "effects": ("MaterialEffect",),
+    "passes": ("glfx.passes.surface", "glfx.passes.gbuffer", "glfx.passes.antialias"),
+    "effects": ("MaterialEffect", "AntiAliasing"),
+    "options": ("samples",),          # anti-aliasing serves every slide
+    "ladders": ("antialias",),
     "reference": ("glfx.reference.rays", "glfx.reference.sphere"),
     "twins": ("glfx.numerics", "glfx.twin_specs"),
 }

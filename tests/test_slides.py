@@ -47,7 +47,8 @@ def test_every_effect_and_option_belongs_to_one_slide():
     for s in slides.SLIDES:
         declared = [o.name for name in s.effects for o in registered[name].options]
         assert sorted(s.options) == sorted(declared), f"{s.key}: options {s.options} but its effects declare {declared}"
-    assert sorted(_all("options")) == sorted(planner.OPTIONS), "options under no slide, or under two"
+    assert sorted(_all("options") + list(slides.SHARED["options"])) == sorted(planner.OPTIONS), \
+        "options under no slide, or under two"
 
 
 def test_every_passes_reference_and_figure_module_appears():
@@ -61,7 +62,7 @@ def test_every_passes_reference_and_figure_module_appears():
 
 
 def test_every_ladder_lesson_and_assignment_appears():
-    assert set(bench.load_ladders()) == set(_all("ladders"))
+    assert set(bench.load_ladders()) == set(_all("ladders")) | set(slides.SHARED["ladders"])
     notebooks = {p.stem for p in (ROOT / "lessons").glob("*.ipynb")}
     assert notebooks == {s.lesson for s in slides.SLIDES}
     assert set(registry.ASSIGNMENTS) == {s.assignment for s in slides.SLIDES if s.assignment}

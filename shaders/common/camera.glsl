@@ -11,11 +11,12 @@ uniform float u_aspect;
 uniform vec2 u_resolution;
 uniform float u_near;
 uniform float u_far;
+uniform vec2 u_pixel_offset;   // samples=N: this sample's sub-pixel shift (pixels, x right, y up); 0 otherwise
 
 // World-space unit ray through a window position (gl_FragCoord.xy: pixel centres at +0.5,
 // y up from the bottom row, so row i from the top has gl_FragCoord.y = H - i - 0.5).
 vec3 camera_ray(vec2 frag_coord) {
-    vec2 ndc = 2.0 * frag_coord / u_resolution - 1.0;
+    vec2 ndc = 2.0 * (frag_coord - u_pixel_offset) / u_resolution - 1.0;
     vec3 d = ndc.x * u_aspect * u_tan_half_fov * u_cam_right
            + ndc.y * u_tan_half_fov * u_cam_up + u_cam_forward;
     return normalize(d);
