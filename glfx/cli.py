@@ -103,7 +103,11 @@ def read_image(path: Path):
 
 def cmd_tour(a):
     from . import tour
-    rows = tour.run(a.out, lessons=a.lesson or None, progress=not a.quiet)
+    try:
+        rows = tour.run(a.out, lessons=a.lesson or None, progress=not a.quiet)
+    except tour.LessonNotFound as e:
+        print(f"glfx tour: {e}", file=sys.stderr)
+        return 2
     failed = [r for r in rows if r["error"]]
     print(f"wrote {len(rows) - len(failed)} figure(s) and {Path(a.out) / 'index.html'}")
     for r in failed:
@@ -363,7 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("tour", help="render every lesson's figures into a gallery (index.html)")
     p.add_argument("--out", default="glfx-tour", help="output folder (default glfx-tour)")
-    p.add_argument("--lesson", action="append", help="only this lesson (repeatable), e.g. 02_refraction")
+    p.add_argument("--lesson", action="append", help="only this lesson (repeatable): a number (2), a slug (02_refraction) or a word (refraction)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     p.set_defaults(fn=cmd_tour)
 

@@ -46,3 +46,37 @@ def test_only_the_asked_lessons(gl, tmp_path):
     lesson = figs[-1].lesson
     rows = tour.run(tmp_path, lessons=[lesson], progress=False)
     assert rows and {r["lesson"] for r in rows} == {lesson}
+
+
+def test_gallery_links_full_size_images_and_resamples_smoothly(gallery):
+    """Every thumbnail opens its full-size PNG (a lightbox, or the file without script); no
+    nearest-neighbour scaling, no 340 px cap; headings are slide titles with the notebook."""
+    out, rows = gallery
+    page = (out / "index.html").read_text()
+    for r in rows:
+        assert f"href='{r['file']}'" in page
+    assert "pixelated" not in page and "340px" not in page
+    assert "id='lightbox'" in page and "a.zoom" in page
+    titles = tour.lessons()
+    for lesson in {r["lesson"] for r in rows}:
+        assert html.escape(titles[lesson]) in page
+        assert f"{lesson}.ipynb" in page
+    wide = [r for r in rows if (tour._png_size(out / r["file"]) or (0, 0))[0] > 700]
+    assert wide, "some figure is wide"
+    for r in wide:   # a wide figure's card is as wide as the figure (up to THUMB_MAX)
+        w = min(tour._png_size(out / r["file"])[0], tour.THUMB_MAX)
+        assert f"style='width:{w}px'><a class='zoom' href='{r['file']}'" in page
+
+
+@pytest.mark.parametrize("query, lesson", [(2, "02_refraction"), ("02", "02_refraction"),
+                                           ("02_refraction", "02_refraction"), ("refraction", "02_refraction"),
+                                           ("caustics", "07_caustics"), ("Subsurface", "08_subsurface_scattering")])
+def test_lesson_by_number_slug_or_word(query, lesson):
+    assert lesson in tour.resolve_lessons([query])
+
+
+def test_unknown_lesson_lists_the_lessons():
+    with pytest.raises(tour.LessonNotFound) as e:
+        tour.resolve_lessons(["nosuch"])
+    for lesson in tour.lessons():
+        assert lesson in str(e.value)
