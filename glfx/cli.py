@@ -33,6 +33,13 @@ def parse_value(text: str):
     return text
 
 
+def toml_hints(msg: str) -> str:
+    """A message about a scene read from a .toml file, with its Python-API hints said in TOML."""
+    import re
+    return re.sub(r"glfx\.Scene\(lights=\[glfx\.Light\(direction=\(([^)]*)\)\)\]\)",
+                  lambda m: f"a light to the scene file: [[lights]] with direction = [{m.group(1)}]", msg)
+
+
 def parse_options(items) -> dict:
     """``["k=v", ...]`` to ``{k: value}``."""
     out = {}
@@ -362,6 +369,8 @@ def _option_arg(p):
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="glfx", description="Teach transmittance effects with small GLSL programs "
                                  "on a headless EGL context.")
+    from .version import __version__
+    ap.add_argument("--version", action="version", version=f"glfx {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
@@ -456,14 +465,25 @@ def main(argv=None) -> int:
             if not (i > 0 and argv[i - 1] == "--exposure" and a.startswith("-"))]
     ap = build_parser()
     args = ap.parse_args(argv)
+    import warnings
+    show = warnings.showwarning
+
+    def plain(message, category, filename, lineno, file=None, line=None):   # no Python file paths
+        print(f"glfx {args.command}: warning: {message}", file=sys.stderr)
+    warnings.showwarning = plain
     try:
         return args.fn(args)
     except UsageError as e:
-        print(f"glfx {args.command}: error: {e}", file=sys.stderr)
+        msg = str(e)
+        if str(getattr(args, "scene", "") or getattr(args, "input", "") or "").endswith(".toml"):
+            msg = toml_hints(msg)
+        print(f"glfx {args.command}: error: {msg}", file=sys.stderr)
         return 2
     except ContextError as e:
         print(f"glfx {args.command}: {e}", file=sys.stderr)
         return 1
+    finally:
+        warnings.showwarning = show
 
 
 if __name__ == "__main__":

@@ -103,7 +103,7 @@ def _prepare(sig, arrays):
                        else np.uint32 if typ == "uint" else np.float32)
         if k > 1:
             if a.shape[-1:] != (k,):
-                raise ValueError(f"{sig.name}: {p} is a {typ}, so its last axis must be {k}; got shape {a.shape}")
+                raise ValueError(f"{sig.name}: {p} is {'an' if str(typ)[:1] in 'aeiou' else 'a'} {typ}, so its last axis must be {k}; got shape {a.shape}")
             leads.append(a.shape[:-1])
         else:
             leads.append(a.shape)

@@ -169,11 +169,11 @@ def _absorption_color(c):
         raise ValueError(f"Glass absorption_color must be finite; got {c!r}")
     if np.any(a > 1.0):
         raise ValueError(f"Glass absorption_color components must be <= 1 (a transmittance cannot "
-                         f"exceed 1: glass does not add light); got {tuple(a)}")
+                         f"exceed 1: glass does not add light); got {tuple(float(x) for x in a)}")
     if np.any(a < 0.0):
-        raise ValueError(f"Glass absorption_color components must be >= 0; got {tuple(a)}")
+        raise ValueError(f"Glass absorption_color components must be >= 0; got {tuple(float(x) for x in a)}")
     if np.any(a < 1e-4):
-        warnings.warn(f"Glass absorption_color {tuple(a)} has components below 1e-4; they are clamped to "
+        warnings.warn(f"Glass absorption_color {tuple(float(x) for x in a)} has components below 1e-4; they are clamped to "
                       "1e-4 (pure black would need an infinite absorption coefficient, ln 0)", UserWarning,
                       stacklevel=3)
         a = np.maximum(a, 1e-4)

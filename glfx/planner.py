@@ -34,7 +34,7 @@ class Option:
                 raise ValueError(f"option {self.name}={value!r} is not one of {', '.join(map(repr, self.choices))}"
                                  f" ({self.doc})")
             return value
-        what = "an integer" if self.kind is int else f"a {self.kind.__name__}"
+        what = "an integer" if self.kind is int else "a number" if self.kind is float else f"a {self.kind.__name__}"
         if isinstance(value, bool):   # int(True) == 1 would slip through the range check
             raise ValueError(f"option {self.name} must be {what}, not a bool; got {value!r}")
         if isinstance(value, str) and self.kind is not str:
@@ -273,7 +273,7 @@ class Plan:
         head = [f"{len(self.passes)} pass(es) for a scene with {len(s.objects)} object(s) "
                 f"and a {s.environment.kind} environment"]
         changed = {k: v for k, v in self.options.items() if v != OPTIONS[k].default}
-        head.append("options: " + (", ".join(f"{k}={v!r}" for k, v in changed.items()) or "all defaults"))
+        head.append("options: " + (", ".join(f"{k}={_plain(v)!r}" for k, v in changed.items()) or "all defaults"))
         body = [f"{i + 1:>2}. {p.describe()}" for i, p in enumerate(self.passes)]
         return "\n".join(head + body + [f"note: {n}" for n in self.notes])
 
@@ -302,11 +302,26 @@ def plan(scene, **options) -> Plan:
         passes += pre + [surface]
     passes = _dedupe(passes)
     unused = [k for k in options if k not in opts.read]
-    notes = [f"option {k}={options[k]!r} changes nothing here: nothing in this scene calls for it"
+    notes = [f"option {k}={_plain(options[k])!r} changes nothing here: {_unused_reason(k, scene, opts)}"
              for k in unused]
     for eff in EFFECTS:      # an effect may explain what an option costs (samples=N)
         notes += getattr(eff, "plan_notes", lambda scene, opts: [])(scene, opts)
     return Plan(passes, dict(opts), scene, notes)
+
+
+def _plain(v):
+    """A numpy scalar as the Python number it holds (messages print 0.5, not np.float64(0.5))."""
+    return v.item() if hasattr(v, "item") and getattr(v, "ndim", None) == 0 else v
+
+
+def _unused_reason(option, scene, opts) -> str:
+    """Why ``option`` gives this scene no work: an effect's own ``unused_reason(option, scene,
+    opts)`` when one explains it, else that nothing in the scene calls for it."""
+    for eff in EFFECTS:
+        why = getattr(eff, "unused_reason", lambda *a: None)(option, scene, opts)
+        if why:
+            return why
+    return "nothing in this scene calls for it"
 
 
 def plan_object(scene, index: int, opts, *, cube: bool = False) -> tuple:

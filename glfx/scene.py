@@ -30,7 +30,7 @@ def _vec3(name, v):
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite; got {v!r}")
     if np.abs(a).max() > MAX_COORDINATE:
-        raise ValueError(f"{name} {tuple(a)} is beyond +-{MAX_COORDINATE:g}: the GPU computes in float32, "
+        raise ValueError(f"{name} {tuple(float(x) for x in a)} is beyond +-{MAX_COORDINATE:g}: the GPU computes in float32, "
                          "whose squared lengths overflow there; scale the scene down")
     return a
 
@@ -61,12 +61,12 @@ class Camera:
         eye, target, up = _vec3("Camera eye", self.eye), _vec3("Camera target", self.target), _vec3("Camera up", self.up)
         f = target - eye
         if np.linalg.norm(f) < 1e-12:
-            raise ValueError(f"Camera eye and target are the same point {tuple(eye)}: the view direction is undefined")
+            raise ValueError(f"Camera eye and target are the same point {tuple(float(x) for x in eye)}: the view direction is undefined")
         f = f / np.linalg.norm(f)
         if np.linalg.norm(up) < 1e-12:
             raise ValueError("Camera up is the zero vector")
         if np.linalg.norm(np.cross(f, up / np.linalg.norm(up))) < 1e-9:
-            raise ValueError(f"Camera up {tuple(up)} is parallel to the view direction {tuple(f)}: "
+            raise ValueError(f"Camera up {tuple(float(x) for x in up)} is parallel to the view direction {tuple(float(x) for x in f)}: "
                              "the image's horizontal axis is undefined; pick another up vector")
         if isinstance(self.fov_y, bool):
             raise ValueError(f"Camera fov_y must be a number of degrees in (0, 180); got {self.fov_y!r}")
@@ -274,7 +274,7 @@ def _check_transform(transform) -> np.ndarray:
     if t.shape != (4, 4) or not np.all(np.isfinite(t)):
         raise ValueError(f"Object transform must be a finite 4x4 matrix; got shape {t.shape}")
     if not np.array_equal(t[3], [0.0, 0.0, 0.0, 1.0]):
-        raise ValueError(f"Object transform must be affine (bottom row 0, 0, 0, 1); got bottom row {tuple(t[3])}: "
+        raise ValueError(f"Object transform must be affine (bottom row 0, 0, 0, 1); got bottom row {tuple(float(x) for x in t[3])}: "
                          "a projective matrix would bend the object's planes through w and divide by it")
     sv = np.linalg.svd(t[:3, :3], compute_uv=False)
     if sv[0] == 0.0 or sv[-1] <= sv[0] * 1e-9:

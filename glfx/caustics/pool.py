@@ -84,7 +84,7 @@ def sigma_rgb(v, who):
 
 def check_light(direction, who):
     if direction[1] >= -math.cos(math.radians(85.0)):
-        raise ValueError(f"{who} light direction {tuple(direction)} must travel downward, at most "
+        raise ValueError(f"{who} light direction {tuple(float(x) for x in direction)} must travel downward, at most "
                          "85 degrees from the zenith (y < -0.087): grazing light crosses many patches")
 
 
@@ -211,7 +211,7 @@ class Water(Glass):
         return self.water_sigma.copy()
 
     def __repr__(self):
-        return f"Water({self.surface!r}, ior={self.ior}, sigma={tuple(self.water_sigma)})"
+        return f"Water({self.surface!r}, ior={self.ior}, sigma={tuple(float(x) for x in self.water_sigma)})"
 
 
 def pool_objects(surface, depth, size=1.0, center=(0.0, 0.0), water=None, floor=None, thickness=0.02):

@@ -34,6 +34,10 @@ def _err(prog, msg) -> int:
 def infer_assignment(folder) -> str:
     """The assignment whose student file is in ``folder``; ValueError if none or several."""
     folder = Path(folder)
+    if not folder.exists():
+        raise ValueError(f"{folder} does not exist: give the folder that holds your assignment file")
+    if not folder.is_dir():
+        raise ValueError(f"{folder} is a file, not a folder: give the folder that holds your assignment file")
     hits = [a.name for a in registry.ASSIGNMENTS.values() if (folder / a.student_file).is_file()]
     if len(hits) != 1:
         what = "no assignment file" if not hits else f"files of several assignments ({', '.join(hits)})"

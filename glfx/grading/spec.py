@@ -360,7 +360,7 @@ def make_inputs(test: Case, params) -> dict:
         if not isinstance(d, dict):
             a = np.asarray(d, np.float64)
             if a.shape not in ((), (k,)) or (k > 1 and a.shape != (k,)):
-                raise SpecError(f"{where}: input {p} is a {types[p]}; got {d!r}")
+                raise SpecError(f"{where}: input {p} is {'an' if str(types[p])[:1] in 'aeiou' else 'a'} {types[p]}; got {d!r}")
             made[p] = np.broadcast_to(a, (n,) if k == 1 else (n, k)).copy()
         elif explicit.get(p) is not None:
             made[p] = explicit[p]

@@ -203,6 +203,17 @@ class ThicknessEffect(Effect):
     def in_cube(self, scene, index, obj, opts):
         return False        # the view-ray thickness is the main camera's
 
+    def unused_reason(self, option, scene, opts):
+        """``thickness``/``peel_layers`` with an absorbing glass that another refraction mode draws."""
+        if option not in ("thickness", "peel_layers") or dict.get(opts, "refraction") == "single":
+            return None
+        if any(isinstance(o.material, Glass) and o.material.absorbs for o in scene.objects):
+            mode = dict.get(opts, "refraction")
+            return (f"refraction={mode!r} absorbs along the path it marches or traces inside the glass "
+                    "(Beer-Lambert over that path's length), so it needs no view-ray thickness map; the "
+                    "thickness modes serve refraction='single'")
+        return None
+
     def plan_object(self, scene, index, obj, opts):
         """The mode is resolved once per object (``auto``: from the mesh's shape), for the define
         of the surface program and the pass together."""
