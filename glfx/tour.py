@@ -53,17 +53,23 @@ def load_figures() -> list:
     return sorted(FIGURES.values(), key=lambda f: (f.lesson, f.order, f.key))
 
 
-def _save(result, path: Path, exposure: float):
+def _save(result, path: Path, exposure: float) -> list:
+    """Write ``result`` to ``path``; returns a matplotlib figure's layout problems
+    (:func:`glfx.figure_layout.problems`), [] for an image."""
     from . import metrics
     if hasattr(result, "savefig"):
         import matplotlib.pyplot as plt
+
+        from .figure_layout import problems
+        found = problems(result)
         result.savefig(path, dpi=100, bbox_inches="tight")
         plt.close(result)
-        return
+        return found
     img = np.asarray(result)
     if img.ndim not in (2, 3) or not np.all(np.isfinite(img)):
         raise ValueError(f"figure {path.stem} returned an unusable image (shape {img.shape})")
     metrics.save_png(path, img, exposure=exposure)
+    return []
 
 
 class LessonNotFound(ValueError):
@@ -127,16 +133,16 @@ def run(out_dir="glfx-tour", lessons=None, progress=True) -> list:
         t0 = time.perf_counter()
         if progress:
             print(f"[{k:>2}/{len(figs)}] {f.lesson}: {f.title} ...", end="", file=sys.stderr, flush=True)
-        err = None
+        err, layout = None, []
         try:
-            _save(f.make(), out / name, f.exposure)
+            layout = _save(f.make(), out / name, f.exposure)
         except Exception as e:  # noqa: BLE001 - one broken figure must not hide the others
             err = f"{type(e).__name__}: {e}"
         ms = (time.perf_counter() - t0) * 1e3
         if progress:
             print(f" {ms:7.0f} ms" + (f"  FAILED: {err}" if err else ""), file=sys.stderr, flush=True)
         rows.append({"lesson": f.lesson, "key": f.key, "title": f.title, "caption": f.caption,
-                     "file": name if err is None else None, "ms": ms, "error": err})
+                     "file": name if err is None else None, "ms": ms, "error": err, "layout": layout})
     total = (time.perf_counter() - t_all) * 1e3
     (out / "index.html").write_text(_html(rows, total, ctx_ms, out))
     (out / "timings.md").write_text(_timings_md(rows, total, ctx_ms))

@@ -80,3 +80,10 @@ def test_unknown_lesson_lists_the_lessons():
         tour.resolve_lessons(["nosuch"])
     for lesson in tour.lessons():
         assert lesson in str(e.value)
+
+
+def test_no_figure_has_overlapping_text_or_unlabelled_panels(gallery):
+    """glfx.figure_layout.problems on every matplotlib figure, as the tour saved it."""
+    _, rows = gallery
+    bad = [f"{r['lesson']}/{r['key']}: {p}" for r in rows for p in r.get("layout", [])]
+    assert not bad, "\n".join(bad)

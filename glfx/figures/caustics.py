@@ -123,7 +123,7 @@ def error_images():
         err = ((img - ref) / ref.mean())[..., 1]
         im = ax.imshow(err, cmap="RdBu_r", vmin=-0.5, vmax=0.5)
         ax.set_title(f"area={area!r}\nmean |error| {np.abs(err).mean():.3f}", fontsize=9)
-    fig.colorbar(im, ax=list(axes), shrink=0.8)
+    fig.colorbar(im, ax=list(axes), shrink=0.8, label="relative error (green channel)")
     return fig
 
 
@@ -137,7 +137,12 @@ def folds():
     fig, (a, b) = _axes(2, 3.4, 3.0)
     a.imshow(metrics.tonemap(box_filter(img, 3), exposure=-1.0))
     a.set_title("caustic map, depth 2 m", fontsize=9)
-    fig.colorbar(b.imshow(sheets, cmap="magma", vmin=1, vmax=max(3, sheets.max())), ax=b, shrink=0.8)
+    import matplotlib
+    from matplotlib.colors import BoundaryNorm
+    levels = np.arange(1, max(3, int(sheets.max())) + 1, 2)          # 1, 3, 5, ...: an odd count of sheets
+    norm = BoundaryNorm(np.append(levels - 1, levels[-1] + 1), len(levels))
+    shown = b.imshow(sheets, cmap=matplotlib.colormaps["magma"].resampled(len(levels)), norm=norm)
+    fig.colorbar(shown, ax=b, shrink=0.8, ticks=levels, label="sheets of light (odd counts)")
     b.set_title("sheets over each point", fontsize=9)
     fig.tight_layout()
     return fig

@@ -14,17 +14,81 @@ from .refraction import pyplot, side_by_side, sphere
 
 # ----------------------------------------------------------------------------- 04 dispersion
 
+#: A dense flint of Abbe number 18 (n_d 1.75): about 1.5x the spread of N-SF11 (V_d 25.7).
+FLINT = {"ior": 1.75, "abbe": 18.0}
+MODES = (("none", "one index (no dispersion)"), ("rgb", "rgb: three lookups (the slide)"),
+         ("spectral", "spectral: 16 wavelengths, CIE weights"))
+ZOOM_TARGET, ZOOM_FOV = (-0.72, 0.0, 0.0), 6.0
+
+
+def bars_environment(height=512, width=2048, every_deg=12.0, bar_deg=0.3):
+    """A grey lat-long world of thin white vertical bars: no colour anywhere, so every colour in
+    an image of it is dispersion, and bars thinner than the rgb spread separate its ghosts."""
+    from ..scene import Environment
+    lon = (np.arange(width) + 0.5) / width * 360.0
+    env = np.full((height, width, 3), 0.03, np.float32)
+    env[:, np.mod(lon, every_deg) < bar_deg] = 1.0
+    return Environment.latlong(env, name="white bars")
+
+
+def dispersion_views(size=256, samples=4):
+    """``{mode: (whole, zoom)}``: a dispersive glass sphere (:data:`FLINT`) before the white bars,
+    and its left rim re-rendered through a narrow camera (a smooth zoom, not enlarged pixels),
+    for each dispersion mode; (size, size, 3) linear images."""
+    from ..scene import Camera, Object, Scene
+    from ..meshes import sphere as sphere_mesh
+    env, obj = bars_environment(), Object(sphere_mesh(1.0, 5), Glass(**FLINT), name="flint sphere")
+    whole = Scene(camera=Camera(eye=(0, 0, 4), target=(0, 0, 0), fov_y=34.0), environment=env, objects=[obj])
+    zoom = Scene(camera=Camera(eye=(0, 0, 4), target=ZOOM_TARGET, fov_y=ZOOM_FOV), environment=env, objects=[obj])
+    opts = {"wavelengths": 16, "samples": samples}
+    return {m: (render(whole, size, size, dispersion=m, **opts), render(zoom, size, size, dispersion=m, **opts))
+            for m, _ in MODES}, whole.camera, zoom.camera
+
+
+def _zoom_outline(cam, zcam, size):
+    """Pixel outline (x, y) in ``cam``'s image of what ``zcam`` sees."""
+    r, u, f = cam.basis()
+    zr, zu, zf = zcam.basis()
+    t, zt = np.tan(np.radians(cam.fov_y) / 2), np.tan(np.radians(zcam.fov_y) / 2)
+    pts = []
+    for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)):
+        d = zf + a * zt * zr + b * zt * zu
+        x, y = (d @ r) / (d @ f) / t, (d @ u) / (d @ f) / t
+        pts.append(((x + 1) * size / 2 - 0.5, (1 - y) * size / 2 - 0.5))
+    return np.array(pts)
+
+
 @figure("04_dispersion", "refraction_vs_dispersion", title="Refraction only, then with dispersion",
-        caption="Dense flint N-SF11 (V_d 25.7): one index (left), the slide's three lookups (middle), "
-                "16 wavelengths with CIE weights (right). Bottom row: the rim, 4x: three ghost images with "
-                "gaps for rgb, a continuous fringe for 16 wavelengths.", order=10)
+        caption="A dense flint sphere (n_d 1.75, Abbe number 18) before thin white bars on grey, single-interface "
+                "refraction, 4 samples per pixel. Left: one index, no colour at all. Middle: the slide's three "
+                "lookups: each bar splits into three ghost images, red, green and blue, with gaps between them. "
+                "Right: 16 wavelengths: one continuous spectrum. Bottom row: the boxed part of the rim, "
+                "re-rendered through a 6 degree camera.", order=10)
 def refraction_vs_dispersion():
-    scene = sphere(Glass(ior="sf11"))
-    opts = {"envmap": "procedural"}
-    imgs = [render(scene, 128, 128, dispersion=d, wavelengths=16, **opts) for d in ("none", "rgb", "spectral")]
-    zoom = [np.repeat(np.repeat(im[40:72, 8:40], 4, 0), 4, 1) for im in imgs]   # the left rim, 4x
-    top, bottom = side_by_side(*imgs), side_by_side(*zoom)
-    return np.concatenate([top, np.ones((4, top.shape[1], 3), np.float32), bottom], axis=0)
+    from .. import metrics
+    plt = pyplot()
+    views, cam, zcam = dispersion_views()
+    fig, axes = plt.subplots(2, 3, figsize=(10.5, 7.4))
+    box = _zoom_outline(cam, zcam, 256)
+    for col, (mode, label) in enumerate(MODES):
+        whole, zoom = views[mode]
+        for row, img in enumerate((whole, zoom)):
+            ax = axes[row, col]
+            ax.imshow(metrics.tonemap(img), interpolation="antialiased")
+            ax.set_xticks([])
+            ax.set_yticks([])
+        axes[0, col].plot(box[:, 0], box[:, 1], color="#ffcc00", lw=1.2)
+        axes[0, col].set_title(label, fontsize=10)
+        axes[1, col].set_title(f"{label.split(':')[0].split(' (')[0]}: the rim, zoomed", fontsize=10)
+    axes[0, 0].set_ylabel("whole sphere (34 degree view)")
+    axes[1, 0].set_ylabel("rim, 6 degree view (boxed above)")
+    fig.tight_layout()
+    return fig
+
+
+def fringe_profile(zoom_img, rows=slice(96, 160)):
+    """Per-channel mean over ``rows`` of a zoomed rim image: (W, 3), the fringe's cross-section."""
+    return np.asarray(zoom_img, np.float64)[rows].mean(axis=0)
 
 
 @figure("04_dispersion", "spectral_weights", title="Spectral weights",
@@ -63,6 +127,10 @@ def spectral_ladder():
     for mode, colour in (("none", "tab:red"), ("rgb", "tab:green")):
         ax.axhline(metrics.rmse(image(mode), ref), color=colour, ls="--", label=mode)
     ax.set(xlabel="wavelengths N", ylabel="RMSE vs 64 wavelengths")
+    from matplotlib.ticker import FixedLocator, NullLocator, ScalarFormatter
+    ax.xaxis.set_major_locator(FixedLocator(counts))          # plain counts, no overlapping 3x10^0 ticks
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_locator(NullLocator())
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig

@@ -142,7 +142,7 @@ def sphere_rim_error():
     shown = axes[2].imshow(np.log10(np.maximum(err, 1e-4)), cmap="magma", vmin=-4, vmax=1)
     axes[2].set_title("log10 |error|", fontsize=8)
     axes[2].axis("off")
-    fig.colorbar(shown, ax=axes[2], fraction=0.046)
+    fig.colorbar(shown, ax=axes[2], fraction=0.046, label="log10 max |error| per channel")
     fig.tight_layout()
     return fig
 
@@ -152,19 +152,21 @@ def sphere_rim_error():
 @figure(LESSON, "texel_solid_angle", title="Texel solid angle and stretch per map kind",
         caption="Left: solid angle of a texel relative to an even split of the sphere (lat-long 64 x 128, cube "
                 "6 x 32^2, sphere 96^2, about the same texel count). Right: texel anisotropy (longest over "
-                "shortest edge). The sphere map is equal-area, but its texels stretch without bound at the rim.",
+                "shortest edge), along the profile where each kind stretches most (cube: face centre to edge midpoint, "
+                "1.41 there). The sphere map is equal-area, but its texels stretch without bound at the rim.",
         order=60)
 def texel_solid_angle():
     plt = _plt()
-    fig, (a, b) = plt.subplots(1, 2, figsize=(7.0, 2.8))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9.6, 3.6))
     for kind, size, colour in (("latlong", 64, "tab:blue"), ("cube", 32, "tab:green"), ("sphere", 96, "tab:red")):
         x, rel, aniso = texel_profile(kind, size)
         a.plot(x, rel, color=colour, label=kind)
         b.plot(x, aniso, color=colour, label=kind)
-    a.set(xlabel="degrees from the map's best-sampled direction", ylabel="texel solid angle / (4 pi / texels)",
-          yscale="log")
-    b.set(xlabel="degrees from the map's best-sampled direction", ylabel="longest / shortest edge", yscale="log",
-          ylim=(0.9, 1e3))
+    a.set(xlabel="degrees from the best-sampled direction", ylabel="texel solid angle / (4 pi / texels)",
+          yscale="log", title="solid angle of a texel")
+    b.set(xlabel="degrees from the best-sampled direction", ylabel="longest / shortest edge", yscale="log",
+          ylim=(0.9, 1e3), title="anisotropy (cube: sqrt 2 at an edge midpoint)")
+    b.axhline(np.sqrt(2.0), color="tab:green", ls=":", lw=0.8)
     a.legend(fontsize=7)
     for ax in (a, b):
         ax.grid(True, which="both", alpha=0.3)
@@ -174,7 +176,8 @@ def texel_solid_angle():
 
 def texel_profile(kind, size):
     """Texel solid angle (relative to 4 pi / number of texels) and anisotropy along a profile:
-    lat-long from the equator to a pole, cube from a face centre to a corner, sphere map from the
+    lat-long from the equator to a pole, cube from a face centre to an edge midpoint (where the
+    anisotropy peaks at sqrt 2; the diagonal to a corner has square texels), sphere map from the
     centre to the rim (the angle of the reflected direction from +Z). Returns (degrees, rel, aniso)."""
     sa = envmap.texel_solid_angles(kind, size)
     longest, shortest = envmap.texel_extent(kind, size)
@@ -185,8 +188,9 @@ def texel_profile(kind, size):
         return x, sa[rows, 0] / (4 * np.pi / sa.size), aniso[rows, 0]
     if kind == "cube":
         k = np.arange(size // 2, size)
-        d = envmap.cube_texel_dirs(size)[4, k, k]
-        return np.degrees(np.arccos(d[:, 2])), sa[4, k, k] / (4 * np.pi / sa.size), aniso[4, k, k]
+        c = size // 2       # along the face's middle row, to an edge midpoint: on the diagonal the
+        d = envmap.cube_texel_dirs(size)[4, c, k]    # texels are square by symmetry (anisotropy 1)
+        return np.degrees(np.arccos(d[:, 2])), sa[4, c, k] / (4 * np.pi / sa.size), aniso[4, c, k]
     k = np.arange(size // 2, size)
     d = envmap.sphere_texel_dirs(size)[size // 2, k]
     inside = np.count_nonzero(sa)

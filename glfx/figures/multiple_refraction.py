@@ -85,14 +85,14 @@ def exit_error():
     c = scene.camera
     dirs = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, 96, 96)
     ref = reference.sphere_exit_direction(np.asarray(c.eye), dirs, n=N_GLASS)
-    fig, axes = plt.subplots(1, 4, figsize=(9.6, 2.6))
+    fig, axes = plt.subplots(1, 4, figsize=(11.0, 2.9))
     for ax, mode in zip(axes, ("single", "wyman", "two-interface", "traced")):
         e = refraction_exits(scene, 96, 96, refraction=mode)
         err = np.degrees(np.arccos(np.clip((e["direction"] * ref).sum(-1), -1, 1)))
         im = ax.imshow(np.where(e["glass"], err, np.nan), cmap="magma", vmin=0, vmax=10 if mode != "traced" else 0.5)
-        ax.set_title(f"{MODE_TITLES[mode]}: median {np.median(err[e['glass']]):.2f} deg", fontsize=8)
+        ax.set_title(f"{MODE_TITLES[mode]}\nmedian {np.median(err[e['glass']]):.2f} deg", fontsize=8)
         ax.axis("off")
-        fig.colorbar(im, ax=ax, fraction=0.046)
+        fig.colorbar(im, ax=ax, fraction=0.046, label="exit error (deg)")
     fig.tight_layout()
     return fig
 

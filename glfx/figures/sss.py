@@ -102,10 +102,21 @@ def ladder():
     return fig
 
 
+def thin_edge_exposure(img, target=0.8):
+    """Whole stops that bring the 99.5th percentile of the lit pixels to about ``target``: the
+    unscattered beam is exp(-sigma_t s), thousands of times darker than the diffused glow."""
+    lum = np.asarray(img, np.float64).max(-1)
+    lit = lum[lum > 0]
+    if not lit.size:
+        return 0.0
+    return float(np.floor(np.log2(target / max(np.percentile(lit, 99.5), 1e-12))))
+
+
 @figure(LESSON, "thin_edges", title="Light through the thin edges",
         caption="The sphere lit from straight behind. Left: the path s = depth - d_in that Green's depth map "
                 "gives each pixel (world units). Middle: sss='depth-map' with exp(-sigma_t s), the unscattered "
-                "beam (exposure +6). Right: sss='dipole' (exposure +3): diffused light glows through the rim.",
+                "beam: only the thin rim lets it through (exposure chosen per panel, in its title). Right: "
+                "sss='dipole': diffused light glows through a wider band.",
         order=40)
 def thin_edges():
     import matplotlib.pyplot as plt
@@ -113,14 +124,16 @@ def thin_edges():
     path = light_path_map(scene, 0, SIZE, SIZE)
     fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.5))
     im = axes[0].imshow(np.where(path["mask"], path["path"], np.nan), cmap="magma")
-    fig.colorbar(im, ax=axes[0], shrink=0.8)
+    fig.colorbar(im, ax=axes[0], shrink=0.8, label="s (world units)")
     axes[0].set_title("depth-map path s", fontsize=8)
     axes[0].set_xticks([])
     axes[0].set_yticks([])
-    for ax, (opts, ev, title) in zip(axes[1:], (({"sss": "depth-map"}, 6.0, "depth map, exp(-sigma_t s)"),
-                                                ({"sss": "dipole", "sss_map_size": 16}, 3.0, "dipole"))):
-        ax.imshow(metrics.tonemap(render(scene, SIZE, SIZE, **opts), exposure=ev))
-        ax.set_title(title, fontsize=8)
+    for ax, (opts, title) in zip(axes[1:], (({"sss": "depth-map"}, "depth map, exp(-sigma_t s)"),
+                                            ({"sss": "dipole", "sss_map_size": 16}, "dipole"))):
+        img = render(scene, SIZE, SIZE, **opts)
+        ev = thin_edge_exposure(img)
+        ax.imshow(metrics.tonemap(img, exposure=ev))
+        ax.set_title(f"{title}\n(exposure {ev:+.0f} stops)", fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
     fig.tight_layout()

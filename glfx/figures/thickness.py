@@ -33,9 +33,10 @@ def thickness_and_complexity():
     add = thickness_map(scene, 0, 128, 128, "additive", with_layers=False)
     kb = thickness_map(scene, 0, 128, 128, "kbuffer", 8, with_layers=False)
     fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.3))
-    fig.colorbar(_imshow(axes[0], add.thickness, "thickness d (world units)"), ax=axes[0], shrink=0.8)
+    fig.colorbar(_imshow(axes[0], add.thickness, "thickness d (world units)"), ax=axes[0], shrink=0.8,
+                 label="d (world units)")
     im = _imshow(axes[1], kb.count, "crossings per pixel", cmap="viridis", vmax=8)
-    fig.colorbar(im, ax=axes[1], shrink=0.8, ticks=range(0, 9, 2))
+    fig.colorbar(im, ax=axes[1], shrink=0.8, ticks=range(0, 9, 2), label="surfaces crossed")
     fig.tight_layout()
     return fig
 
