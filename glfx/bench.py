@@ -227,7 +227,64 @@ def markdown(rows, width, height, frames, regs=None) -> str:
     return "\n".join(lines)
 
 
+def pareto_front(rows) -> list:
+    """Indices of the rungs no other rung beats on both time and error, sorted by time: each is
+    faster than every more accurate rung (``ms`` and ``rel_rmse`` of each row)."""
+    order = sorted(range(len(rows)), key=lambda i: (rows[i]["ms"], rows[i]["rel_rmse"]))
+    front, best = [], float("inf")
+    for i in order:
+        if rows[i]["rel_rmse"] < best:
+            front.append(i)
+            best = rows[i]["rel_rmse"]
+    return front
+
+
+def _place_labels(ax, points, names, fontsize=7):
+    """Label each point where its text box overlaps no other label and stays inside the axes: the
+    first free place among offsets around it, at growing distance (a leader line when far)."""
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    leg = ax.get_legend()
+    placed = [leg.get_window_extent(renderer)] if leg is not None else []
+    dirs = [(1, 1), (1, -1), (-1, 1), (-1, -1), (1, 0), (-1, 0), (0, 1), (0, -1),
+            (1, 2), (1, -2), (-1, 2), (-1, -2), (0.3, 2), (0.3, -2)]
+    for (x, y), name in sorted(zip(points, names), key=lambda t: t[0][0]):
+        chosen = None
+        for dist in (4, 10, 18, 28, 40, 55, 75, 100, 130, 165):
+            for dx, dy in dirs:
+                t = ax.annotate(name, (x, y), xytext=(dx * dist, dy * dist), textcoords="offset points",
+                                fontsize=fontsize, ha="left" if dx > 0 else "right" if dx < 0 else "center",
+                                va="bottom" if dy > 0 else "top" if dy < 0 else "center",
+                                arrowprops=dict(arrowstyle="-", color="0.6", lw=0.5) if dist > 10 else None)
+                bb = t.get_window_extent(renderer).expanded(1.05, 1.1)
+                free = all(not bb.overlaps(o) for o in placed)
+                within = inside.x0 <= bb.x0 and bb.x1 <= inside.x1 and inside.y0 <= bb.y0 and bb.y1 <= inside.y1
+                if free and within:
+                    chosen = bb
+                    break
+                t.remove()
+            if chosen is not None:
+                break
+        if chosen is None:      # no free place: the nearest one, drawn anyway
+            t = ax.annotate(name, (x, y), xytext=(4, 4), textcoords="offset points", fontsize=fontsize)
+            chosen = t.get_window_extent(renderer)
+        placed.append(chosen)
+
+
 def plot(rows, path, regs=None):
+    """Write :func:`plot_figure` to ``path`` (PNG)."""
+    import matplotlib.pyplot as plt
+    fig = plot_figure(rows, regs)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_figure(rows, regs=None):
+    """Error against time, one panel per ladder: every rung a point, the Pareto front (the rungs
+    nothing beats on both) joined in order of time, the dominated rungs hollow, labels placed
+    where they overlap no other label."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -235,26 +292,33 @@ def plot(rows, path, regs=None):
     ladders = list(dict.fromkeys(r["ladder"] for r in rows))
     n = max(1, len(ladders))
     cols = min(3, n)
-    fig, axes = plt.subplots((n + cols - 1) // cols, cols, figsize=(5 * cols, 3.8 * ((n + cols - 1) // cols)),
-                             squeeze=False)
+    nrows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(6.0 * cols, 4.6 * nrows), squeeze=False)
     for ax, lad in zip(axes.ravel(), ladders):
         rs = [r for r in rows if r["ladder"] == lad]
-        x = [r["ms"] for r in rs]
-        y = [max(r["rel_rmse"], 1e-7) for r in rs]
-        ax.plot(x, y, "o-", color="tab:blue")
-        for r, xi, yi in zip(rs, x, y):
-            ax.annotate(r["rung"], (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        x = np.array([r["ms"] for r in rs], float)
+        y = np.array([max(r["rel_rmse"], 1e-7) for r in rs], float)
+        front = pareto_front([{"ms": a, "rel_rmse": b} for a, b in zip(x, y)])
+        others = [i for i in range(len(rs)) if i not in front]
+        ax.plot(x[front], y[front], "o-", color="tab:blue", label="Pareto front (best error for its time)")
+        if others:
+            ax.plot(x[others], y[others], "o", mfc="none", color="0.5", label="dominated rung")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        wide = x.max() / max(x.min(), 1e-9) > 50        # many decades: 1, 10, 100 only, so ticks stay apart
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0,) if wide else (1.0, 2.0, 5.0)))
         ax.xaxis.set_major_formatter(StrMethodFormatter("{x:g}"))
         ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.margins(x=0.25, y=0.3)
         ax.set_xlabel("frame time, ms (median)")
         ax.set_ylabel("relative RMSE vs reference")
-        ax.set_title(textwrap.fill(regs[lad].title if regs and lad in regs else lad, 48), fontsize=9)
+        ax.set_title(textwrap.fill(regs[lad].title if regs and lad in regs else lad, 60), fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
     for ax in axes.ravel()[len(ladders):]:
         ax.axis("off")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    for ax, lad in zip(axes.ravel(), ladders):
+        rs = [r for r in rows if r["ladder"] == lad]
+        _place_labels(ax, [(r["ms"], max(r["rel_rmse"], 1e-7)) for r in rs], [r["rung"] for r in rs])
+    return fig

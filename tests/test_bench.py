@@ -65,3 +65,21 @@ def test_reports_are_written(result):
 def test_unknown_ladder_is_an_error(gl):
     with pytest.raises(ValueError, match="unknown ladder"):
         bench.run(["nope"], width=8, height=8, frames=1, quick=True, progress=False)
+
+
+def test_pareto_front_and_plot_labels_do_not_overlap():
+    """The plot joins only the rungs nothing beats on both time and error, in order of time, and
+    places the rung names so that no two overlap."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from glfx import figure_layout
+    rows = [{"ladder": "x", "rung": f"rung number {i}", "ms": ms, "rel_rmse": e}
+            for i, (ms, e) in enumerate([(5, 0.1), (1, 0.5), (2, 0.6), (3, 0.2), (3.1, 0.21), (3.2, 0.19), (9, 0.01)])]
+    assert bench.pareto_front(rows) == [1, 3, 5, 0, 6]
+    fig = bench.plot_figure(rows)
+    names = [t for w, t in figure_layout.texts(fig) if "text" in w]
+    assert len(names) == len(rows)
+    assert not [p for p in figure_layout.overlaps(fig) if "text" in p.split(" overlaps ")[0]]
+    plt.close(fig)
