@@ -416,6 +416,6 @@ def resolve(spec: str):
         scene, options = load_scene(p)
         return scene, options, str(p)
     if spec in scenes.BUILTINS:
-        return scenes.builtin(spec), {}, f"built-in scene {spec!r}"
+        return scenes.builtin(spec), dict(scenes.DEMO_OPTIONS.get(spec, {})), f"built-in scene {spec!r}"
     raise ValueError(f"{spec!r} is neither a scene file (.toml) nor a built-in scene "
                      f"({', '.join(scenes.names())})")

@@ -10,7 +10,8 @@ name            what it shows
 empty           no objects: the environment alone (envmap and background passes only)
 sphere          a clear glass sphere, ior 1.5 (the slides' refraction shader)
 wine_glass      a wine glass of absorbing, wine-coloured glass (Beer-Lambert)
-prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection)
+prism           a 45 degree prism of dense flint glass (dispersion, total internal reflection);
+                ``glfx render prism`` traces it with 16 wavelengths (:data:`DEMO_OPTIONS`)
 mirror_diffuse  a mirror sphere beside a diffuse box (opaque materials only)
 torus           an absorbing glass torus (a non-convex object: thickness needs peeling)
 pool            a pool floor inside wavy water, lit by the sun (caustics)
@@ -73,6 +74,13 @@ def _wine_glass():
     wine = Glass(ior=1.5, absorption_color=(0.85, 0.12, 0.18), absorption_depth=0.5, name="wine glass")
     return Scene(camera=Camera(eye=(0.0, 0.5, 4.2), target=(0.0, 0.1, 0.0), fov_y=38.0),
                  objects=[Object(mesh("wine_glass"), wine, name="wine glass")])
+
+
+#: Options ``glfx render NAME`` / ``glfx plan NAME`` use for a built-in scene, so that the demo shows
+#: what the scene is about (``-o`` overrides them). The prism: traced, so both faces refract and the
+#: hypotenuse reflects totally, with a continuous spectrum (single-interface refraction shows
+#: almost no colour there).
+DEMO_OPTIONS = {"prism": {"refraction": "traced", "dispersion": "spectral", "wavelengths": 16}}
 
 
 def _prism():

@@ -46,8 +46,9 @@ def test_render_scene_file_with_options(gl, capsys, tmp_path):
                       "--width", "32", "--height", "32", "-o", "wavelengths=4")
     assert rc == 0
     assert "dispersion='spectral'" in text and "wavelengths=4" in text
-    scene, _ = glfx.scenefile.load_scene(EXAMPLES / "prism.toml")
-    want = glfx.render(scene, 32, 32, dispersion="spectral", wavelengths=4)
+    scene, opts = glfx.scenefile.load_scene(EXAMPLES / "prism.toml")   # the file's options (traced), -o on top
+    assert opts["refraction"] == "traced"
+    want = glfx.render(scene, 32, 32, **{**opts, "wavelengths": 4})
     np.testing.assert_array_equal(np.load(out), want)
 
 
