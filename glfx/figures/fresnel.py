@@ -63,10 +63,27 @@ def schlick_error():
 
 
 @figure("03_fresnel", "sphere_exact_schlick", title="Exact, Schlick and their difference",
-        caption="Same sphere with fresnel='exact' (left) and 'schlick' (middle); right: |exact - schlick| x 20, "
-                "which lives at the rim, where R rises fastest.", order=30)
+        caption="The same sphere (n = 1.5, single interface) with fresnel='exact' and 'schlick', and where they "
+                "differ. Schlick's R is exact at normal incidence, too low between 40 and 70 degrees of incidence "
+                "(0.070 against 0.089 at 60) and too high nearer grazing (0.41 against 0.39 at 80): the difference "
+                "fills a broad ring from about two thirds of the radius outward, brightest at the very rim and where "
+                "the bright green panel is seen through the glass (each lookup is weighted by R or 1 - R), and is "
+                "zero at the centre.", order=30)
 def sphere_exact_schlick():
+    from .. import metrics
+    plt = pyplot()
     scene = sphere(Glass(ior=N_GLASS))
-    exact = render(scene, 128, 128, envmap="procedural")
-    schlick = render(scene, 128, 128, envmap="procedural", fresnel="schlick")
-    return side_by_side(exact, schlick, np.abs(exact - schlick) * 20.0)
+    exact = render(scene, 192, 192, envmap="procedural", samples=4)
+    schlick = render(scene, 192, 192, envmap="procedural", fresnel="schlick", samples=4)
+    fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.4))
+    for ax, img, t in ((axes[0], exact, "fresnel='exact'"), (axes[1], schlick, "fresnel='schlick'")):
+        ax.imshow(metrics.tonemap(img))
+        ax.set_title(t, fontsize=9)
+        ax.axis("off")
+    diff = np.abs(exact - schlick).max(-1)
+    shown = axes[2].imshow(diff, cmap="magma", vmin=0.0, vmax=float(np.percentile(diff, 99.5)) or 1.0)
+    axes[2].set_title("|exact - schlick|", fontsize=9)
+    axes[2].axis("off")
+    fig.colorbar(shown, ax=axes[2], fraction=0.046, label="max over RGB, linear radiance")
+    fig.tight_layout()
+    return fig

@@ -78,8 +78,10 @@ def sphere_single():
 
 
 @figure("02_refraction", "inside_tir_ring", title="From inside a glass sphere: the TIR ring",
-        caption="Camera inside the sphere (0.9 R from the centre, 120 degree view): beyond the critical angle "
-                "(41.8 degrees) the surface is a perfect mirror, R = 1.", order=30)
+        caption="Camera inside the sphere (0.9 R from the centre, 120 degree view), single interface: beyond the "
+                "critical angle (41.8 degrees) the surface is a perfect mirror, R = 1, and the ring reflects the "
+                "distant environment (one bounce, looked up in the map, not the sphere's inside); within it, the "
+                "refracted view out.", order=30)
 def inside_tir_ring():
     cam = Camera(eye=(0.0, 0.0, 0.9), target=(0.0, 0.0, -1.0), fov_y=120.0)
     return render(sphere(Glass(ior=N_GLASS), cam), SIZE, SIZE, envmap="procedural")
