@@ -31,7 +31,7 @@ def bars_environment(height=512, width=2048, every_deg=12.0, bar_deg=0.3):
     return Environment.latlong(env, name="white bars")
 
 
-def dispersion_views(size=256, samples=4):
+def dispersion_views(size=256, samples=2):
     """``{mode: (whole, zoom)}``: a dispersive glass sphere (:data:`FLINT`) before the white bars,
     and its left rim re-rendered through a narrow camera (a smooth zoom, not enlarged pixels),
     for each dispersion mode; (size, size, 3) linear images."""
@@ -60,7 +60,7 @@ def _zoom_outline(cam, zcam, size):
 
 @figure("04_dispersion", "refraction_vs_dispersion", title="Refraction only, then with dispersion",
         caption="A dense flint sphere (n_d 1.75, Abbe number 18) before thin white bars on grey, single-interface "
-                "refraction, 4 samples per pixel. Left: one index, no colour at all. Middle: the slide's three "
+                "refraction, 2 samples per pixel. Left: one index, no colour at all. Middle: the slide's three "
                 "lookups: each bar splits into three ghost images, red, green and blue, with gaps between them. "
                 "Right: 16 wavelengths: one continuous spectrum. Bottom row: the boxed part of the rim, "
                 "re-rendered through a 6 degree camera.", order=10)

@@ -73,8 +73,8 @@ def sphere_exact_schlick():
     from .. import metrics
     plt = pyplot()
     scene = sphere(Glass(ior=N_GLASS))
-    exact = render(scene, 192, 192, envmap="procedural", samples=4)
-    schlick = render(scene, 192, 192, envmap="procedural", fresnel="schlick", samples=4)
+    exact = render(scene, 160, 160, envmap="procedural", samples=2)
+    schlick = render(scene, 160, 160, envmap="procedural", fresnel="schlick", samples=2)
     fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.4))
     for ax, img, t in ((axes[0], exact, "fresnel='exact'"), (axes[1], schlick, "fresnel='schlick'")):
         ax.imshow(metrics.tonemap(img))
