@@ -128,12 +128,12 @@ def wyman_distance():
 @figure(LESSON, "tir_prism", title="Total internal reflection in a prism",
         caption="Every ray entering the front face meets the hypotenuse at more than the critical angle "
                 "(41.8 degrees). Oliveira & Brauwers (and Davis & Wyman with k = 0) send it out there anyway; "
-                "k = 1 reflects once and finds the real exit.", order=40)
+                "k = 1 reflects once and finds the real exit. 2 samples per pixel.", order=40)
 def tir_prism():
     scene = prism_scene()
     runs = [("two-interface", {}), ("davis-wyman", {"tir_bounces": 1}), ("davis-wyman", {"tir_bounces": 2}),
             ("traced", {})]
-    imgs = [render(scene, SIZE, SIZE, refraction=m, envmap="procedural", **o) for m, o in runs]
+    imgs = [render(scene, SIZE, SIZE, refraction=m, envmap="procedural", samples=2, **o) for m, o in runs]
     titles = ["Oliveira & Brauwers", "Davis & Wyman, k = 1", "Davis & Wyman, k = 2", "traced"]
     return _panels(imgs, [f"{t}\nSSIM {metrics.ssim(i, imgs[-1]):.3f}" for t, i in zip(titles, imgs)])
 

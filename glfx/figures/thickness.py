@@ -73,7 +73,7 @@ def convex_assumption():
     _imshow(axes[0, 0], two, "two-pass thickness", vmax=vmax)
     _imshow(axes[0, 1], exact, "additive thickness (exact)", vmax=vmax)
     for ax, mode in zip(axes[1], ("two-pass", "additive")):
-        img = render(scene, 96, 96, thickness=mode)
+        img = render(scene, 96, 96, thickness=mode, samples=2)
         ax.imshow(np.clip(img, 0.0, 1.0) ** (1 / 2.2))
         ax.set_title(f"rendered, thickness={mode!r}", fontsize=9)
         ax.set_xticks([])
