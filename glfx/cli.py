@@ -33,6 +33,13 @@ def parse_value(text: str):
     return text
 
 
+def toml_hints(msg: str) -> str:
+    """A message about a scene read from a .toml file, with its Python-API hints said in TOML."""
+    import re
+    return re.sub(r"glfx\.Scene\(lights=\[glfx\.Light\(direction=\(([^)]*)\)\)\]\)",
+                  lambda m: f"a light to the scene file: [[lights]] with direction = [{m.group(1)}]", msg)
+
+
 def parse_options(items) -> dict:
     """``["k=v", ...]`` to ``{k: value}``."""
     out = {}
@@ -103,7 +110,11 @@ def read_image(path: Path):
 
 def cmd_tour(a):
     from . import tour
-    rows = tour.run(a.out, lessons=a.lesson or None, progress=not a.quiet)
+    try:
+        rows = tour.run(a.out, lessons=a.lesson or None, progress=not a.quiet)
+    except tour.LessonNotFound as e:
+        print(f"glfx tour: {e}", file=sys.stderr)
+        return 2
     failed = [r for r in rows if r["error"]]
     print(f"wrote {len(rows) - len(failed)} figure(s) and {Path(a.out) / 'index.html'}")
     for r in failed:
@@ -358,12 +369,14 @@ def _option_arg(p):
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="glfx", description="Teach transmittance effects with small GLSL programs "
                                  "on a headless EGL context.")
+    from .version import __version__
+    ap.add_argument("--version", action="version", version=f"glfx {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
     p = sub.add_parser("tour", help="render every lesson's figures into a gallery (index.html)")
     p.add_argument("--out", default="glfx-tour", help="output folder (default glfx-tour)")
-    p.add_argument("--lesson", action="append", help="only this lesson (repeatable), e.g. 02_refraction")
+    p.add_argument("--lesson", action="append", help="only this lesson (repeatable): a number (2), a slug (02_refraction) or a word (refraction)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     p.set_defaults(fn=cmd_tour)
 
@@ -452,14 +465,25 @@ def main(argv=None) -> int:
             if not (i > 0 and argv[i - 1] == "--exposure" and a.startswith("-"))]
     ap = build_parser()
     args = ap.parse_args(argv)
+    import warnings
+    show = warnings.showwarning
+
+    def plain(message, category, filename, lineno, file=None, line=None):   # no Python file paths
+        print(f"glfx {args.command}: warning: {message}", file=sys.stderr)
+    warnings.showwarning = plain
     try:
         return args.fn(args)
     except UsageError as e:
-        print(f"glfx {args.command}: error: {e}", file=sys.stderr)
+        msg = str(e)
+        if str(getattr(args, "scene", "") or getattr(args, "input", "") or "").endswith(".toml"):
+            msg = toml_hints(msg)
+        print(f"glfx {args.command}: error: {msg}", file=sys.stderr)
         return 2
     except ContextError as e:
         print(f"glfx {args.command}: {e}", file=sys.stderr)
         return 1
+    finally:
+        warnings.showwarning = show
 
 
 if __name__ == "__main__":

@@ -85,14 +85,14 @@ def exit_error():
     c = scene.camera
     dirs = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, 96, 96)
     ref = reference.sphere_exit_direction(np.asarray(c.eye), dirs, n=N_GLASS)
-    fig, axes = plt.subplots(1, 4, figsize=(9.6, 2.6))
+    fig, axes = plt.subplots(1, 4, figsize=(11.0, 2.9))
     for ax, mode in zip(axes, ("single", "wyman", "two-interface", "traced")):
         e = refraction_exits(scene, 96, 96, refraction=mode)
         err = np.degrees(np.arccos(np.clip((e["direction"] * ref).sum(-1), -1, 1)))
         im = ax.imshow(np.where(e["glass"], err, np.nan), cmap="magma", vmin=0, vmax=10 if mode != "traced" else 0.5)
-        ax.set_title(f"{MODE_TITLES[mode]}: median {np.median(err[e['glass']]):.2f} deg", fontsize=8)
+        ax.set_title(f"{MODE_TITLES[mode]}\nmedian {np.median(err[e['glass']]):.2f} deg", fontsize=8)
         ax.axis("off")
-        fig.colorbar(im, ax=ax, fraction=0.046)
+        fig.colorbar(im, ax=ax, fraction=0.046, label="exit error (deg)")
     fig.tight_layout()
     return fig
 
@@ -128,12 +128,12 @@ def wyman_distance():
 @figure(LESSON, "tir_prism", title="Total internal reflection in a prism",
         caption="Every ray entering the front face meets the hypotenuse at more than the critical angle "
                 "(41.8 degrees). Oliveira & Brauwers (and Davis & Wyman with k = 0) send it out there anyway; "
-                "k = 1 reflects once and finds the real exit.", order=40)
+                "k = 1 reflects once and finds the real exit. 2 samples per pixel.", order=40)
 def tir_prism():
     scene = prism_scene()
     runs = [("two-interface", {}), ("davis-wyman", {"tir_bounces": 1}), ("davis-wyman", {"tir_bounces": 2}),
             ("traced", {})]
-    imgs = [render(scene, SIZE, SIZE, refraction=m, envmap="procedural", **o) for m, o in runs]
+    imgs = [render(scene, SIZE, SIZE, refraction=m, envmap="procedural", samples=2, **o) for m, o in runs]
     titles = ["Oliveira & Brauwers", "Davis & Wyman, k = 1", "Davis & Wyman, k = 2", "traced"]
     return _panels(imgs, [f"{t}\nSSIM {metrics.ssim(i, imgs[-1]):.3f}" for t, i in zip(titles, imgs)])
 
