@@ -32,6 +32,111 @@ class RenderError(GlfxError):
     """A render produced unusable output (NaN or inf pixels)."""
 
 
+class SamplerError(GlfxError):
+    """A program is about to draw with a sampler that no texture of its type is bound to."""
+
+
+# ----------------------------------------------------------------------------- sampler check
+
+#: GLSL sampler type (glGetActiveUniform's enum) -> (texture target name, GL_TEXTURE_BINDING_* enum)
+SAMPLER_TARGETS = {
+    **{t: ("1D", 0x8068) for t in (0x8B5D, 0x8B61, 0x8DC9, 0x8DD1)},
+    **{t: ("2D", 0x8069) for t in (0x8B5E, 0x8B62, 0x8DCA, 0x8DD2)},
+    **{t: ("3D", 0x806A) for t in (0x8B5F, 0x8DCB, 0x8DD3)},
+    **{t: ("cube", 0x8514) for t in (0x8B60, 0x8DC5, 0x8DCC, 0x8DD4)},
+    **{t: ("2D array", 0x8C1D) for t in (0x8DC1, 0x8DC4, 0x8DCF, 0x8DD7)},
+    **{t: ("2D multisample", 0x9104) for t in (0x9108, 0x9109, 0x910A)},
+    **{t: ("buffer", 0x8C2C) for t in (0x8DC2, 0x8DD0, 0x8DD8)},
+    **{t: ("rectangle", 0x84F6) for t in (0x8B63, 0x8B64, 0x8DCD, 0x8DD5)},
+}
+_program_names: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_gl_get = None
+
+
+def _gl_query():
+    """``(glGetIntegerv, glActiveTexture)`` through EGL (ctypes), or ``False`` where unavailable."""
+    global _gl_get
+    if _gl_get is None:
+        try:
+            import ctypes
+            egl = ctypes.CDLL("libEGL.so.1")
+            egl.eglGetProcAddress.restype, egl.eglGetProcAddress.argtypes = ctypes.c_void_p, [ctypes.c_char_p]
+            gi, at = egl.eglGetProcAddress(b"glGetIntegerv"), egl.eglGetProcAddress(b"glActiveTexture")
+            _gl_get = (ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.POINTER(ctypes.c_int))(gi),
+                       ctypes.CFUNCTYPE(None, ctypes.c_uint)(at), ctypes) if gi and at else False
+        except (OSError, AttributeError):
+            _gl_get = False
+    return _gl_get
+
+
+def _bound(unit, binding):
+    """The texture name bound to ``binding`` (GL_TEXTURE_BINDING_*) on ``unit``; None if unknown."""
+    q = _gl_query()
+    if not q:
+        return None
+    get, active, ctypes = q
+    v, was = ctypes.c_int(0), ctypes.c_int(0)
+    get(0x84E0, ctypes.byref(was))                 # GL_ACTIVE_TEXTURE
+    active(0x84C0 + unit)
+    get(binding, ctypes.byref(v))
+    active(was.value)
+    return v.value
+
+
+def check_samplers(prog, what=None) -> None:
+    """Raise :class:`SamplerError` unless every sampler ``prog`` uses has a texture of its type.
+
+    Called before each draw (the vertex arrays :meth:`GpuMesh.vao` and
+    :func:`glfx.passes.envmap.fullscreen` return check on ``render``). A sampler the program
+    declares but the pass never bound keeps unit 0; two sampler types on one unit make the draw
+    invalid and the driver drops it silently (the image keeps the background), so this is an error
+    that names the program and the sampler.
+
+    Parameters
+    ----------
+    prog : moderngl.Program
+        Only the samplers the linker kept (the ones the program uses) are checked.
+    what : str, optional
+        The program's name in the message (default: the shader files it was built from).
+    """
+    import moderngl
+    units: dict = {}
+    for name in prog:
+        u = prog[name]
+        target = SAMPLER_TARGETS.get(getattr(u, "gl_type", None)) if isinstance(u, moderngl.Uniform) else None
+        if target is None:
+            continue
+        for k in range(max(1, u.array_length)):
+            unit = u.value if u.array_length <= 1 else u.value[k]
+            units.setdefault(int(unit), []).append((name, target))
+    label = what or _program_names.get(prog, "a program")
+    for unit, users in sorted(units.items()):
+        kinds = {t[0] for _, t in users}
+        if len(kinds) > 1:
+            raise SamplerError(f"{label}: samplers {', '.join(f'{n} ({t[0]})' for n, t in users)} all read "
+                               f"texture unit {unit}; two sampler types on one unit make the draw invalid (the driver "
+                               f"drops it): bind a texture to each sampler the program uses, or leave the unused "
+                               f"one out of the program (#if)")
+        name, (kind, binding) = users[0]
+        if _bound(unit, binding) == 0:
+            raise SamplerError(f"{label}: sampler {name} ({kind}) reads texture unit {unit}, where no {kind} "
+                               "texture is bound: the pass never bound one to it")
+
+
+class CheckedVertexArray:
+    """A vertex array whose ``render`` first runs :func:`check_samplers` on its program."""
+
+    def __init__(self, vao, prog):
+        self.vao, self.prog = vao, prog
+
+    def render(self, *args, **kwargs):
+        check_samplers(self.prog)
+        return self.vao.render(*args, **kwargs)
+
+    def __getattr__(self, name):
+        return getattr(self.vao, name)
+
+
 # ----------------------------------------------------------------------------- GPU cache
 
 class GpuCache:
@@ -124,7 +229,7 @@ class GpuMesh:
             content = [(self.vbo, "3f 3f", "in_position", "in_normal")]
             content += [(buf, fmt, name) for name, (buf, fmt) in sorted(self.extra.items())]
             self.vaos[key] = ctx.vertex_array(prog, content, index_buffer=self.ibo, skip_errors=True)
-        return self.vaos[key]
+        return CheckedVertexArray(self.vaos[key], prog)
 
     def release(self):
         for v in self.vaos.values():
@@ -254,7 +359,12 @@ class Frame:
 
     def program(self, vertex, fragment=None, geometry=None, defines=None, varyings=()):
         check_uniform_limits(self.ctx, defines or {}, vertex=vertex)
-        return shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+        prog = shaderlib.program(self.ctx, vertex, fragment, geometry, defines, varyings)
+        if prog not in _program_names:
+            on = sorted(k for k, v in (defines or {}).items() if v is True)
+            _program_names[prog] = " + ".join(x for x in (vertex, geometry, fragment) if x) + \
+                (f" ({', '.join(on)})" if on else "")
+        return prog
 
     def check_storage(self, what, nbytes, hint=""):
         """Raise LimitError when one storage buffer of ``nbytes`` exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE."""

@@ -92,7 +92,9 @@ def bind_env(frame, prog, unit=0, resource="env"):
 
 
 def fullscreen(frame, prog):
+    from ..renderer import check_samplers
     vao = frame.cache.get(("fullscreen-vao", id(prog)), lambda: frame.ctx.vertex_array(prog, []))
+    check_samplers(prog)
     vao.render(frame.ctx.TRIANGLES, vertices=3)
 
 

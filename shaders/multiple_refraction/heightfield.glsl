@@ -15,7 +15,9 @@
 #define MARCH_REFINE 8
 #endif
 uniform sampler2D u_backfaces;
-uniform sampler2D u_frontfaces;
+#if defined(HEIGHTFIELD_FRONT)
+uniform sampler2D u_frontfaces;   // bound only for Davis & Wyman: declared only then
+#endif
 uniform float u_march_length;   // no path inside is longer: the object's bounding-sphere diameter
 
 const int HF_INSIDE = 0;
@@ -92,7 +94,11 @@ HeightfieldHit heightfield_march(vec3 X, vec3 D, float s_min) {
     if (state == HF_LOST) return h;
     vec2 xy;
     heightfield_window(X + hi * D, xy);
+#if defined(HEIGHTFIELD_FRONT)
     vec4 v = state == HF_BACK ? heightfield_sample(u_backfaces, xy) : heightfield_sample(u_frontfaces, xy);
+#else
+    vec4 v = heightfield_sample(u_backfaces, xy);   // HF_FRONT needs the front layer
+#endif
     float len = length(v.xyz);
     if (len < 1e-8) return h;
     h.found = true;
