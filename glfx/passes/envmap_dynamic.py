@@ -13,10 +13,13 @@ Approximations: the cube is seen from the centre, so reflections of nearby objec
 parallax error (they are exact only for points at the centre). The other objects are drawn as
 the planner plans them for a cube face (:func:`glfx.planner.plan_object` with ``cube=True``):
 each effect declares how it looks there (:meth:`glfx.planner.Effect.in_cube`): the screen-space
-resources of the main camera do not exist in a cube face, so thickness is left out,
-image-space and traced refraction become a single interface, Green's light-space maps become
-wrap lighting, and no nested dynamic maps are made; view-independent resources (a mesh's
-local thickness, a floor's caustic map) are planned before the cube and used as they are.
+resources of the main camera do not exist in a cube face, so image-space and traced refraction
+become a single interface, Green's light-space maps become wrap lighting, and no nested dynamic
+maps are made; view-independent resources (a mesh's local thickness, a floor's caustic map) are
+planned before the cube and used as they are. An absorbing glass object keeps its absorption:
+its view-ray thickness is measured in each face, from the cube's centre (:func:`face_passes`),
+so a red glass seen through a clear one stays red (issue 13: without it, green and blue over
+the objects of ``sphere_capsule`` were 1.1-1.5 times the traced reference's).
 """
 from __future__ import annotations
 
@@ -73,13 +76,46 @@ class DynamicCubeEffect(Effect):
             if j != index:
                 pre, surface = plan_object(scene, j, opts, cube=True)
                 before += pre
-                faces.append(surface)
-        reads = sorted({r for q in faces for r in q.reads} | {"env"})
+                faces += face_passes(scene, index, j, opts, surface)
+        made = {r for q in faces for r in q.writes} - {"color"}
+        reads = sorted(({r for q in faces for r in q.reads} - made) | {"env"})
         return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
                               f"render the background and {n} other object(s) into a {size}x{size} cube map from "
                               f"object {index}'s centre, for its reflection and refraction",
                               object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
                               writes=(f"env_dynamic[{index}]",))]
+
+
+def face_passes(scene, index, j, opts, surface) -> list:
+    """The passes that draw object ``j`` into object ``index``'s cube faces: its surface pass, and
+    for absorbing glass first its view-ray thickness pass as seen from the cube's centre (the
+    same pass the main view plans for ``refraction="single"``, run in each face).
+
+    Parameters
+    ----------
+    scene : Scene
+    index, j : int
+        The object the cube belongs to, and the object drawn into it.
+    opts : dict
+        Normalised options.
+    surface : Pass
+        ``j``'s surface pass planned with ``cube=True``.
+    """
+    from dataclasses import replace
+
+    from .thickness import thickness_pass
+    obj = scene.objects[j]
+    if not (isinstance(obj.material, Glass) and obj.material.absorbs and surface.defines.get("REFRACTION_SINGLE")):
+        return [surface]
+    centre = tuple(float(x) for x in scene.objects[index].centre())
+    seen = replace(scene, camera=face_camera(centre, 0))  # t_ref and camera-inside depend on the eye only
+    t = thickness_pass(seen, j, opts["thickness"], opts["peel_layers"], warn=False)
+    t = replace(t, name=f"{t.name}@cube[{index}]", reason=t.reason + f", in object {index}'s cube faces")
+    mode = next(k for k in t.defines if k.startswith("THICKNESS_"))
+    textures = {**surface.params.get("textures", {}), "u_thickness": f"thickness[{j}]"}
+    s = replace(surface, defines={**surface.defines, mode: True}, params={**surface.params, "textures": textures},
+                reads=tuple(sorted(set(surface.reads) | set(t.writes))))
+    return [t, s]
 
 
 def face_camera(eye, face) -> Camera:
