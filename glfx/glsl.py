@@ -27,7 +27,7 @@ BUILTINS = {
 #: The modules that hold the float64 twins, one per slide (``glfx.optics`` gathers the first five).
 #: How each twin is compared with its GLSL function: :mod:`glfx.twin_specs` (tests/test_twins.py).
 TWIN_MODULES = ("glfx.refraction", "glfx.fresnel", "glfx.dispersion", "glfx.absorption", "glfx.sss", "glfx.envmap",
-                "glfx.thickness", "glfx.multiple_refraction", "glfx.caustics")
+                "glfx.thickness", "glfx.multiple_refraction", "glfx.caustics", "glfx.envmap_irradiance")
 
 #: GLSL dispatchers: functions that forward to one twinned function chosen by a compile-time
 #: define (``{dispatcher: {define: target}}``). They have no twin of their own; the
@@ -72,6 +72,9 @@ CHECKED_BY_IMAGE = {
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",
     "trace_eye_weight": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+    "diffuse_irradiance": "tests/test_scenes_opaque.py: a diffuse sphere against glfx.envmap_irradiance.diffuse_radiance",
+    "diffuse_lit": "tests/test_scenes_opaque.py: a checker plane against glfx.envmap_irradiance.diffuse_radiance",
+    "trace_diffuse": "tests/test_scenes_opaque.py: through index-matched traced glass, the plane as drawn directly",
 }
 
 BATCH = 1 << 20

@@ -191,11 +191,28 @@ class Mirror(Material):
 
 @dataclass(eq=False)
 class Diffuse(Material):
-    """An opaque Lambertian surface lit by the environment, albedo ``color`` in [0, 1]."""
+    """An opaque Lambertian surface lit by the environment (its SH9 irradiance) and the scene's
+    lights (:mod:`glfx.envmap_irradiance`).
+
+    Parameters
+    ----------
+    color : (r, g, b), default (0.8, 0.8, 0.8)
+        Albedo, linear, in [0, 1].
+    checker : (r, g, b), optional
+        A second albedo in the odd cells of a world-space checkerboard (a table, a floor);
+        stored to 8 bits per channel (the traced mode packs it so), in [0, 1].
+    checker_size : float, default 0.25
+        The checker's cell, world units, > 0.
+    """
     color: tuple = (0.8, 0.8, 0.8)
+    checker: tuple | None = None
+    checker_size: float = 0.25
 
     def __post_init__(self):
         self.color = _unit_color("Diffuse color", self.color)
+        if self.checker is not None:
+            self.checker = tuple(round(255.0 * x) / 255.0 for x in _unit_color("Diffuse checker", self.checker))
+        self.checker_size = _positive("Diffuse checker_size", self.checker_size)
 
 
 def _unit_color(name, c):

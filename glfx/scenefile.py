@@ -50,7 +50,7 @@ else:  # pragma: no cover - Python 3.10
 TRANSLUCENT_KEYS = ("albedo", "sigma_a", "sigma_s", "g", "ior", "wrap", "scatter_color", "scatter_width",
                     "distortion", "power", "scale", "ambient")
 MATERIAL_KEYS = {"glass": {"ior", "absorption_color", "absorption_depth", "abbe", "name"},
-                 "mirror": {"color"}, "diffuse": {"color"},
+                 "mirror": {"color"}, "diffuse": {"color", "checker", "checker_size"},
                  "translucent": set(TRANSLUCENT_KEYS) | {"name"},
                  "water": {"surface", "ior", "sigma", "time", "sun_radius", "halo_radius", "max_ratio", "name"}}
 ENV_KINDS = ("procedural", "latlong", "cube", "sphere")
@@ -371,7 +371,10 @@ def _material_entry(m):
             d["absorption_color"] = list(m.absorption_color)
             d["absorption_depth"] = m.absorption_depth
         return d
-    return {"type": m.kind, "color": list(m.color)}
+    d = {"type": m.kind, "color": list(m.color)}
+    if getattr(m, "checker", None) is not None:
+        d.update(checker=list(m.checker), checker_size=m.checker_size)
+    return d
 
 
 def _value(v) -> str:

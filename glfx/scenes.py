@@ -19,6 +19,8 @@ knot            a clear glass tube along a trefoil knot (38400 triangles): stran
 knot_absorbing  the same knot in blue absorbing glass (Beer-Lambert along every path)
 sphere_capsule  a clear glass sphere in front of an absorbing red glass capsule (glass seen
                 through glass)
+glass_on_table  a wine glass and a clear ball standing on a checker table, lit by the studio and
+                a sun (opaque objects seen through glass)
 =============== =======================================================================
 """
 from __future__ import annotations
@@ -136,6 +138,17 @@ def _sphere_capsule():
                                  name="red capsule")])
 
 
+def _glass_on_table():
+    table = Diffuse((0.85, 0.8, 0.72), checker=(0.12, 0.1, 0.09), checker_size=0.3)
+    from .scene import Light
+    return Scene(camera=Camera(eye=(0.0, 1.1, 4.2), target=(0.0, -0.2, 0.0), fov_y=38.0),
+                 lights=[Light(direction=(0.4, -1.0, -0.3), color=(2.0, 1.9, 1.7))],
+                 objects=[Object(mesh("wine_glass"), Glass(ior=1.5), translate(-0.55, 0.0, 0.0), name="wine glass"),
+                          Object(mesh("sphere", radius=0.4, subdivisions=4), Glass(ior=1.5), translate(0.7, -0.6, 0.4),
+                                 name="clear ball"),
+                          Object(mesh("box", size=(5.0, 0.1, 3.0)), table, translate(0.0, -1.05, 0.0), name="table")])
+
+
 def _pool():
     from .caustics import WaterCaustics, WaterSurface
     from .scene import Light
@@ -153,6 +166,7 @@ BUILTINS = {
     "knot": _knot,
     "knot_absorbing": _knot_absorbing,
     "sphere_capsule": _sphere_capsule,
+    "glass_on_table": _glass_on_table,
     "pool": _pool,
 }
 

@@ -180,6 +180,10 @@ def object_table(scene) -> np.ndarray:
             raise ValueError(f"the traced mode cannot trace object {k}'s material {type(m).__name__}")
         rows[k, 0, :3] = (m.ior_d if kind == 0 else 1.0, kind, scene.outside_ior(k))
         rows[k, 1, :3] = m.sigma() if kind == 0 else m.color
+        if isinstance(m, Diffuse):      # the checker (passes/envmap_irradiance.py, multiple_refraction/trace_opaque.glsl)
+            from .envmap_irradiance import packed_checker
+            rows[k, 0, 3] = packed_checker(m)
+            rows[k, 1, 3] = m.checker_size if m.checker is not None else 0.0
     return rows.reshape(-1, 4)
 
 

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-MODULES = ("refraction", "fresnel", "absorption", "envmap", "thickness", "multiple_refraction", "caustics", "sss")
+MODULES = ("refraction", "fresnel", "absorption", "envmap", "thickness", "multiple_refraction", "caustics", "sss", "envmap_irradiance")
 """The spec modules, by stem (``glfx.twin_specs.<stem>``)."""
 
 TINY = 1e-40

@@ -10,8 +10,9 @@
 // an interface refracts with the object's index and the index of the medium around it (the
 // table's third column: glfx.Scene.outside_ior, air unless the object is inside another one);
 // objects must not overlap. Mirrors reflect with their colour; diffuse objects end a path with
-// the surface pass's diffuse shading.
+// the surface pass's diffuse shading (multiple_refraction/trace_opaque.glsl).
 #include "multiple_refraction/bvh.glsl"
+#include "multiple_refraction/trace_opaque.glsl"
 #ifndef TRACE_DEPTH
 #define TRACE_DEPTH 8
 #endif
@@ -95,7 +96,7 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
     Ns = dot(Ns, Ns) > 1e-16 ? normalize(Ns) : Ng;
     vec3 Ns_inc = dot(Ns, Ng_inc) < 0.0 ? -Ns : Ns;
     if (kind == TRACE_DIFFUSE) {
-        color += r.w * m1.xyz * environment_lod(dot(Ns, Ng) < 0.0 ? -Ns : Ns, 6.0);
+        color += r.w * trace_diffuse(P, dot(Ns, Ng) < 0.0 ? -Ns : Ns, m0, m1);
         return false;
     }
     if (kind == TRACE_MIRROR) {
