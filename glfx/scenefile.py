@@ -406,7 +406,8 @@ def dumps(doc: dict) -> str:
 
 
 def resolve(spec: str):
-    """``(scene, options, label)`` from a TOML scene file or a built-in scene name.
+    """``(scene, options, label)`` from a TOML scene file, a glTF 2.0 file (``.gltf``/``.glb``,
+    :func:`glfx.gltf.load`) or a built-in scene name.
 
     Raises
     ------
@@ -415,6 +416,11 @@ def resolve(spec: str):
     """
     from . import scenes
     p = Path(spec)
+    if p.suffix.lower() in (".gltf", ".glb"):
+        from . import gltf
+        if not p.is_file():
+            raise ValueError(f"no glTF file {str(p)!r}")
+        return gltf.load(p), {}, str(p)
     if p.suffix.lower() == ".toml" or p.is_file():
         scene, options = load_scene(p)
         return scene, options, str(p)
