@@ -16,7 +16,7 @@ import trimesh
 
 __all__ = [
     "sphere", "box", "torus", "wine_glass", "prism", "plane", "trefoil", "capsule",
-    "revolve", "validate_mesh", "load", "BUILTIN_NAMES",
+    "revolve", "validate_mesh", "load", "BUILTIN_NAMES", "wine",
 ]
 
 
@@ -235,6 +235,46 @@ def wine_glass(height=2.0, bowl_radius=0.55, bowl_height=0.9, wall=0.04, stem_ra
     inner[-1, 0] = 0.0
     profile = np.vstack([foot, outer, inner])
     return revolve(profile, segments)
+
+
+def wine(fill=0.6, overlap=0.5, height=2.0, bowl_radius=0.55, bowl_height=0.9, wall=0.04, rim_angle_deg=25.0,
+         segments=64, profile_points=24):
+    """The liquid in :func:`wine_glass` (same proportions): the bowl's cavity filled to ``fill``.
+
+    Touching media (wine against glass) are modelled by the standard overlap: the liquid's
+    surface lies ``overlap`` of the way into the bowl's wall, so no crack of air can open between
+    the two surfaces in float32; where both overlap, the glass takes priority (the nested-dielectric
+    convention: the container's medium wins inside its own solid).
+
+    Parameters
+    ----------
+    fill : float, default 0.6
+        Liquid level as a fraction of the cavity's depth, in (0, 1).
+    overlap : float, default 0.5
+        How far into the wall the liquid reaches, as a fraction of ``wall``, in [0, 1).
+    height, bowl_radius, bowl_height, wall, rim_angle_deg, segments, profile_points
+        As :func:`wine_glass`.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        Closed, convex-bottomed, flat-topped; in the glass's object space.
+    """
+    if not 0.0 < fill < 1.0:
+        raise ValueError(f"wine fill must be in (0, 1); got {fill}")
+    if not 0.0 <= overlap < 1.0:
+        raise ValueError(f"wine overlap must be in [0, 1); got {overlap}")
+    y_top = height / 2.0
+    a_rim = np.radians(rim_angle_deg)
+    hb = bowl_height / (1.0 + np.sin(a_rim))
+    zc = y_top - hb * np.sin(a_rim)
+    a, b = bowl_radius - wall * (1.0 - overlap), hb - wall * (1.0 - overlap)
+    bottom = zc - (hb - wall)
+    y_f = bottom + fill * (y_top - bottom)          # the cavity runs from its bottom up to the rim
+    t_f = np.arcsin(np.clip((y_f - zc) / b, -1.0, 1.0))
+    arc = _ellipse_arc(a, b, zc, t_f, -np.pi / 2.0, profile_points)
+    arc[-1, 0] = 0.0
+    return revolve(np.vstack([[(0.0, arc[0, 1])], arc]), segments)
 
 
 def _check_wine_glass(height, bowl_radius, bowl_height, wall, stem_radius, foot_radius,
@@ -538,7 +578,7 @@ def _drop_zero_area(mesh):
 
 
 _BUILDERS = {"sphere": sphere, "box": box, "torus": torus, "wine_glass": wine_glass, "prism": prism,
-             "trefoil": trefoil, "capsule": capsule}
+             "trefoil": trefoil, "capsule": capsule, "wine": wine}
 BUILTIN_NAMES = tuple(_BUILDERS)
 
 

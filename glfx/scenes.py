@@ -21,6 +21,10 @@ sphere_capsule  a clear glass sphere in front of an absorbing red glass capsule 
                 through glass)
 glass_on_table  a wine glass and a clear ball standing on a checker table, lit by the studio and
                 a sun (opaque objects seen through glass)
+glass_of_wine   a clear wine glass holding red wine (three media: air, glass, wine; the wine
+                overlaps the bowl's wall, the standard trick for touching media)
+ice_in_water    two ice cubes (n = 1.309) inside a block of water (n = 1.333) on the table
+paperweight     a glass paperweight with an air bubble inside it, on the table
 =============== =======================================================================
 """
 from __future__ import annotations
@@ -149,6 +153,46 @@ def _glass_on_table():
                           Object(mesh("box", size=(5.0, 0.1, 3.0)), table, translate(0.0, -1.05, 0.0), name="table")])
 
 
+def _table_top(y=-1.0):
+    table = Diffuse((0.85, 0.8, 0.72), checker=(0.12, 0.1, 0.09), checker_size=0.3)
+    return Object(mesh("box", size=(5.0, 0.1, 3.0)), table, translate(0.0, y - 0.05, 0.0), name="table")
+
+
+def _sun():
+    from .scene import Light
+    return Light(direction=(0.4, -1.0, -0.3), color=(2.0, 1.9, 1.7))
+
+
+def _glass_of_wine():
+    glass = Object(mesh("wine_glass"), Glass(ior=1.5, name="crystal"), name="wine glass")
+    red = Glass(ior=1.34, absorption_color=(0.75, 0.08, 0.12), absorption_depth=0.25, name="red wine")
+    wine = Object(mesh("wine", fill=0.6), red, inside=glass, name="wine")
+    return Scene(camera=Camera(eye=(0.0, 0.7, 4.2), target=(0.0, 0.0, 0.0), fov_y=38.0), lights=[_sun()],
+                 objects=[glass, wine, _table_top()])
+
+
+def _ice_in_water():
+    water = Object(mesh("box", size=(1.6, 1.0, 1.0)), Glass(ior="water", name="water"), translate(0.0, -0.499, 0.0),
+                   name="water")
+    spin = np.eye(4)
+    c, s = math.cos(0.5), math.sin(0.5)
+    spin[:3, :3] = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+    ice = [Object(mesh("box", size=(0.35, 0.35, 0.35)), Glass(ior=1.309, name="ice"),
+                  translate(x, y, z) @ spin, inside=water, name=f"ice cube {k}")
+           for k, (x, y, z) in enumerate(((-0.35, -0.25, 0.1), (0.35, -0.3, -0.1)))]
+    return Scene(camera=Camera(eye=(0.0, 0.8, 3.6), target=(0.0, -0.4, 0.0), fov_y=38.0), lights=[_sun()],
+                 objects=[water, *ice, _table_top()])
+
+
+def _paperweight():
+    weight = Object(mesh("sphere", radius=0.7, subdivisions=5), Glass(ior=1.5, name="lead glass"),
+                    translate(0.0, -0.3, 0.0), name="paperweight")
+    bubble = Object(mesh("sphere", radius=0.16, subdivisions=3), Glass(ior=1.0, name="air"),
+                    translate(0.12, -0.18, 0.1), inside=weight, name="bubble")
+    return Scene(camera=Camera(eye=(0.0, 0.9, 3.4), target=(0.0, -0.4, 0.0), fov_y=38.0), lights=[_sun()],
+                 objects=[weight, bubble, _table_top()])
+
+
 def _pool():
     from .caustics import WaterCaustics, WaterSurface
     from .scene import Light
@@ -167,6 +211,9 @@ BUILTINS = {
     "knot_absorbing": _knot_absorbing,
     "sphere_capsule": _sphere_capsule,
     "glass_on_table": _glass_on_table,
+    "glass_of_wine": _glass_of_wine,
+    "ice_in_water": _ice_in_water,
+    "paperweight": _paperweight,
     "pool": _pool,
 }
 
