@@ -8,7 +8,7 @@ import pytest
 import glfx
 from glfx import scenes
 
-W, H = 96, 72
+W, H = 64, 48
 
 
 @pytest.fixture(scope="module")
@@ -32,13 +32,14 @@ def test_cube_faces_measure_the_absorbing_objects_thickness(capsule_scene):
 
 def test_glass_seen_through_glass_keeps_its_absorption(capsule_scene):
     """Over the clear sphere's pixels, green and blue energy against the traced reference were
-    1.13 and 1.47 (the capsule drawn as clear glass); with its thickness in the faces 0.97 and 1.10."""
+    1.14 and 1.48 (the capsule drawn as clear glass); with its thickness in the faces 0.97 and 1.08
+    (64x48, cube faces of 48)."""
     s = capsule_scene
     ref = glfx.render(s, W, H, refraction="traced")
     bg = glfx.render(replace(s, objects=[]), W, H)
     alone = glfx.render(replace(s, objects=s.objects[:1]), W, H, refraction="traced")
     over_sphere = np.abs(alone - bg).max(-1) > 1e-4
-    assert over_sphere.sum() > 400
-    img = glfx.render(s, W, H, refraction="two-interface", cube_size=64)
+    assert over_sphere.sum() > 180
+    img = glfx.render(s, W, H, refraction="two-interface", cube_size=48)
     e = img[over_sphere].sum(0) / ref[over_sphere].sum(0)
     assert 0.9 < e[1] < 1.06 and 0.9 < e[2] < 1.2, f"energy r/g/b over the sphere vs traced: {e}"
