@@ -50,6 +50,7 @@ SAMPLER_TARGETS = {
     **{t: ("rectangle", 0x84F6) for t in (0x8B63, 0x8B64, 0x8DCD, 0x8DD5)},
 }
 _program_names: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_samplers: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()   # program -> its used samplers
 _gl_get = None
 
 
@@ -99,13 +100,14 @@ def check_samplers(prog, what=None) -> None:
     what : str, optional
         The program's name in the message (default: the shader files it was built from).
     """
-    import moderngl
+    samplers = _samplers.get(prog)
+    if samplers is None:
+        import moderngl
+        samplers = _samplers[prog] = [(name, prog[name], SAMPLER_TARGETS[prog[name].gl_type]) for name in prog
+                                      if isinstance(prog[name], moderngl.Uniform)
+                                      and getattr(prog[name], "gl_type", None) in SAMPLER_TARGETS]
     units: dict = {}
-    for name in prog:
-        u = prog[name]
-        target = SAMPLER_TARGETS.get(getattr(u, "gl_type", None)) if isinstance(u, moderngl.Uniform) else None
-        if target is None:
-            continue
+    for name, u, target in samplers:
         for k in range(max(1, u.array_length)):
             unit = u.value if u.array_length <= 1 else u.value[k]
             units.setdefault(int(unit), []).append((name, target))
