@@ -266,8 +266,9 @@ def describe(scene, channel=None, roughness: float = 0.0) -> list:
             bsdf = {"type": "conductor", "material": "none", "specular_reflectance": _rgb(m.color)}
         elif isinstance(m, Diffuse):
             texture = getattr(m, "texture", None)
-            if texture is not None:
-                raise ValueError(f"object {k}: textured Diffuse materials are not converted to Mitsuba yet")
+            if texture is not None or getattr(m, "checker", None) is not None:
+                raise ValueError(f"object {k}: textured Diffuse materials (a world-space checker) are not converted "
+                                 "to Mitsuba yet")
             bsdf = {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": _rgb(m.color)}}
         else:
             raise ValueError(f"object {k} ({o.name or 'unnamed'}): no Mitsuba equivalent for material "
