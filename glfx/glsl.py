@@ -59,8 +59,10 @@ CHECKED_BY_IMAGE = {
     "light_path": "tests/test_sss.py: depth-map path is the sphere chord",
     "sss_light": "tests/test_sss.py: lights add up",
     **{name: "tests/test_sss_traced.py: the half space against Chandrasekhar's H, the slab against the float64 walk"
-       for name in ("sss_random", "sss_tri_normal", "sss_geometric_normal", "sss_tri_object", "sss_shading_normal",
-                    "sss_refract_in", "pcg_hash", "sss_light_connection", "sss_turn", "sss_walk", "sss_traced")},
+       # (sss_random, sss_light_connection and sss_walk take inout/out parameters: shaderlib.functions
+       # leaves such functions out, and the same image test checks them)
+       for name in ("sss_tri_normal", "sss_geometric_normal", "sss_tri_object", "sss_shading_normal",
+                    "sss_refract_in", "pcg_hash", "sss_turn", "sss_traced")},
     "heightfield_sample": "tests/test_multiple_refraction.py: back-face layer against the analytic sphere",
     "heightfield_state": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
     "heightfield_pixel_size": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
