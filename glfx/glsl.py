@@ -72,6 +72,9 @@ CHECKED_BY_IMAGE = {
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",
     "trace_eye_weight": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+    "layered_ior": "tests/test_layered.py: glass seen through glass against traced",
+    "layered_normal": "tests/test_layered.py: layered against traced",
+    "layered_sample_ior": "tests/test_layered.py: layered against traced",
 }
 
 BATCH = 1 << 20

@@ -15,6 +15,9 @@ exit_reflectance   multiple_refraction/exit_interface      Fresnel at the exit, 
 wyman_distance     multiple_refraction/wyman_distance      Wyman 2005's d~
 ray_triangle       multiple_refraction/ray_triangle        Moller & Trumbore 1997, widened edges
 ray_box            multiple_refraction/ray_triangle        Kay & Kajiya 1986 slab test
+layered_window     multiple_refraction/layered_step        where the layered march's point projects
+layered_step       multiple_refraction/layered_step        its step: pixels on screen, gap in depth
+layered_sphere_exit  multiple_refraction/layered_step      where a ray leaves the glass's bounding sphere
 =================  =============================  ===========================================
 """
 from __future__ import annotations
@@ -25,7 +28,8 @@ from . import optics
 from .numerics import dot as _dot, f64 as _f64
 
 __all__ = ["exit_normal", "exit_direction", "exit_reflectance", "wyman_distance", "ray_triangle",
-           "ray_box", "RAY_TRIANGLE_SLACK", "strongest_exit"]
+           "ray_box", "RAY_TRIANGLE_SLACK", "strongest_exit", "layered_window", "layered_step",
+           "layered_sphere_exit"]
 
 RAY_TRIANGLE_SLACK = 1e-5
 """Barycentric widening of every triangle: no cracks where a ray meets a shared edge or vertex."""
@@ -236,3 +240,87 @@ def strongest_exit(mesh, ior, origins, dirs, max_depth=8):
         d[idx] = np.where(stronger_reflection[:, None], reflect(d[idx], N), normalize(T))
         o[idx] = P + 1e-9 * scale * np.where(stronger_reflection[:, None], N, -N)
     return d, inside, hit_any, tir
+
+
+# ----------------------------------------------------------------------------- the layered march
+
+def layered_window(v, right, up, forward, tan_half_fov, aspect, resolution):
+    """Window position (pixels, y up) of the point ``eye + v``: (-1, -1) when it is not in front.
+
+    Parameters
+    ----------
+    v : array_like, (..., 3)
+        The point minus the eye, world units.
+    right, up, forward : array_like, (..., 3)
+        The camera's unit axes.
+    tan_half_fov, aspect : float or array_like
+        tan(fov_y / 2) and width / height.
+    resolution : array_like, (..., 2)
+        (W, H) pixels.
+
+    Returns
+    -------
+    ndarray, (..., 2), float64
+    """
+    v = _f64(v)
+    z = _dot(v, _f64(forward))
+    ahead = z > 1e-6 * np.linalg.norm(v, axis=-1)
+    zs = np.where(ahead, z, 1.0)
+    t, a = _f64(tan_half_fov), _f64(aspect)
+    ndc = np.stack([_dot(v, _f64(right)) / (a * t), _dot(v, _f64(up)) / t], -1) / zs[..., None]
+    return np.where(ahead[..., None], (0.5 * ndc + 0.5) * _f64(resolution), -1.0)
+
+
+def layered_step(v, D, pixel_angle, pixels, gap):
+    """Step length of the layered march from ``eye + v`` along unit ``D``.
+
+    ``min(pixels * r * alpha / |D_perp|, max(gap, r * alpha / 2) / |D . v / r|)``: at most ``pixels``
+    pixels on screen and at most ``gap`` (but at least half a pixel's world size) in eye distance.
+
+    Parameters
+    ----------
+    v : array_like, (..., 3)
+        The point minus the eye.
+    D : array_like, (..., 3)
+        Unit direction.
+    pixel_angle : float or array_like
+        One pixel's angle, ``2 tan(fov_y / 2) / H``.
+    pixels : float or array_like
+        Longest screen-space step, pixels, > 0.
+    gap : float or array_like
+        Eye-distance gap to the next layer in the direction of motion, world units.
+
+    Returns
+    -------
+    ndarray, (...), float64
+    """
+    v, D = _f64(v), _f64(D)
+    r = np.linalg.norm(v, axis=-1)
+    along = _dot(D, v) / np.maximum(r, 1e-30)
+    perp = np.sqrt(np.maximum(1.0 - along ** 2, 0.0))
+    size = r * _f64(pixel_angle)
+    screen = _f64(pixels) * size / np.maximum(perp, 1e-6)
+    depth = np.maximum(_f64(gap), 0.5 * size) / np.maximum(np.abs(along), 1e-6)
+    return np.minimum(screen, depth)
+
+
+def layered_sphere_exit(o, d, sphere):
+    """Distance along unit ``d`` from ``o`` to where the ray leaves ``sphere`` (centre xyz, radius w);
+    0 when it does not meet the sphere ahead.
+
+    Parameters
+    ----------
+    o, d : array_like, (..., 3)
+    sphere : array_like, (..., 4)
+
+    Returns
+    -------
+    ndarray, (...), float64
+    """
+    o, d, sphere = _f64(o), _f64(d), _f64(sphere)
+    m = o - sphere[..., :3]
+    b = _dot(m, d)
+    c = _dot(m, m) - sphere[..., 3] ** 2
+    disc = b * b - c
+    far = -b + np.sqrt(np.maximum(disc, 0.0))
+    return np.where(disc <= 0.0, 0.0, np.maximum(far, 0.0))

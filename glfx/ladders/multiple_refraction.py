@@ -1,5 +1,6 @@
 """Multiple-refraction ladder: single, Wyman, Oliveira & Brauwers (4 to 64 steps), Davis & Wyman
-(k TIR bounces), traced (depth 2 to 8), against the traced reference at depth 16.
+(k TIR bounces), layered (Umenhoffer, Patow & Szirmay-Kalos 2007: K peeled layers, every interface
+marched in image space), traced (depth 2 to 8), against the traced reference at depth 16.
 
 Slide "Multiple Refractions"; PHYSICS.md section 6, ladder. The object is a glass torus seen from
 above: not convex, so a ray can leave and re-enter it, and its tube traps light by total internal
@@ -29,7 +30,7 @@ def torus_scene():
 
 
 @ladder("refraction", title="Multiple refractions (single, Wyman, Oliveira & Brauwers, Davis & Wyman, "
-        f"traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
+        f"layered, traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
 def build(width, height, quick, scene=None):
     """Reference: traced to depth 16; rungs: every refraction mode. ``scene``: another scene to
     measure (default: the glass torus), e.g. ``glfx bench refraction --scene knot``."""
@@ -47,6 +48,10 @@ def build(width, height, quick, scene=None):
                    {**base, "refraction": "two-interface", "march_steps": n}, note=note) for n in steps]
     rungs += [Rung(f"Davis & Wyman, k = {k}", scene,
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
+    layered = ((8, 2.0),) if quick else ((4, 4.0), (8, 2.0), (8, 1.0))
+    rungs += [Rung(f"layered (Umenhoffer et al.), {k} layers, {px:g} px steps", scene,
+                   {**base, "refraction": "layered", "layered_layers": k, "layered_pixels": px}, note=note)
+              for k, px in layered]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
     if not quick:       # the reference's own cost, to set beside a peer's

@@ -36,7 +36,7 @@ from ..renderer import default_renderer, executor
 from .envmap import bind_env
 from .surface import bind_textures, object_uniforms
 
-REFRACTION = Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "traced"),
+REFRACTION = Option("refraction", "single", ("single", "wyman", "two-interface", "davis-wyman", "layered", "traced"),
                     doc="how many interfaces the refracted ray crosses and how")
 MARCH_STEPS = Option("march_steps", 32, low=1, high=1024, kind=int, doc="linear steps of the image-space ray march")
 TIR_BOUNCES = Option("tir_bounces", 2, low=0, high=16, kind=int,

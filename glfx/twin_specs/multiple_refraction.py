@@ -109,6 +109,48 @@ def _box_hard():
     return f32_grid({"o": o, "inv_d": inv_d, "lo": lo, "hi": hi})
 
 
+def _camera(n):
+    right, up, fwd = np.tile([1.0, 0.0, 0.0], (n, 1)), np.tile([0.0, 1.0, 0.0], (n, 1)), np.tile([0.0, 0.0, -1.0], (n, 1))
+    return {"right": right, "up": up, "forward": fwd, "tan_half_fov": np.full(n, np.tan(np.radians(18.0))),
+            "aspect": np.full(n, 4.0 / 3.0), "resolution": np.tile([320.0, 240.0], (n, 1))}
+
+
+def _window_sample(rng, n):
+    v = rng.uniform(-1, 1, (n, 3))
+    v[:, 2] = -rng.uniform(0.5, 6.0, n)                 # in front of the eye (forward is -z)
+    return f32_grid({"v": v, **_camera(n)})
+
+
+def _window_hard():
+    v = np.array([[0.0, 0.0, -4.0], [0.0, 0.0, 4.0], [1.0, 0.0, 0.0], [0.0, 1.0, -1e-3], [0.3, -0.2, -1e4]])
+    return f32_grid({"v": v, **_camera(len(v))})
+
+
+def _step_sample(rng, n):
+    v = rng.uniform(-1, 1, (n, 3))
+    v[:, 2] -= 4.0
+    return f32_grid({"v": v, "D": unit(rng, n), "pixel_angle": np.full(n, 2 * np.tan(np.radians(18.0)) / 240),
+                     "pixels": rng.uniform(0.5, 8.0, n), "gap": rng.uniform(0.0, 0.5, n)})
+
+
+def _step_hard():
+    v = np.tile([0.0, 0.0, -4.0], (5, 1))
+    D = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.6, 0.0, -0.8], [0.0, 0.0, -1.0]])
+    return f32_grid({"v": v, "D": D, "pixel_angle": np.full(5, 0.0027), "pixels": np.full(5, 2.0),
+                     "gap": np.array([0.3, 0.3, 0.0, 1e30, 0.0])})
+
+
+def _sphere_sample(rng, n):
+    s = np.concatenate([rng.uniform(-1, 1, (n, 3)), rng.uniform(0.2, 2.0, (n, 1))], 1)
+    return f32_grid({"o": rng.uniform(-3, 3, (n, 3)), "d": unit(rng, n), "sphere": s})
+
+
+def _sphere_hard():
+    o = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -5.0], [0.0, 0.0, 5.0], [0.0, 2.0, -5.0]])
+    d = np.tile([0.0, 0.0, 1.0], (4, 1))
+    return f32_grid({"o": o, "d": d, "sphere": np.tile([0.0, 0.0, 0.0, 1.0], (4, 1))})
+
+
 TWIN_SPECS = {
     "exit_normal": dict(sample=lambda rng, n: _without_eta(_exit_sample(rng, n)),
                         hard=lambda: _without_eta(_exit_hard()), hard_labels=_EXIT_LABELS, atol=1e-6,
@@ -124,4 +166,14 @@ TWIN_SPECS = {
     "ray_box": dict(sample=_box_sample, hard=_box_hard, hard_labels=("through", "beside", "from inside",
                                                                      "pointing away"),
                     atol=1e-4, rtol=1e-5, chunk="multiple_refraction/ray_triangle.glsl"),
+    "layered_window": dict(sample=_window_sample, hard=_window_hard, atol=2e-3, rtol=1e-5,
+                           hard_labels=("centre", "behind the eye", "beside the eye", "grazing the eye plane",
+                                        "far"), chunk="multiple_refraction/layered_step.glsl"),
+    "layered_step": dict(sample=_step_sample, hard=_step_hard, atol=1e-6, rtol=1e-4,
+                         hard_labels=("along the view ray", "across the view ray", "toward the eye, no gap",
+                                      "oblique, no layer ahead", "along the view ray, no gap"),
+                         chunk="multiple_refraction/layered_step.glsl"),
+    "layered_sphere_exit": dict(sample=_sphere_sample, hard=_sphere_hard, atol=1e-5, rtol=1e-5,
+                                hard_labels=("from the centre", "through from outside", "behind", "missing"),
+                                chunk="multiple_refraction/layered_step.glsl"),
 }

@@ -4,6 +4,8 @@
 //           interface), and absorption uses the view ray's thickness.
 //   wyman, two-interface (Oliveira & Brauwers), davis-wyman: the image-space second interface
 //           from back-face (and front-face) layers; absorption along the estimated or marched path.
+//   layered: Umenhoffer, Patow & Szirmay-Kalos 2007: every interface found by marching through
+//           the glass's depth-peeled layers, Fresnel and absorption per segment (stronger branch).
 //   traced: the scene's triangles are ray traced (the ground truth); it also traces reflections.
 // vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length)
 // vec3 reflected_radiance(vec3 P, vec3 I, vec3 N)
@@ -27,6 +29,8 @@ vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float pat
 #include "multiple_refraction/oliveira_brauwers.glsl"
 #elif defined(REFRACTION_DAVIS_WYMAN)
 #include "multiple_refraction/davis_wyman.glsl"
+#elif defined(REFRACTION_LAYERED)
+#include "multiple_refraction/layered.glsl"
 #elif defined(REFRACTION_TRACED)
 #include "multiple_refraction/traced.glsl"
 #else

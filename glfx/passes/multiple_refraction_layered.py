@@ -1,0 +1,165 @@
+"""``refraction="layered"``: every interface found in image space, through the glass's peeled layers.
+
+Umenhoffer, Patow & Szirmay-Kalos 2007, "Robust Multiple Specular Reflections and Refractions"
+(GPU Gems 3, ch. 17) store the scene as layers seen from a reference point and march rays through
+them in image space. Here the reference point is the camera: every glass fragment is captured in
+one geometry pass into per-pixel linked lists (Yang et al. 2010), and a compute pass sorts each
+pixel's ``layered_layers`` = K nearest into layers holding the outward normal, the object and the
+signed eye distance of the k-th nearest glass surface (``-r`` front face, ``+r`` back face): the
+layers depth peeling (Everitt 2001) would give, for one geometry pass instead of K (on llvmpipe
+each dependent peel costs about a frame). The surface pass then follows, per pixel, the refracted ray through every interface
+it meets: the march (``shaders/multiple_refraction/layered.glsl``) steps at most
+``layered_pixels`` pixels on screen and at most the gap to the next layer in depth, bisects where
+the inside/outside state changes, and splits the ray by exact Fresnel there (the stronger branch
+followed, the weaker to the environment; TIR chains followed as reflections), absorbing along
+each inside segment, up to ``layered_depth`` interfaces. Unlike the heightfield modes it sees
+strands behind strands, glass behind glass (several objects) and light-pipe paths.
+
+The march's normals are bilinear over the neighbouring texels of the same surface (without that,
+nearest-texel normals cost SSIM 0.95 -> 0.98 on the knot). Resource ``glass-layers``: one RGBA32F texture array of K + ceil(K / 4) layers: layer k
+(k < K) = (outward normal, object row), layers K.. = the signed distances, four per texel
+(0 where there is no surface). Limits: only glass is peeled (opaque objects are not seen by the
+refracted ray); a pixel crossed by more than K glass surfaces loses the farther ones; a ray that
+leaves the screen while inside glass goes on to the environment and is flagged (coverage 0).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..materials import Glass
+from ..planner import Effect, Option, Pass, register_effect
+from ..renderer import executor
+from .surface import object_uniforms
+
+LAYERED_LAYERS = Option("layered_layers", 8, low=1, high=16, kind=int,
+                        doc="glass layers kept per pixel by refraction='layered' (one capture pass for all)")
+LAYERED_DEPTH = Option("layered_depth", 8, low=1, high=32, kind=int,
+                       doc="interfaces followed by refraction='layered'")
+LAYERED_PIXELS = Option("layered_pixels", 2.0, low=0.25, high=16.0, kind=float,
+                        doc="longest screen-space step of refraction='layered', pixels")
+STEPS = 128
+"""Linear march steps per segment (a segment needs about its screen length / layered_pixels)."""
+REFINE = 6
+"""Bisections after the linear march."""
+BINDING = 7
+"""Storage binding of the per-object table (index, kind, outside index; absorption)."""
+
+
+def packed_layers(k: int) -> int:
+    """Texture-array layers holding the K signed distances, four per texel."""
+    return (int(k) + 3) // 4
+
+
+def glass_objects(scene) -> list:
+    """Indices of the scene's glass objects (the ones peeled)."""
+    return [i for i, o in enumerate(scene.objects) if isinstance(o.material, Glass)]
+
+
+def glass_bound(scene) -> tuple:
+    """(centre x, y, z, radius) of a sphere around every glass object's bounding box, world units."""
+    corners = []
+    for i in glass_objects(scene):           # the corners of each mesh's box (trimesh caches it), moved
+        o = scene.objects[i]
+        lo, hi = np.asarray(o.mesh.bounds, np.float64)
+        box = np.array([[(lo, hi)[(k >> a) & 1][a] for a in range(3)] for k in range(8)])
+        corners.append(box @ o.transform[:3, :3].T + o.transform[:3, 3])
+    v = np.concatenate(corners)
+    c = (v.min(0) + v.max(0)) / 2
+    r = float(np.linalg.norm(v - c, axis=1).max())
+    return (*map(float, c), r * (1.0 + 1e-4) + 1e-6)
+
+
+def object_table(scene) -> np.ndarray:
+    """(2N, 4) float32: per object (ior at the d line, 0, index of the medium around it, 0),
+    (sigma, 0); zeros for objects that are not glass (they are never peeled)."""
+    rows = np.zeros((max(1, len(scene.objects)), 2, 4), np.float32)
+    for k, o in enumerate(scene.objects):
+        if isinstance(o.material, Glass):
+            rows[k, 0, :3] = (o.material.ior_d, 0.0, scene.outside_ior(k))
+            rows[k, 1, :3] = o.material.sigma()
+    return rows.reshape(-1, 4)
+
+
+@register_effect
+class LayeredEffect(Effect):
+    """Refraction through the glass's depth-peeled layers (Umenhoffer, Patow & Szirmay-Kalos 2007)."""
+    name = "layered"
+    order = 41
+    options = (LAYERED_LAYERS, LAYERED_DEPTH, LAYERED_PIXELS)
+
+    def applies(self, scene, index, obj, opts):
+        return isinstance(obj.material, Glass) and opts["refraction"] == "layered"
+
+    def defines(self, scene, index, obj, opts):
+        return {"LAYERED_LAYERS": opts["layered_layers"], "LAYERED_DEPTH": opts["layered_depth"],
+                "LAYERED_STEPS": STEPS, "LAYERED_REFINE": REFINE}
+
+    def params(self, scene, index, obj, opts):
+        return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),
+                "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index}
+
+    def object_passes(self, scene, index, obj, opts):
+        k = opts["layered_layers"]
+        glass = glass_objects(scene)
+        return [Pass("glass-layers", "glass-layers",
+                     f"depth-peel the {len(glass)} glass object(s) into {k} layers (normal, object, signed "
+                     f"eye distance): {k} geometry passes, for the layered march",
+                     params={"layers": k, "objects": tuple(glass)},
+                     writes=("glass-layers",))]
+
+
+NODE_BYTES = 32
+"""One linked-list node: (normal, signed t), (next, object row, 0, 0)."""
+POOL_PER_PIXEL = 8
+"""Linked-list nodes reserved per pixel (fragments beyond the pool are dropped and reported)."""
+
+
+def _buffers(frame, k):
+    c, w, h = frame.ctx, frame.width, frame.height
+    capacity = POOL_PER_PIXEL * w * h
+    frame.check_storage(f"refraction='layered''s fragment list ({capacity} nodes at {w}x{h})",
+                        capacity * NODE_BYTES, "render smaller images")
+
+    def build():
+        return {"heads": c.buffer(reserve=4 * w * h), "nodes": c.buffer(reserve=capacity * NODE_BYTES),
+                "count": c.buffer(reserve=4), "capacity": capacity,
+                "layers": c.texture_array((w, h, k + packed_layers(k)), 4, dtype="f4")}
+    return frame.cache.get(("glass-layers", frame.prefix, w, h, k), build)
+
+
+@executor("glass-layers")
+def run_glass_layers(frame, p):
+    """One geometry pass of every glass object into per-pixel fragment lists, then a compute pass
+    that sorts each pixel's K nearest into the texture array (resource ``glass-layers``)."""
+    from .. import context, shaderlib
+    ctx, w, h, k = frame.ctx, frame.width, frame.height, p.params["layers"]
+    b = _buffers(frame, k)
+    b["heads"].clear(chunk=b"\xff\xff\xff\xff")
+    b["count"].clear()
+    for i, name in enumerate(("heads", "nodes", "count")):
+        b[name].bind_to_storage_buffer(i)
+    target = frame.target("glass-layers-raster", components=1, dtype="f1", depth=False)
+    target["fbo"].use()
+    ctx.viewport = (0, 0, w, h)
+    ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
+    prog = frame.program("programs/surface.vert", "programs/layered_capture.frag", defines={"SHADING_FRAGMENT": True})
+    scene = frame.scene
+    try:
+        for i in p.params["objects"]:
+            mirrored = bool(np.linalg.det(scene.objects[i].transform[:3, :3]) < 0)
+            ctx.front_face = "cw" if mirrored else "ccw"
+            frame.set_uniforms(prog, **object_uniforms(frame, i), u_object_row=float(i), u_capacity=b["capacity"])
+            frame.mesh(i).vao(ctx, prog).render(ctx.TRIANGLES)
+    finally:
+        ctx.front_face = "ccw"
+    context.shader_barrier(ctx)
+    resolve = shaderlib.compute(ctx, "programs/layered_resolve.comp", defines={"LAYERED_LAYERS": k})
+    resolve["u_size"].value = (w, h)
+    b["layers"].bind_to_image(0, read=False, write=True)
+    resolve.run((w + 7) // 8, (h + 7) // 8)
+    context.shader_barrier(ctx)
+    table = frame.cache.get(("layered-objects", len(scene.objects)),
+                            lambda: ctx.buffer(reserve=max(1, len(scene.objects)) * 32))
+    table.write(object_table(scene).tobytes())
+    table.bind_to_storage_buffer(BINDING)
+    frame.res["glass-layers"] = b["layers"]

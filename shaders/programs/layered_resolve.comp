@@ -1,0 +1,43 @@
+#version 430 core
+// Sort each pixel's linked list (programs/layered_capture.frag) into the layered depth image of
+// multiple_refraction/layered.glsl: the LAYERED_LAYERS nearest crossings by eye distance, layer k
+// = (outward normal, object row), component k % 4 of layer K + k / 4 = the signed distance (0:
+// none). Insertion sort of at most LAYERED_LIST nodes per pixel.
+layout(local_size_x = 8, local_size_y = 8) in;
+#ifndef LAYERED_LAYERS
+#error "LAYERED_LAYERS must be defined"
+#endif
+#ifndef LAYERED_LIST
+#define LAYERED_LIST 256
+#endif
+layout(std430, binding = 0) readonly buffer LayeredHeads { uint layered_heads[]; };
+layout(std430, binding = 1) readonly buffer LayeredNodes { vec4 layered_nodes[]; };
+layout(rgba32f, binding = 0) writeonly uniform image2DArray u_layers_image;
+uniform ivec2 u_size;
+const uint LAYERED_END = 0xFFFFFFFFu;
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(p, u_size))) return;
+    float c[LAYERED_LAYERS];
+    vec4 data[LAYERED_LAYERS];
+    for (int k = 0; k < LAYERED_LAYERS; ++k) { c[k] = 0.0; data[k] = vec4(0.0); }
+    int n = 0;
+    uint node = layered_heads[uint(p.y) * uint(u_size.x) + uint(p.x)];
+    for (int guard = 0; guard < LAYERED_LIST && node != LAYERED_END; ++guard) {
+        vec4 a = layered_nodes[2u * node], b = layered_nodes[2u * node + 1u];
+        node = floatBitsToUint(b.x);
+        float t = abs(a.w);
+        if (n == LAYERED_LAYERS && t >= abs(c[LAYERED_LAYERS - 1])) continue;
+        int j = min(n, LAYERED_LAYERS - 1);
+        while (j > 0 && abs(c[j - 1]) > t) { c[j] = c[j - 1]; data[j] = data[j - 1]; --j; }
+        c[j] = a.w;
+        data[j] = vec4(a.xyz, b.y);
+        n = min(n + 1, LAYERED_LAYERS);
+    }
+    for (int k = 0; k < LAYERED_LAYERS; ++k) imageStore(u_layers_image, ivec3(p, k), data[k]);
+    for (int j = 0; j < (LAYERED_LAYERS + 3) / 4; ++j) {
+        vec4 quad = vec4(0.0);
+        for (int i = 0; i < 4 && 4 * j + i < LAYERED_LAYERS; ++i) quad[i] = c[4 * j + i];
+        imageStore(u_layers_image, ivec3(p, LAYERED_LAYERS + j), quad);
+    }
+}

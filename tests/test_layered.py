@@ -1,0 +1,123 @@
+"""refraction="layered": the image-space march through the glass's peeled layers (Umenhoffer, Patow &
+Szirmay-Kalos 2007), held to the traced reference: strands behind strands, glass behind glass, TIR
+chains and absorption along the real path. Small images and a coarse knot keep it fast."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import glfx
+from glfx import metrics, scenes
+from glfx.passes.multiple_refraction import refraction_exits
+from glfx.passes.multiple_refraction_layered import glass_bound, object_table, packed_layers
+
+from test_multiple_refraction import prism_scene, sphere_scene, torus_scene
+
+BASE = {"envmap": "procedural"}
+W, H = 128, 96
+
+
+def _pair(scene, w=W, h=H, depth=8, **layered):
+    ref = glfx.render(scene, w, h, refraction="traced", trace_depth=depth, **BASE)
+    got = glfx.render(scene, w, h, refraction="layered", **layered, **BASE)
+    return got, ref
+
+
+def _glass_mask(scene, w=W, h=H):
+    return refraction_exits(scene, w, h, refraction="single", **BASE)["glass"]
+
+
+def test_plan_peels_all_glass_once(gl):
+    scene = scenes.builtin("sphere_capsule")
+    p = glfx.plan(scene, refraction="layered", layered_layers=6)
+    assert p.names().count("glass-layers") == 1
+    layers = p.find("glass-layers")[0]
+    assert layers.params["objects"] == (0, 1) and layers.params["layers"] == 6
+    for s in p.find("surface"):
+        assert s.defines["REFRACTION_LAYERED"] and s.defines["LAYERED_LAYERS"] == 6
+        assert s.params["textures"]["u_layers"] == "glass-layers"
+    assert "glass-layers" not in glfx.plan(scene, refraction="davis-wyman").names()
+    assert packed_layers(6) == 2 and packed_layers(8) == 2 and packed_layers(9) == 3
+    t = object_table(scene).reshape(-1, 2, 4)
+    assert t[0, 0, 0] == pytest.approx(1.5) and t[1, 1, 0] > 0 and t[0, 1, :3].sum() == 0   # red capsule absorbs
+    c = np.array(glass_bound(scene))
+    for o in scene.objects:                              # every vertex inside the bounding sphere
+        assert np.linalg.norm(o.world_vertices() - c[:3], axis=1).max() <= c[3]
+
+
+def test_white_furnace_and_drawn(gl):
+    img = glfx.render(torus_scene("white"), 64, 64, refraction="layered", **BASE)
+    assert np.abs(img - 1.0).max() < 2e-3, np.abs(img - 1.0).max()        # measured 2.4e-7
+    studio = glfx.render(torus_scene("studio"), 64, 64, refraction="layered", **BASE)
+    single = glfx.render(torus_scene("studio"), 64, 64, refraction="single", **BASE)
+    assert np.abs(studio - single).max() > 0.1            # the march changed what the glass shows
+
+
+def test_knot_against_traced(gl):
+    """Strands seen through strands: the layered rung near the truth, far above the heightfield rungs."""
+    scene = scenes.knot(triangles=9600)
+    got, ref = _pair(scene)
+    dw = glfx.render(scene, W, H, refraction="davis-wyman", **BASE)
+    s, s_dw = metrics.ssim(got, ref), metrics.ssim(dw, ref)
+    assert s > 0.96, s                                     # measured 0.974 (128x96; 0.982 at 320x240)
+    assert s > s_dw + 0.01, (s, s_dw)                      # measured Davis & Wyman 0.93
+
+
+def test_glass_behind_glass_against_traced(gl):
+    """The clear sphere in front of the red capsule: the refracted ray enters a second object."""
+    scene = scenes.builtin("sphere_capsule")
+    got, ref = _pair(scene)
+    single = glfx.render(scene, W, H, refraction="single", **BASE)
+    s = metrics.ssim(got, ref)
+    assert s > 0.95, s                                     # measured 0.96
+    assert s > metrics.ssim(single, ref) + 0.03
+    # red comes through the sphere only where its rays reach the capsule: compare the sphere's red cast
+    sphere = _glass_mask(glfx.Scene(camera=scene.camera, environment=scene.environment, objects=scene.objects[:1]))
+    cast = lambda img: float((img[..., 0] - img[..., 1])[sphere].mean())        # noqa: E731
+    assert abs(cast(got) - cast(ref)) < 0.3 * abs(cast(ref)) + 1e-3, (cast(got), cast(ref))
+
+
+def test_tir_in_the_prism(gl):
+    """SF11 flint traps rays by total internal reflection: the layered exits follow the traced
+    reference's strongest branch; stopping after the first interface (layered_depth=1) does not."""
+    scene = prism_scene()
+    opts = dict(width=W, height=W, **BASE)
+    ref = refraction_exits(scene, refraction="traced", trace_depth=8, **opts)
+    got = refraction_exits(scene, refraction="layered", **opts)
+    one = refraction_exits(scene, refraction="layered", layered_depth=2, **opts)
+    glass = ref["glass"] & got["covered"]
+    assert glass.mean() > 0.1
+
+    def agree(e):
+        cos = np.sum(e["direction"] * ref["direction"], -1)[glass]
+        return float(np.mean(cos > np.cos(np.radians(3.0))))
+    # measured 0.72 within 3 degrees (the misses: vertical streaks where a ray grazes a face, and
+    # the TIR band at the base); stopping after two interfaces agrees on 0.2 %
+    assert agree(got) > 0.65, agree(got)
+    assert agree(got) > agree(one) + 0.5, (agree(got), agree(one))
+    img, img_ref = (glfx.render(scene, W, W, refraction=m, **BASE) for m in ("layered", "traced"))
+    assert metrics.ssim(img, img_ref) > 0.9                # measured 0.92
+
+
+def test_absorption_follows_the_path(gl):
+    """The absorbing knot: path lengths inside glass match the traced strongest branch, and so do colours."""
+    scene = scenes.knot(glfx.Glass(ior=1.5, absorption_color=(0.25, 0.55, 0.9), absorption_depth=0.3),
+                        triangles=9600)
+    opts = dict(width=W, height=H, **BASE)
+    ref = refraction_exits(scene, refraction="traced", trace_depth=8, **opts)
+    got = refraction_exits(scene, refraction="layered", **opts)
+    m = ref["glass"] & got["covered"]
+    rel = np.abs(got["path_length"] - ref["path_length"])[m] / np.maximum(ref["path_length"][m], 1e-3)
+    assert np.median(rel) < 0.02, np.median(rel)          # measured
+    single = refraction_exits(scene, refraction="single", **opts)
+    assert np.median(np.abs(single["path_length"] - ref["path_length"])[m]) > 3 * np.median(
+        np.abs(got["path_length"] - ref["path_length"])[m])
+    img, img_ref = _pair(scene)
+    assert metrics.ssim(img, img_ref) > 0.96
+    assert abs(img.mean() / img_ref.mean() - 1.0) < 0.03
+
+
+def test_camera_inside_is_finite(gl):
+    scene = sphere_scene(eye=(0.0, 0.0, 0.3), fov=90.0)
+    img = glfx.render(scene, 48, 48, refraction="layered", **BASE)
+    assert np.isfinite(img).all() and img.max() > 0.05
