@@ -75,6 +75,8 @@ CHECKED_BY_IMAGE = {
     "layered_ior": "tests/test_layered.py: glass seen through glass against traced",
     "layered_normal": "tests/test_layered.py: layered against traced",
     "layered_sample_ior": "tests/test_layered.py: layered against traced",
+    "layered_environment": "tests/test_layered.py: white furnace",
+    "layered_hidden": "tests/test_layered.py: layered against traced (an occluded fragment skips its march)",
 }
 
 BATCH = 1 << 20

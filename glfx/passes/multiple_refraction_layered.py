@@ -41,8 +41,6 @@ STEPS = 128
 """Linear march steps per segment (a segment needs about its screen length / layered_pixels)."""
 REFINE = 6
 """Bisections after the linear march."""
-BINDING = 7
-"""Storage binding of the per-object table (index, kind, outside index; absorption)."""
 
 
 def packed_layers(k: int) -> int:
@@ -92,11 +90,13 @@ class LayeredEffect(Effect):
 
     def defines(self, scene, index, obj, opts):
         return {"LAYERED_LAYERS": opts["layered_layers"], "LAYERED_DEPTH": opts["layered_depth"],
-                "LAYERED_STEPS": STEPS, "LAYERED_REFINE": REFINE}
+                "LAYERED_STEPS": STEPS, "LAYERED_REFINE": REFINE,
+                "LAYERED_ROWS": 2 * max(1, len(scene.objects))}
 
     def params(self, scene, index, obj, opts):
         return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),
-                "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index}
+                "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index,
+                "u_layered_objects": object_table(scene)}
 
     def object_passes(self, scene, index, obj, opts):
         k = opts["layered_layers"]
@@ -158,8 +158,4 @@ def run_glass_layers(frame, p):
     b["layers"].bind_to_image(0, read=False, write=True)
     resolve.run((w + 7) // 8, (h + 7) // 8)
     context.shader_barrier(ctx)
-    table = frame.cache.get(("layered-objects", len(scene.objects)),
-                            lambda: ctx.buffer(reserve=max(1, len(scene.objects)) * 32))
-    table.write(object_table(scene).tobytes())
-    table.bind_to_storage_buffer(BINDING)
     frame.res["glass-layers"] = b["layers"]

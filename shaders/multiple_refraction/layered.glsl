@@ -32,12 +32,28 @@ uniform sampler2DArray u_layers;
 uniform vec4 u_layered_bound;     // every glass object inside: centre, radius (world)
 uniform float u_layered_pixels;   // longest step on screen, pixels
 uniform int u_layered_self;       // the row of the object being shaded
-// per object row k: [2k] = (ior, kind, outside ior, 0), [2k+1] = (sigma, 0) (as the tracer's table)
-layout(std430, binding = 7) readonly buffer LayeredObjects { vec4 layered_objects[]; };
+#ifndef LAYERED_ROWS
+#error "LAYERED_ROWS (2 per scene object) must be defined by the planner"
+#endif
+// per object k: [2k] = (ior, 0, outside ior, 0), [2k+1] = (sigma, 0). A uniform array, not a storage
+// buffer: a fragment shader that reads storage loses llvmpipe's early depth test (3x the shading)
+uniform vec4 u_layered_objects[LAYERED_ROWS];
 
 float g_layered_self_ior = 1.5;
 
-float layered_ior(int row) { return row == u_layered_self ? g_layered_self_ior : layered_objects[2 * row].x; }
+// The environment at the exact direction (mip level 0, as the tracer): the march's control flow
+// differs between neighbouring pixels, where implicit texture derivatives are undefined.
+vec3 layered_environment(vec3 d) { return environment_lod(d, 0.0); }
+
+// True when a nearer glass surface than X covers this fragment's pixel: the fragment will lose
+// the depth test to it, so its march is skipped (the surface pass shades every fragment of a
+// non-convex mesh that arrives before its occluder; the knot has 2-4 per pixel).
+bool layered_hidden(vec3 X) {
+    float c0 = texelFetch(u_layers, ivec3(ivec2(gl_FragCoord.xy), LAYERED_LAYERS), 0).x;
+    return c0 != 0.0 && distance(X, u_eye) > abs(c0) * (1.0 + 1e-5);
+}
+
+float layered_ior(int row) { return row == u_layered_self ? g_layered_self_ior : u_layered_objects[2 * row].x; }
 
 // X's texel and eye distance; false when X is behind the eye or off-screen.
 bool layered_pixel(vec3 X, out ivec2 px, out float r) {
@@ -168,20 +184,20 @@ vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float pat
         LayeredHit h = layered_march(X, D, inside, layered_sphere_exit(X, D, u_layered_bound));
         float seg = h.kind == LAYERED_CROSSED ? 0.5 * (h.s_before + h.s_after) : h.s_before;
         if (inside) {
-            w *= exp(-min(layered_objects[2 * row + 1].xyz * seg, vec3(80.0)));
+            w *= exp(-min(u_layered_objects[2 * row + 1].xyz * seg, vec3(80.0)));
             path += seg;
         }
         if (h.kind != LAYERED_CROSSED) {
             if (h.kind == LAYERED_LOST) g_refraction_coverage = 0.0;
             D_out = D;
-            return color + w * environment(D);
+            return color + w * layered_environment(D);
         }
         vec3 X_hit = X + 0.5 * (h.s_before + h.s_after) * D;
         vec4 layer = layered_normal(X_hit, h, 3.0 * distance(X_hit, u_eye) * 2.0 * u_tan_half_fov / u_resolution.y);
         int hit_row = int(layer.w + 0.5);
         vec3 N_out = dot(layer.xyz, layer.xyz) > 0.0 ? layer.xyz : -D;
         if (!inside) row = hit_row;
-        float n_in = layered_ior(row), n_out = layered_objects[2 * row].z;
+        float n_in = layered_ior(row), n_out = u_layered_objects[2 * row].z;
         float n1 = inside ? n_in : n_out, n2 = inside ? n_out : n_in;
         vec3 N = faceforward(N_out, D, N_out);          // on D's side
         vec3 t = refract(D, N, n1 / n2);
@@ -189,12 +205,12 @@ vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float pat
         float R = total_internal_reflection ? 1.0 : fresnel(clamp(-dot(N, D), 0.0, 1.0), n1, n2);
         vec3 r = reflect(D, N);
         if (R >= 0.5) {                                 // reflection stronger: stay on this side
-            if (!total_internal_reflection) color += w * (1.0 - R) * environment(normalize(t));
+            if (!total_internal_reflection) color += w * (1.0 - R) * layered_environment(normalize(t));
             X += h.s_before * D;
             D = r;
             w *= R;
         } else {                                        // transmission stronger: cross
-            color += w * R * environment(r);
+            color += w * R * layered_environment(r);
             X += h.s_after * D;
             D = normalize(t);
             w *= 1.0 - R;
@@ -202,17 +218,21 @@ vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float pat
         }
     }
     D_out = D;
-    return color + w * environment(D);
+    return color + w * layered_environment(D);
 }
 
 // This dispersion sample's index of the shaded object, from the surface pass's eta = n1 / n2.
 float layered_sample_ior(float eta) {
-    float n_out = layered_objects[2 * u_layered_self].z;
+    float n_out = u_layered_objects[2 * u_layered_self].z;
     return gl_FrontFacing ? n_out / eta : eta * n_out;
 }
 
 // Absorption is applied per segment, so glass.glsl gets only the eye segment of a camera inside.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
+    if (layered_hidden(P)) {
+        path_length = 0.0;
+        return layered_environment(t);
+    }
     g_layered_self_ior = layered_sample_ior(eta);
     float path = 0.0;
     vec3 D_out;
