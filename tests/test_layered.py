@@ -59,8 +59,8 @@ def test_knot_against_traced(gl):
     got, ref = _pair(scene)
     dw = glfx.render(scene, W, H, refraction="davis-wyman", **BASE)
     s, s_dw = metrics.ssim(got, ref), metrics.ssim(dw, ref)
-    assert s > 0.96, s                                     # measured 0.974 (128x96; 0.982 at 320x240)
-    assert s > s_dw + 0.01, (s, s_dw)                      # measured Davis & Wyman 0.93
+    assert s > 0.96, s                                     # measured 0.971 (128x96, 9600 triangles; 0.982 at 320x240)
+    assert s > s_dw + 0.01, (s, s_dw)                      # measured Davis & Wyman 0.942
 
 
 def test_glass_behind_glass_against_traced(gl):
@@ -69,7 +69,7 @@ def test_glass_behind_glass_against_traced(gl):
     got, ref = _pair(scene)
     single = glfx.render(scene, W, H, refraction="single", **BASE)
     s = metrics.ssim(got, ref)
-    assert s > 0.95, s                                     # measured 0.96
+    assert s > 0.95, s                                     # measured 0.961 (single 0.855)
     assert s > metrics.ssim(single, ref) + 0.03
     # red comes through the sphere only where its rays reach the capsule: compare the sphere's red cast
     sphere = _glass_mask(glfx.Scene(camera=scene.camera, environment=scene.environment, objects=scene.objects[:1]))
@@ -108,13 +108,13 @@ def test_absorption_follows_the_path(gl):
     got = refraction_exits(scene, refraction="layered", **opts)
     m = ref["glass"] & got["covered"]
     rel = np.abs(got["path_length"] - ref["path_length"])[m] / np.maximum(ref["path_length"][m], 1e-3)
-    assert np.median(rel) < 0.02, np.median(rel)          # measured
+    assert np.median(rel) < 0.02, np.median(rel)          # measured 0.0096
     single = refraction_exits(scene, refraction="single", **opts)
     assert np.median(np.abs(single["path_length"] - ref["path_length"])[m]) > 3 * np.median(
-        np.abs(got["path_length"] - ref["path_length"])[m])
+        np.abs(got["path_length"] - ref["path_length"])[m])             # measured 10.8x
     img, img_ref = _pair(scene)
-    assert metrics.ssim(img, img_ref) > 0.96
-    assert abs(img.mean() / img_ref.mean() - 1.0) < 0.03
+    assert metrics.ssim(img, img_ref) > 0.96               # measured 0.975
+    assert abs(img.mean() / img_ref.mean() - 1.0) < 0.03   # measured +0.9 %
 
 
 def test_camera_inside_is_finite(gl):

@@ -101,9 +101,12 @@ class LayeredEffect(Effect):
     def object_passes(self, scene, index, obj, opts):
         k = opts["layered_layers"]
         glass = glass_objects(scene)
+        others = len(scene.objects) - len(glass)
+        unseen = f"; the {others} non-glass object(s) are not layered, so refracted rays pass them" if others else ""
         return [Pass("glass-layers", "glass-layers",
-                     f"depth-peel the {len(glass)} glass object(s) into {k} layers (normal, object, signed "
-                     f"eye distance): {k} geometry passes, for the layered march",
+                     f"capture the {len(glass)} glass object(s) in one geometry pass and sort each pixel's {k} "
+                     f"nearest surfaces into layers (normal, object, signed eye distance) for the layered "
+                     f"march{unseen}",
                      params={"layers": k, "objects": tuple(glass)},
                      writes=("glass-layers",))]
 
