@@ -21,6 +21,21 @@ nearest-texel normals cost SSIM 0.95 -> 0.98 on the knot). Resource ``glass-laye
 (0 where there is no surface). Limits: only glass is peeled (opaque objects are not seen by the
 refracted ray); a pixel crossed by more than K glass surfaces loses the farther ones; a ray that
 leaves the screen while inside glass goes on to the environment and is flagged (coverage 0).
+
+Measured against ``refraction="traced", trace_depth=16`` (320x240, ``envmap="procedural"``,
+llvmpipe on 2 shared cores at load average 7-8, medians of 3, one run; CPU = process time):
+
+==============  ==============  ==============  ==============  ===========================
+scene           single          Davis & Wyman   layered         layered cost
+==============  ==============  ==============  ==============  ===========================
+knot            0.748           0.953           0.982           2339 ms wall (single 292)
+knot_absorbing  0.770           0.955           0.982           2568 ms wall (single 296)
+sphere_capsule  0.886           0.947           0.966           2274 ms wall (single 1218)
+==============  ==============  ==============  ==============  ===========================
+
+On the knot that is 8.0x the single interface's wall time and 9.1x its CPU time (876 / 96 ms),
+1.2x Davis & Wyman's, and a tenth of traced depth 4 (0.995, 22.7 s): the goal of five single
+frames is not met on llvmpipe. ``layered_depth=4, layered_pixels=4`` keeps 0.981 at 700 ms CPU.
 """
 from __future__ import annotations
 
