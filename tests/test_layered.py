@@ -121,3 +121,11 @@ def test_camera_inside_is_finite(gl):
     scene = sphere_scene(eye=(0.0, 0.0, 0.3), fov=90.0)
     img = glfx.render(scene, 48, 48, refraction="layered", **BASE)
     assert np.isfinite(img).all() and img.max() > 0.05
+
+
+def test_deterministic(gl):
+    """Fragments reach the lists in any order; the sorted layers, and so the image, do not depend on it."""
+    scene = scenes.builtin("sphere_capsule")
+    a = glfx.render(scene, 64, 48, refraction="layered", **BASE)
+    b = glfx.render(scene, 64, 48, refraction="layered", **BASE)
+    assert np.array_equal(a, b) and a.std() > 0.01

@@ -2,7 +2,7 @@
 // Sort each pixel's linked list (programs/layered_capture.frag) into the layered depth image of
 // multiple_refraction/layered.glsl: the LAYERED_LAYERS nearest crossings by eye distance, layer k
 // = (outward normal, object row), component k % 4 of layer K + k / 4 = the signed distance (0:
-// none). Insertion sort of at most LAYERED_LIST nodes per pixel.
+// none). Insertion sort of at most LAYERED_LIST nodes per pixel, in a total order (layered_after).
 layout(local_size_x = 8, local_size_y = 8) in;
 #ifndef LAYERED_LAYERS
 #error "LAYERED_LAYERS must be defined"
@@ -15,6 +15,17 @@ layout(std430, binding = 1) readonly buffer LayeredNodes { vec4 layered_nodes[];
 layout(rgba32f, binding = 0) writeonly uniform image2DArray u_layers_image;
 uniform ivec2 u_size;
 const uint LAYERED_END = 0xFFFFFFFFu;
+
+// Sort order: eye distance, then (for equal distances) front before back, object row, normal, so
+// that the result does not depend on the order fragments were appended in (deterministic output).
+bool layered_after(float ca, vec4 da, float cb, vec4 db) {
+    if (abs(ca) != abs(cb)) return abs(ca) > abs(cb);
+    if (ca != cb) return ca > cb;
+    if (da.w != db.w) return da.w > db.w;
+    if (da.x != db.x) return da.x > db.x;
+    if (da.y != db.y) return da.y > db.y;
+    return da.z > db.z;
+}
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, u_size))) return;
@@ -26,12 +37,12 @@ void main() {
     for (int guard = 0; guard < LAYERED_LIST && node != LAYERED_END; ++guard) {
         vec4 a = layered_nodes[2u * node], b = layered_nodes[2u * node + 1u];
         node = floatBitsToUint(b.x);
-        float t = abs(a.w);
-        if (n == LAYERED_LAYERS && t >= abs(c[LAYERED_LAYERS - 1])) continue;
+        vec4 d = vec4(a.xyz, b.y);
+        if (n == LAYERED_LAYERS && !layered_after(c[LAYERED_LAYERS - 1], data[LAYERED_LAYERS - 1], a.w, d)) continue;
         int j = min(n, LAYERED_LAYERS - 1);
-        while (j > 0 && abs(c[j - 1]) > t) { c[j] = c[j - 1]; data[j] = data[j - 1]; --j; }
+        while (j > 0 && layered_after(c[j - 1], data[j - 1], a.w, d)) { c[j] = c[j - 1]; data[j] = data[j - 1]; --j; }
         c[j] = a.w;
-        data[j] = vec4(a.xyz, b.y);
+        data[j] = d;
         n = min(n + 1, LAYERED_LAYERS);
     }
     for (int k = 0; k < LAYERED_LAYERS; ++k) imageStore(u_layers_image, ivec3(p, k), data[k]);
