@@ -191,10 +191,15 @@ def test_gsc_is_not_energy_conserving(gl):
 
 
 def test_gsc_uses_no_focusing_and_no_horizontal_travel(gl):
-    """The floor depth and the sun's direction do not change GSC's picture at all."""
+    """The floor depth does not change GSC's picture at all; the sun's direction does (issue 15:
+    the slide fixes the sun at the zenith; the reverse ray now follows the sun's in-water ray)."""
     a = C.WaterCaustics(POOL, 0.5, method="gsc").render(48, 48)
-    b = C.WaterCaustics(POOL, 3.0, method="gsc", light=LIGHTS["sun 35 deg"]).render(48, 48)
-    np.testing.assert_allclose(b, a * np.asarray(LIGHTS["sun 35 deg"].color), rtol=1e-6, atol=1e-7)
+    b = C.WaterCaustics(POOL, 3.0, method="gsc").render(48, 48)
+    np.testing.assert_allclose(b, a, rtol=1e-6, atol=1e-7)
+    sun = LIGHTS["sun 35 deg"]
+    c = C.WaterCaustics(POOL, 0.5, method="gsc", light=sun).render(48, 48) / np.asarray(sun.color)
+    assert 0.5 < c.mean() / a.mean() < 2.0, (c.mean(), a.mean())      # still lit: flat water sees the sun
+    assert np.abs(c - a).mean() > 0.1 * a.mean()                        # but another picture
 
 
 # ----------------------------------------------------------------------------- total internal reflection
@@ -221,7 +226,7 @@ def test_gsc_reverse_ray_can_undergo_tir():
     """Water to air (eta = 1.333) is totally reflected beyond 48.6 degrees of tilt: no sun."""
     crit = math.degrees(optics.critical_angle(C.N_WATER, 1.0))
     assert abs(crit - 48.6) < 0.05
-    angles = C.gsc_angle(tilted(np.array([crit - 0.5, crit + 0.5]), np.zeros(2)), C.N_WATER)
+    angles = C.gsc_angle(tilted(np.array([crit - 0.5, crit + 0.5]), np.zeros(2)), C.N_WATER, (0.0, 1.0, 0.0))
     assert angles[0] < math.pi / 2 - 0.1 and angles[1] == C.GSC_NO_SUN
 
 

@@ -250,14 +250,18 @@ def triangle_area_ratio(a0, b0, c0, a1, b1, c1, max_ratio):
     return np.where(cusp, m, A0 / np.where(cusp, 1.0, A1))
 
 
-def gsc_angle(N, eta):
-    """GSC's lookup angle: the vertical ray from the floor, refracted out of the water at a
-    surface of normal N, makes this angle with the vertical (radians).
+def gsc_angle(N, eta, s):
+    """GSC's lookup angle: the reverse ray from the floor, refracted out of the water at a surface
+    of normal N, makes this angle with the direction ``s`` toward the sun (radians).
+
+    The reverse ray goes up along the sun's ray refracted by flat water, reversed (``+Y`` for the
+    slide's zenith sun), so flat water sees the sun at angle 0 whatever its direction.
 
     The reverse ray travels up (I = +Y) through the downward normal -N with eta = n_water /
     n_air > 1, so it can be totally internally reflected (normal tilt > 48.6 degrees for
     water); then :data:`GSC_NO_SUN` (pi/2: it cannot see the sun) is returned. The angle is
-    ``atan(|T_xz|, T_y)``, accurate near 0 where ``acos(T_y)`` is not.
+    ``atan(|T x s|, T . s)``, accurate near 0 where ``acos(T . s)`` is not; for the slide's zenith
+    sun (``s = +Y``) that is ``atan(|T_xz|, T_y)``.
 
     Parameters
     ----------
@@ -265,16 +269,21 @@ def gsc_angle(N, eta):
         Upward surface normal.
     eta : array_like (...), float64, > 0
         n_water / n_air (1.333).
+    s : array_like (..., 3), float64, unit
+        Toward the sun: ``-Light.direction``.
 
     Returns
     -------
-    ndarray (...), float64, radians in [0, pi/2].
+    ndarray (...), float64, radians in [0, pi] (pi/2 under total internal reflection).
     """
     N = _f64(N)
-    up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), N.shape)
-    T = optics.refract(up, -N, np.broadcast_to(_f64(eta), N.shape[:-1]))
+    eta = np.broadcast_to(_f64(eta), N.shape[:-1])
+    s = np.broadcast_to(_f64(s), N.shape)
+    flat = np.broadcast_to(np.array([0.0, 1.0, 0.0]), N.shape)
+    up = -optics.refract(-s, flat, 1.0 / eta)          # the sun's in-water ray over flat water, reversed
+    T = optics.refract(up, -N, eta)
     total_internal_reflection = np.all(T == 0.0, axis=-1)
-    angle = np.arctan2(np.hypot(T[..., 0], T[..., 2]), T[..., 1])
+    angle = np.arctan2(np.linalg.norm(np.cross(T, s), axis=-1), np.sum(T * s, axis=-1))
     return np.where(total_internal_reflection, GSC_NO_SUN, angle)
 
 

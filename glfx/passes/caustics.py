@@ -219,7 +219,8 @@ def run_caustics_gsc(frame, p):
     x0, z0, L = pool.patch
     frame.res[p.reads[0]].use(0)
     _draw_map(frame, p, {**_common(pool), "u_source": (x0, z0, L, L), "u_sun": 0,
-                         "u_sun_max_angle": _sun_max_angle(pool), "u_sun_texels": float(SUN_TEXELS)},
+                         "u_sun_max_angle": _sun_max_angle(pool), "u_sun_texels": float(SUN_TEXELS),
+                         "u_light_dir": np.asarray(pool.light_dir), "u_depth": float(pool.depth)},
               p.params["grid"], blend=False)
 
 

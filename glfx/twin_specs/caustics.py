@@ -118,17 +118,21 @@ _TRIANGLE_LABELS, _triangle_hard = table([
 def _gsc_angle_sample(rng, n):
     tilt = rng.uniform(0.0, 70.0, n)
     tilt = np.where(np.abs(tilt - 48.6) < 1.0, tilt - 2.0, tilt)   # the critical angle's sqrt(k ~ 0)
-    return {"N": f32(_tilted(tilt, rng.uniform(0.0, 360.0, n))), "eta": f32(np.full(n, N_WATER))}
+    sun = np.where(rng.uniform(size=n) < 0.5, 0.0, rng.uniform(0.0, 60.0, n))    # half at the zenith
+    return {"N": f32(_tilted(tilt, rng.uniform(0.0, 360.0, n))), "eta": f32(np.full(n, N_WATER)),
+            "s": f32(_tilted(sun, rng.uniform(0.0, 360.0, n)))}
 
 
 _GSC_ANGLE_LABELS, _gsc_angle_hard = table([
-    ("flat water: 0", (0, 1, 0), N_WATER),
-    ("small tilt 0.5 deg: about 0.17 deg", tuple(_tilted(0.5, 0.0)), N_WATER),
-    ("tilt 30 deg", tuple(_tilted(30.0, 120.0)), N_WATER),
-    ("tilt 47 deg, just below critical", tuple(_tilted(47.0, 0.0)), N_WATER),
-    ("tilt 50 deg: total internal reflection, pi/2", tuple(_tilted(50.0, 0.0)), N_WATER),
-    ("index matched: 0", tuple(_tilted(20.0, 0.0)), 1.0),
-], ("N", "eta"))
+    ("flat water: 0", (0, 1, 0), N_WATER, (0, 1, 0)),
+    ("small tilt 0.5 deg: about 0.17 deg", tuple(_tilted(0.5, 0.0)), N_WATER, (0, 1, 0)),
+    ("tilt 30 deg", tuple(_tilted(30.0, 120.0)), N_WATER, (0, 1, 0)),
+    ("tilt 47 deg, just below critical", tuple(_tilted(47.0, 0.0)), N_WATER, (0, 1, 0)),
+    ("tilt 50 deg: total internal reflection, pi/2", tuple(_tilted(50.0, 0.0)), N_WATER, (0, 1, 0)),
+    ("index matched: 0", tuple(_tilted(20.0, 0.0)), 1.0, (0, 1, 0)),
+    ("sun 35 deg, flat water: 0", (0, 1, 0), N_WATER, tuple(_tilted(35.0, 20.0))),
+    ("sun 35 deg, normal tilted toward it", tuple(_tilted(10.0, 20.0)), N_WATER, tuple(_tilted(35.0, 20.0))),
+], ("N", "eta", "s"))
 
 
 def _gsc_sun_sample(rng, n):
