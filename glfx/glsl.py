@@ -80,6 +80,11 @@ CHECKED_BY_IMAGE = {
     "diffuse_irradiance": "tests/test_scenes_opaque.py: a diffuse sphere against glfx.envmap_irradiance.diffuse_radiance",
     "diffuse_lit": "tests/test_scenes_opaque.py: a checker plane against glfx.envmap_irradiance.diffuse_radiance",
     "trace_diffuse": "tests/test_scenes_opaque.py: through index-matched traced glass, the plane as drawn directly",
+    "layered_ior": "tests/test_layered.py: glass seen through glass against traced",
+    "layered_normal": "tests/test_layered.py: layered against traced",
+    "layered_sample_ior": "tests/test_layered.py: layered against traced",
+    "layered_environment": "tests/test_layered.py: white furnace",
+    "layered_hidden": "tests/test_layered.py: layered against traced (an occluded fragment skips its march)",
 }
 
 BATCH = 1 << 20
