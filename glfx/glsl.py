@@ -72,6 +72,13 @@ CHECKED_BY_IMAGE = {
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_eye_segment": "tests/test_multiple_refraction.py: camera inside absorbing glass",
     "trace_eye_weight": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+    "trace_medium": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
+    "trace_medium_bit": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
+    "trace_medium_row": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
+    "trace_medium_ior": "tests/test_nested_media.py: air bubble in glass; index-matched sphere vanishes",
+    "trace_medium_sigma": "tests/test_nested_media.py: sphere in sphere (each medium absorbs with its sigma)",
+    "trace_eye_media": "tests/test_multiple_refraction.py: camera inside absorbing glass",
+    "trace_through_media": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
 }
 
 BATCH = 1 << 20

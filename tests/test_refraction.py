@@ -264,11 +264,17 @@ def test_outside_index_reaches_the_surface_pass():
 
 def test_tracer_refracts_with_the_index_around_the_object(gl):
     """An index-matched ball inside the water vanishes in the traced render (n1 = n2 at its
-    surface); the same ball taken to be in air (no ``inside``) refracts visibly."""
+    surface); a ball of another index refracts visibly. The tracer keeps a set of media per ray
+    (nested dielectrics, tests/test_nested_media.py), so the water around the ball is found along
+    the ray whether or not ``inside`` is declared: ``inside`` ranks the media where they overlap
+    (the ball, inside the water, wins). (Before the medium stack an undeclared ball was taken to
+    be in air even where it lies within the water, and refracted visibly.)"""
     opts = dict(refraction="traced", trace_depth=16, envmap="procedural", dynamic_cube="off")
     cube_only = glfx.Scene(camera=_nested().camera, objects=[_nested().objects[0]])
     alone = glfx.render(cube_only, 48, 48, **opts)
     matched = glfx.render(_nested(inside=True), 48, 48, **opts)
-    in_air = glfx.render(_nested(inside=False), 48, 48, **opts)
+    undeclared = glfx.render(_nested(inside=False), 48, 48, **opts)
+    glass_ball = glfx.render(_nested(inner_ior=1.5, inside=True), 48, 48, **opts)
     assert metrics.rmse(matched, alone) < 0.02 * float(np.mean(alone))
-    assert metrics.rmse(in_air, alone) > 10 * metrics.rmse(matched, alone)
+    assert metrics.rmse(undeclared, alone) < 0.02 * float(np.mean(alone))
+    assert metrics.rmse(glass_ball, alone) > 10 * metrics.rmse(matched, alone)

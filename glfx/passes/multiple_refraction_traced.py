@@ -9,9 +9,17 @@ branching to ``trace_depth`` interfaces, absorption along every inside segment, 
 at the end. At the depth limit the remaining weight goes on to the environment, so the white
 furnace holds. Its float64 twin is :func:`glfx.reference.trace_glass`.
 
+Nested and touching media (``Object(..., inside=other)``): each ray carries the set of glass
+media it is inside, a 64-bit mask over medium ranks (:func:`medium_ranks`: nesting depth, then
+index; Schmidt & Budge 2002), and travels in the one of highest rank; every crossing refracts with
+n_before / n_after, a crossing that leaves the index unchanged is passed straight through, and
+each segment absorbs with its own medium's sigma. Touching media: let the inner one (the liquid)
+overlap its container (the glass) slightly; its higher rank makes its surface the interface.
+
 Buffers (std430, bindings :data:`BINDINGS`): nodes (2 vec4 each), triangles (6 vec4 each) and
-objects (2 vec4 each: index of refraction and kind, then absorption or colour). They are cached
-per context by the scene's geometry; the object table is rebuilt every frame (it is tiny).
+objects (2 vec4 each: index of refraction, kind, index around it, medium rank; then absorption or
+colour, and the row of the object of that rank). They are cached per context by the scene's
+geometry; the object table is rebuilt every frame (it is tiny).
 """
 from __future__ import annotations
 
@@ -34,6 +42,8 @@ EPSILON = 1e-4
 BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
 TRACE_DEPTH = Option("trace_depth", 8, low=1, high=32, kind=int, doc="bounce depth of the traced reference")
 KINDS = {Glass: 0, Mirror: 1, Diffuse: 2}
+MAX_MEDIA = 64
+"""Glass objects a ray can be inside at once (a uvec2 bit mask of medium ranks in traced.glsl)."""
 
 
 # ----------------------------------------------------------------------------- BVH (numpy)
@@ -169,10 +179,51 @@ def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
     return nodes.reshape(-1, 4), tris.reshape(-1, 4), {"triangles": len(p), "nodes": len(lo), "depth": depth}
 
 
+def medium_ranks(scene) -> dict:
+    """Each Glass object's medium rank (nested dielectrics by priority, Schmidt & Budge 2002):
+    nesting depth first (an object inside another outranks it), then the object's index.
+
+    Returns
+    -------
+    dict
+        object index -> rank in 0 .. 63 (opaque objects have none).
+
+    Raises
+    ------
+    ValueError
+        More than 64 Glass objects (a ray's media are a 64-bit mask in traced.glsl).
+    """
+    glass = [k for k, o in enumerate(scene.objects) if isinstance(o.material, Glass)]
+    if len(glass) > MAX_MEDIA:
+        raise ValueError(f"the traced mode tracks at most {MAX_MEDIA} glass media per ray; the scene has "
+                         f"{len(glass)} Glass objects: merge some into one mesh")
+
+    def depth(k):
+        n, c = 0, scene.container(k)
+        while c is not None:
+            n, c = n + 1, scene.container(c)
+        return n
+    return {k: r for r, k in enumerate(sorted(glass, key=lambda k: (depth(k), k)))}
+
+
+def outside_media(scene, index) -> tuple:
+    """The uvec2 rank mask of the media around object ``index`` (its containers, transitively)."""
+    ranks, mask, c = medium_ranks(scene), 0, scene.container(index)
+    while c is not None:
+        mask |= 1 << ranks[c] if c in ranks else 0
+        c = scene.container(c)
+    return mask & 0xFFFFFFFF, mask >> 32
+
+
 def object_table(scene) -> np.ndarray:
-    """(2K, 4) float32 rows per object: (ior at the d line, kind, index of the medium around it, 0),
-    (sigma or colour, 0)."""
+    """(2K, 4) float32 rows per object k: (ior at the d line, kind, index of the medium around it,
+    medium rank or -1), (sigma or colour, the row of the object of rank k); integers as float bits."""
     rows = np.zeros((len(scene.objects), 2, 4), np.float32)
+    ranks = medium_ranks(scene)
+    rank_bits = np.full(len(scene.objects), -1, np.int32)
+    row_of_rank = np.zeros(len(scene.objects), np.int32)
+    for k, r in ranks.items():
+        rank_bits[k], row_of_rank[r] = r, k
     for k, o in enumerate(scene.objects):
         m = o.material
         kind = next((v for cls, v in KINDS.items() if isinstance(m, cls)), None)
@@ -180,6 +231,8 @@ def object_table(scene) -> np.ndarray:
             raise ValueError(f"the traced mode cannot trace object {k}'s material {type(m).__name__}")
         rows[k, 0, :3] = (m.ior_d if kind == 0 else 1.0, kind, scene.outside_ior(k))
         rows[k, 1, :3] = m.sigma() if kind == 0 else m.color
+    rows[:, 0, 3] = rank_bits.view(np.float32)
+    rows[:, 1, 3] = row_of_rank.view(np.float32)
     return rows.reshape(-1, 4)
 
 
@@ -205,7 +258,8 @@ class TracedEffect(Effect):
                 "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK}
 
     def params(self, scene, index, obj, opts):
-        return {"u_trace_self": index, "u_trace_epsilon": EPSILON * scene_size(scene)}
+        return {"u_trace_self": index, "u_trace_epsilon": EPSILON * scene_size(scene),
+                "u_trace_outside": outside_media(scene, index)}
 
     def object_passes(self, scene, index, obj, opts):
         n = sum(len(o.mesh.faces) for o in scene.objects)

@@ -5,15 +5,15 @@ compare what the GPU renders against these functions (PHYSICS.md sections 5, 6 a
 """
 
 from .rays import camera_basis, camera_rays, fresnel_exact, reflect, refract
-from .sphere import (descartes_deviation, glass_sphere, sphere_exit_direction, sphere_image,
+from .sphere import (concentric_spheres, descartes_deviation, glass_sphere, sphere_exit_direction, sphere_image,
                      wyman_distance_error)
 from .thickness import raycast_layers, raycast_thickness, ray_hits, sphere_chord, thickness_image
-from .multiple_refraction import first_hits, trace_glass
+from .multiple_refraction import first_hits, trace_glass, trace_media, trace_scene
 
 __all__ = [
     "camera_basis", "camera_rays", "fresnel_exact", "reflect", "refract",
-    "descartes_deviation", "glass_sphere", "sphere_exit_direction", "sphere_image",
+    "concentric_spheres", "descartes_deviation", "glass_sphere", "sphere_exit_direction", "sphere_image",
     "wyman_distance_error",
     "raycast_layers", "raycast_thickness", "ray_hits", "sphere_chord", "thickness_image",
-    "first_hits", "trace_glass",
+    "first_hits", "trace_glass", "trace_media", "trace_scene",
 ]

@@ -20,7 +20,7 @@ import numpy as np
 from .rays import camera_rays, fresnel_exact, normalize, reflect, refract
 from .thickness import as_rays
 
-__all__ = ["glass_sphere", "sphere_image", "sphere_exit_direction", "descartes_deviation",
+__all__ = ["glass_sphere", "sphere_image", "sphere_exit_direction", "descartes_deviation", "concentric_spheres",
            "wyman_distance_error"]
 
 
@@ -258,3 +258,100 @@ def wyman_distance_error(theta_i_deg, n=1.5):
     estimate = ratio * np.cos(theta_i) + (1.0 - ratio)
     true = np.cos(theta_t)
     return (true - estimate) / true
+
+
+def concentric_spheres(origins, dirs, env, radii, iors, sigmas=None, centre=(0.0, 0.0, 0.0), max_depth=8,
+                       min_weight=1e-6):
+    """Exact float64 ray cast through nested concentric spheres (the nested-media oracle).
+
+    Layer j is the ball of radius ``radii[j]`` minus the ball of ``radii[j + 1]`` (the last is a
+    full ball), of index ``iors[j]`` and absorption ``sigmas[j]``; outside is air (n = 1). Hit
+    distances come from the ray-sphere quadratic, each interface splits by exact Fresnel and
+    Snell's law with n1 / n2 of the two layers (R = 1 under TIR), every segment absorbs with its
+    layer's sigma, an interface of equal indices is passed straight through, and after
+    ``max_depth`` interfaces (or below ``min_weight``) the rest goes on to the environment, as
+    :func:`glfx.reference.trace_media` counts them.
+
+    Parameters
+    ----------
+    origins, dirs : array_like, shape (..., 3)
+        Rays (origins outside the outer sphere), directions normalised here.
+    env : callable
+        ``env(d)`` (m, 3) unit directions to (m, 3) linear RGB radiance.
+    radii : sequence of float
+        Strictly decreasing, > 0.
+    iors : sequence of float
+        One index per layer, > 0.
+    sigmas : sequence of (r, g, b), optional
+        Absorption per layer, 1 / world units, >= 0 (default 0).
+    centre : (3,) float
+    max_depth : int, default 8
+    min_weight : float, default 1e-6
+
+    Returns
+    -------
+    ndarray, shape (..., 3), float64
+    """
+    radii = np.asarray(radii, np.float64)
+    n_layer = np.concatenate([[1.0], np.asarray(iors, np.float64)])          # by region + 1
+    L = len(radii)
+    sig = np.zeros((L, 3)) if sigmas is None else np.asarray(sigmas, np.float64).reshape(L, 3)
+    sig = np.vstack([np.zeros((1, 3)), sig])
+    if L == 0 or len(n_layer) != L + 1 or np.any(np.diff(radii) >= 0) or radii[-1] <= 0 or np.any(n_layer <= 0):
+        raise ValueError(f"need decreasing radii > 0 and one index > 0 per layer; got {radii}, {iors}")
+    origins, dirs, shape = as_rays(origins, dirs)
+    c = np.asarray(centre, np.float64)
+    out = np.zeros((len(dirs), 3))
+    o, d, w = origins, dirs, np.ones((len(dirs), 3))
+    pix, region = np.arange(len(dirs)), np.full(len(dirs), -1)
+    depth = np.zeros(len(dirs), np.int64)
+
+    def finish(m):
+        np.add.at(out, pix[m], w[m] * env(d[m]))
+
+    for _ in range(100000):
+        if len(pix) == 0:
+            break
+        oc = o - c
+        b = np.einsum("ij,ij->i", oc, d)
+        inner = np.minimum(region + 1, L - 1)
+        disc_in = b * b - (np.einsum("ij,ij->i", oc, oc) - radii[inner] ** 2)
+        t_in = -b - np.sqrt(np.maximum(disc_in, 0.0))
+        go_in = (region + 1 < L) & (disc_in > 0.0) & (t_in > 0.0)
+        outer = np.maximum(region, 0)
+        disc_out = b * b - (np.einsum("ij,ij->i", oc, oc) - radii[outer] ** 2)
+        t_out = -b + np.sqrt(np.maximum(disc_out, 0.0))
+        hit = go_in | (region >= 0)
+        t = np.where(go_in, t_in, t_out)
+        w = w * np.exp(-np.where(hit, t, 0.0)[:, None] * sig[region + 1])
+        miss = ~hit
+        finish(miss)
+        keep = hit
+        o, d, w, pix, region, depth, t, go_in = (a[keep] for a in (o, d, w, pix, region, depth, t, go_in))
+        P = o + t[:, None] * d
+        N = normalize(P - c)
+        N_inc = np.where(go_in[:, None], N, -N)
+        far = np.where(go_in, region + 1, region - 1)
+        n1, n2 = n_layer[region + 1], n_layer[far + 1]
+        through = n1 == n2
+        real = ~through
+        stop = real & ((depth >= max_depth) | (w.max(axis=1) < min_weight))
+        finish(stop)
+        cos_i = np.clip(-np.einsum("ij,ij->i", d, N_inc), 0.0, 1.0)
+        R = fresnel_exact(cos_i, n1, n2)
+        T, tir = refract(d, N_inc, n1 / n2)
+        R = np.where(tir, 1.0, R)
+        eps = 1e-9 * radii[0]
+        split = real & ~stop
+        refl_o, refl_d = P[split] + eps * N_inc[split], reflect(d[split], N_inc[split])
+        tr = split & (R < 1.0)
+        pas = through
+        new_o = np.concatenate([refl_o, P[tr] - eps * N_inc[tr], P[pas] - eps * N_inc[pas]])
+        new_d = np.concatenate([refl_d, normalize(T[tr]), d[pas]])
+        new_w = np.concatenate([w[split] * R[split, None], w[tr] * (1.0 - R[tr, None]), w[pas]])
+        new_pix = np.concatenate([pix[split], pix[tr], pix[pas]])
+        new_region = np.concatenate([region[split], far[tr], far[pas]])
+        new_depth = np.concatenate([depth[split] + 1, depth[tr] + 1, depth[pas]])
+        alive = new_w.max(axis=1) > 0.0
+        o, d, w, pix, region, depth = (a[alive] for a in (new_o, new_d, new_w, new_pix, new_region, new_depth))
+    return out.reshape(shape + (3,))

@@ -1,16 +1,23 @@
 // Whitted 1980, "An improved illumination model for shaded display" (CACM 23(6)): the refracted
 // and reflected rays are traced through the scene's triangles, split by exact Fresnel at every
 // interface, w -> R w along reflect(d, N) and (1 - R) w along refract(d, N, n1 / n2) (R = 1 under
-// TIR), with absorption w *= exp(-sigma t) on every segment inside glass. After TRACE_DEPTH
-// interfaces, or below TRACE_MIN_WEIGHT, the remaining weight goes on to the environment, so a
-// white environment gives exactly 1. The stronger branch is followed; the weaker waits on a stack
-// of TRACE_STACK rays (when it is full the weaker goes straight to the environment).
-// Each ray reads the environment at its exact direction (mip level 0): a point-sampled reference.
-// Inside or outside is decided by the geometric normal (dot(d, Ng) > 0 leaves the object hit), and
-// an interface refracts with the object's index and the index of the medium around it (the
-// table's third column: glfx.Scene.outside_ior, air unless the object is inside another one);
-// objects must not overlap. Mirrors reflect with their colour; diffuse objects end a path with
-// the surface pass's diffuse shading.
+// TIR), with absorption w *= exp(-sigma t) on every segment, sigma of the medium it crosses.
+// After TRACE_DEPTH interfaces, or below TRACE_MIN_WEIGHT, the remaining weight goes on to the
+// environment, so a white environment gives exactly 1. The stronger branch is followed; the
+// weaker waits on a stack of TRACE_STACK rays (when it is full the weaker goes straight to the
+// environment). Each ray reads the environment at its exact direction (mip level 0).
+// Nested and touching media by priority (Schmidt & Budge 2002, "Simple nested dielectrics in ray
+// traced images", JGT 7(2)): each ray carries the set of media it is inside (a bit mask over
+// ranks; rank = nesting depth, then object index, so an object inside another wins); it travels
+// in the medium of highest rank, and a surface is an interface only where crossing it changes
+// that medium: n1 = index before, n2 = after (air = 1). A surface that leaves the index unchanged
+// (a lower-ranked object's, or eta = 1) is passed straight through and does not count toward
+// TRACE_DEPTH. Touching media (wine against its glass): model the liquid overlapping slightly into
+// the glass wall; in the overlap the liquid (inside the glass, so higher rank) wins, the interface
+// is the liquid's own surface with n_liquid / n_glass, and no crack of air opens between them.
+// Inside or outside of an object is decided by the geometric normal (dot(d, Ng) > 0 leaves it).
+// Mirrors reflect with their colour; diffuse objects end a path with the surface pass's diffuse
+// shading.
 #include "multiple_refraction/bvh.glsl"
 #ifndef TRACE_DEPTH
 #define TRACE_DEPTH 8
@@ -21,9 +28,11 @@
 #ifndef TRACE_MIN_WEIGHT
 #define TRACE_MIN_WEIGHT 1e-4
 #endif
-// per object row k: trace_objects[2k] = (ior, kind, outside ior, 0), trace_objects[2k+1] = (sigma or colour, 0)
+// per object row k: trace_objects[2k] = (ior, kind, outside ior, its medium rank, -1 if opaque),
+// trace_objects[2k+1] = (sigma or colour, row of the object of rank k); integers in w as float bits
 layout(std430, binding = 7) readonly buffer TraceObjects { vec4 trace_objects[]; };
 uniform int u_trace_self;         // the row of the object being shaded
+uniform uvec2 u_trace_outside;    // media around it: its containers' rank bits
 uniform float u_trace_epsilon;    // spawn offset along the geometric normal, world units
 
 const int TRACE_GLASS = 0;
@@ -35,6 +44,7 @@ struct TraceRay {
     vec3 d;
     vec3 w;         // RGB weight
     int depth;      // interfaces met so far
+    uvec2 media;    // bit r: inside the medium of rank r (ranks 32..63 in .y)
 };
 
 float g_trace_self_ior = 1.5;     // this dispersion sample's index for the object being shaded
@@ -42,6 +52,19 @@ float g_trace_self_ior = 1.5;     // this dispersion sample's index for the obje
 float trace_max(vec3 w) { return max(w.x, max(w.y, w.z)); }
 
 vec3 trace_environment(vec3 d) { return environment_lod(d, 0.0); }
+
+// The medium a ray travels in: the highest rank of its mask, -1 for the scene's air.
+int trace_medium(uvec2 media) { return media.y != 0u ? 32 + findMSB(media.y) : findMSB(media.x); }
+uvec2 trace_medium_bit(int rank) {
+    return rank < 0 ? uvec2(0u) : rank < 32 ? uvec2(1u << uint(rank), 0u) : uvec2(0u, 1u << uint(rank - 32));
+}
+int trace_medium_row(int rank) { return floatBitsToInt(trace_objects[2 * rank + 1].w); }
+float trace_medium_ior(int rank) {
+    if (rank < 0) return 1.0;
+    int row = trace_medium_row(rank);
+    return row == u_trace_self ? g_trace_self_ior : trace_objects[2 * row].x;
+}
+vec3 trace_medium_sigma(int rank) { return rank < 0 ? vec3(0.0) : trace_objects[2 * trace_medium_row(rank) + 1].xyz; }
 
 // Fresnel split about normal N on the incident side (exact, unpolarised).
 void trace_scatter(vec3 d, vec3 N, float n1, float n2, out float R, out vec3 r, out vec3 t) {
@@ -62,9 +85,9 @@ void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float
 
 // Advance r to its next interface. False when r has ended (its radiance added to `color`);
 // otherwise r is the stronger child and `weak` the other one (weight 0 when there is none).
-// `inside` adds up the lengths of r's segments inside glass.
+// `inside` adds up the lengths of r's segments inside a medium other than air.
 bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout float inside) {
-    weak = TraceRay(r.o, r.d, vec3(0.0), r.depth);
+    weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media);
     if (trace_max(r.w) < TRACE_MIN_WEIGHT) {
         color += r.w * trace_environment(r.d);
         return false;
@@ -74,6 +97,11 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         color += r.w * trace_environment(r.d);
         return false;
     }
+    int before = trace_medium(r.media);
+    if (before >= 0) {
+        r.w *= exp(-min(trace_medium_sigma(before) * h.t, vec3(80.0)));
+        inside += h.t;
+    }
     int j = 6 * h.tri;
     int row = 2 * floatBitsToInt(trace_tris[j].w);
     vec4 m0 = trace_objects[row], m1 = trace_objects[row + 1];
@@ -81,15 +109,24 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
     vec3 Ng = normalize(cross(trace_tris[j + 1].xyz, trace_tris[j + 2].xyz));
     vec3 P = r.o + h.t * r.d;
     bool leaving = dot(r.d, Ng) > 0.0;
-    if (leaving && kind == TRACE_GLASS) {
-        r.w *= exp(-min(m1.xyz * h.t, vec3(80.0)));
-        inside += h.t;
+    vec3 Ng_inc = leaving ? -Ng : Ng;
+    uvec2 bit = trace_medium_bit(floatBitsToInt(m0.w));
+    uvec2 media_after = leaving ? r.media & ~bit : r.media | bit;
+    int after = trace_medium(media_after);
+    float n1 = trace_medium_ior(before), n2 = trace_medium_ior(after);
+    if (kind == TRACE_GLASS && n1 == n2) {       // no index change: straight on, not counted
+        float past = u_trace_epsilon / max(abs(dot(r.d, Ng)), 0.1);    // along d: the ray's line is kept
+        if (after >= 0) {                                               // and the step absorbed
+            r.w *= exp(-min(trace_medium_sigma(after) * past, vec3(80.0)));
+            inside += past;
+        }
+        r = TraceRay(P + past * r.d, r.d, r.w, r.depth, media_after);
+        return true;
     }
     if (r.depth >= TRACE_DEPTH) {
         color += r.w * trace_environment(r.d);
         return false;
     }
-    vec3 Ng_inc = leaving ? -Ng : Ng;
     vec3 Ns = (1.0 - h.uv.x - h.uv.y) * trace_tris[j + 3].xyz + h.uv.x * trace_tris[j + 4].xyz
             + h.uv.y * trace_tris[j + 5].xyz;
     Ns = dot(Ns, Ns) > 1e-16 ? normalize(Ns) : Ng;
@@ -99,15 +136,14 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         return false;
     }
     if (kind == TRACE_MIRROR) {
-        r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1);
+        r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1, r.media);
         return true;
     }
-    float n = row == 2 * u_trace_self ? g_trace_self_ior : m0.x, n_out = m0.z;
     float R;
     vec3 dr, dt;
-    trace_split(r.d, Ng_inc, Ns_inc, leaving ? n : n_out, leaving ? n_out : n, R, dr, dt);
-    TraceRay refl = TraceRay(P + u_trace_epsilon * Ng_inc, dr, r.w * R, r.depth + 1);
-    TraceRay refr = TraceRay(P - u_trace_epsilon * Ng_inc, dt, r.w * (1.0 - R), r.depth + 1);
+    trace_split(r.d, Ng_inc, Ns_inc, n1, n2, R, dr, dt);
+    TraceRay refl = TraceRay(P + u_trace_epsilon * Ng_inc, dr, r.w * R, r.depth + 1, r.media);
+    TraceRay refr = TraceRay(P - u_trace_epsilon * Ng_inc, dt, r.w * (1.0 - R), r.depth + 1, media_after);
     bool reflection_stronger = R >= 0.5;
     weak = reflection_stronger ? refr : refl;
     r = reflection_stronger ? refl : refr;
@@ -143,35 +179,47 @@ vec3 trace_strongest(TraceRay r, out float inside) {
     return r.d;
 }
 
-// A back face of the shaded object seen first: the camera is inside, and the segment from the
-// eye to P is inside glass too (as glfx.reference.trace_glass counts it).
-float trace_eye_segment(vec3 P) { return gl_FrontFacing ? 0.0 : distance(P, u_eye); }
+// The media at the eye: those around the shaded object, and the object's own when a back face is
+// seen first (the camera is inside it). The segment from the eye to P absorbs in the top one (as
+// glfx.reference.trace_media counts it).
+uvec2 trace_eye_media() {
+    uvec2 around = u_trace_outside;
+    return gl_FrontFacing ? around : around | trace_medium_bit(floatBitsToInt(trace_objects[2 * u_trace_self].w));
+}
+float trace_eye_segment(vec3 P) { return trace_medium(trace_eye_media()) >= 0 ? distance(P, u_eye) : 0.0; }
 vec3 trace_eye_weight(vec3 P) {
-    return exp(-min(trace_objects[2 * u_trace_self + 1].xyz * trace_eye_segment(P), vec3(80.0)));
+    return exp(-min(trace_medium_sigma(trace_medium(trace_eye_media())) * trace_eye_segment(P), vec3(80.0)));
+}
+// The media past the shaded object's surface (the refracted ray's).
+uvec2 trace_through_media() {
+    return trace_eye_media() ^ trace_medium_bit(floatBitsToInt(trace_objects[2 * u_trace_self].w));
 }
 
 // This dispersion sample's index of the shaded object, from the surface pass's eta = n1 / n2 and
-// the index around the object (entering: n1 is the outside; leaving: n2 is).
+// the index around the object (entering: n1 is the outside; leaving: n2 is). Within float32
+// rounding of the table's index it is that index, so that an index-matched neighbour stays
+// index-matched (n1 == n2 exactly, passed straight through).
 float trace_sample_ior(float eta) {
-    float n_out = trace_objects[2 * u_trace_self].z;
-    return gl_FrontFacing ? n_out / eta : eta * n_out;
+    float n_out = trace_objects[2 * u_trace_self].z, n = trace_objects[2 * u_trace_self].x;
+    float sample_ior = gl_FrontFacing ? n_out / eta : eta * n_out;
+    return abs(sample_ior - n) <= 1e-6 * n ? n : sample_ior;
 }
 
 // Absorption is applied segment by segment above, so glass.glsl gets path_length = 0.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
     path_length = 0.0;
-    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1));
+    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media()));
 }
 
 vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
     g_trace_self_ior = trace_objects[2 * u_trace_self].x;
-    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1));
+    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media()));
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
-    vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1), path_length);
+    vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1, trace_through_media()), path_length);
     path_length += trace_eye_segment(P);
     return e;
 }
