@@ -162,3 +162,22 @@ def test_white_furnace_with_nested_media(gl):
     studio = glfx.render(_scene(objects), SIZE, SIZE, **OPTS)
     background = glfx.render(_scene([]), SIZE, SIZE, **OPTS)
     assert (np.abs(studio - background).max(-1) > 0.02).mean() > 0.3   # the objects are drawn (measured 0.64)
+
+
+# ----------------------------------------------------------------------------- the depth from the scene
+
+def test_trace_depth_auto_follows_the_scene():
+    one = _scene([glfx.Object(meshes.sphere(1.0, 2), GLASS)])
+    two = _nested(GLASS, WATER)
+    mirror = glfx.Object(meshes.box(0.5), glfx.Mirror(), transform=glfx.scenes.translate(3.0, 0, 0))
+    three = _scene(two.objects + [mirror])
+
+    def depth(scene, **kw):
+        p = glfx.plan(scene, refraction="traced", **kw)
+        return p.find("surface")[0].defines["TRACE_DEPTH"], p.explain()
+    assert depth(one)[0] == 8 and "trace_depth auto = 8: 1 glass object(s)" in depth(one)[1]
+    assert depth(two)[0] == 16 and depth(three)[0] == 18
+    assert depth(two, trace_depth=5)[0] == 5 and "trace_depth = 5" in depth(two, trace_depth=5)[1]
+    assert depth(two, trace_depth="auto")[0] == 16
+    with pytest.raises(ValueError, match="trace_depth"):
+        glfx.plan(two, refraction="traced", trace_depth="deep")

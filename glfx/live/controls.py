@@ -79,6 +79,9 @@ def option_controls(options: dict, names=None) -> list:
         key = f"option:{name}"
         if opt.choices is not None:
             out.append(Control(key, name, "choice", value, tuple(opt.choices), doc=opt.doc))
+        elif getattr(opt, "auto", False):      # "auto" or a number (trace_depth)
+            out.append(Control(key, name, "choice", value, ("auto",) + _steps(opt.low, opt.high, opt.low),
+                               doc=opt.doc))
         elif opt.kind is int and opt.low is not None and opt.high is not None and opt.high - opt.low > 32:
             out.append(Control(key, name, "steps", int(value), _steps(opt.low, opt.high, opt.default), opt.low,
                                opt.high, doc=opt.doc))

@@ -23,6 +23,8 @@ geometry; the object table is rebuilt every frame (it is tiny).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..materials import Diffuse, Glass, Mirror
@@ -40,7 +42,56 @@ MIN_WEIGHT = 1e-4
 EPSILON = 1e-4
 """Spawn offset along the normal, as a fraction of the scene's size (float32 hits err ~1e-6)."""
 BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
-TRACE_DEPTH = Option("trace_depth", 8, low=1, high=32, kind=int, doc="bounce depth of the traced reference")
+DEPTH_PER_GLASS = 8
+"""Interfaces per Glass object a ray can cross, for ``trace_depth="auto"``."""
+DEPTH_PER_MIRROR = 2
+
+
+@dataclass(frozen=True)
+class DepthOption(Option):
+    """An int option that is ``"auto"`` by default (chosen from the scene)."""
+    auto: bool = True
+
+    def check(self, value):
+        if isinstance(value, str) and value == "auto":
+            return value
+        if isinstance(value, str) and value.isdigit():      # a choice control or the command line
+            value = int(value)
+        return Option.check(self, value)
+
+
+TRACE_DEPTH = DepthOption("trace_depth", "auto", low=1, high=32, kind=int,
+                          doc="bounce depth of the traced reference; 'auto': 8 per glass object and 2 per "
+                              "mirror in the scene, in 8 .. 32")
+
+
+def auto_trace_depth(scene) -> tuple:
+    """``trace_depth="auto"``: enough interfaces for the transmissive objects a ray can cross.
+
+    A path through k convex glass objects meets 2k interfaces, and each object adds internal
+    reflections (and TIR chains) that carry weight onward: :data:`DEPTH_PER_GLASS` = 8 per glass
+    object (one object: 8, as before; the sphere in front of an absorbing capsule needs 16, where
+    depth 8 leaves +2.2 % red, issue 13) and :data:`DEPTH_PER_MIRROR` per mirror, within the
+    option's range 8 .. 32. Weight below ``MIN_WEIGHT`` is pruned, so a deep limit costs only
+    where weight is left.
+
+    Returns
+    -------
+    depth : int
+    why : str
+        The count, for the plan.
+    """
+    glass = sum(isinstance(o.material, Glass) for o in scene.objects)
+    mirrors = sum(isinstance(o.material, Mirror) for o in scene.objects)
+    depth = int(min(TRACE_DEPTH.high, max(8, DEPTH_PER_GLASS * glass + DEPTH_PER_MIRROR * mirrors)))
+    return depth, (f"trace_depth auto = {depth}: {glass} glass object(s) x {DEPTH_PER_GLASS}"
+                   + (f" + {mirrors} mirror(s) x {DEPTH_PER_MIRROR}" if mirrors else "") + ", in 8 .. 32")
+
+
+def trace_depth(scene, opts) -> int:
+    """The depth ``opts["trace_depth"]`` asks for (``"auto"``: :func:`auto_trace_depth`)."""
+    d = opts["trace_depth"]
+    return auto_trace_depth(scene)[0] if d == "auto" else int(d)
 KINDS = {Glass: 0, Mirror: 1, Diffuse: 2}
 MAX_MEDIA = 64
 """Glass objects a ray can be inside at once (a uvec2 bit mask of medium ranks in traced.glsl)."""
@@ -254,7 +305,7 @@ class TracedEffect(Effect):
         return isinstance(obj.material, Glass) and opts["refraction"] == "traced"
 
     def defines(self, scene, index, obj, opts):
-        return {"TRACE_DEPTH": opts["trace_depth"], "TRACE_STACK": TRACE_STACK,
+        return {"TRACE_DEPTH": trace_depth(scene, opts), "TRACE_STACK": TRACE_STACK,
                 "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK}
 
     def params(self, scene, index, obj, opts):
@@ -263,9 +314,11 @@ class TracedEffect(Effect):
 
     def object_passes(self, scene, index, obj, opts):
         n = sum(len(o.mesh.faces) for o in scene.objects)
+        depth = (auto_trace_depth(scene)[1] if opts["trace_depth"] == "auto"
+                 else f"trace_depth = {opts['trace_depth']}")
         return [Pass(f"trace-scene[{index}]", "trace-scene",
-                     f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s tracer",
-                     object=index, writes=("trace-scene",))]
+                     f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s tracer "
+                     f"({depth})", object=index, writes=("trace-scene",))]
 
 
 def _geometry_key(scene):
