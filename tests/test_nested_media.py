@@ -110,8 +110,8 @@ def test_sphere_in_sphere_matches_the_analytic_cast(gl, rays):
 
 def test_index_matched_sphere_inside_vanishes(gl):
     """eta = 1: a glass sphere inside a glass sphere of the same index and absorption is one sphere."""
-    one = glfx.render(_scene([glfx.Object(meshes.sphere(1.0, 4), GLASS)]), SIZE, SIZE, **OPTS)
-    two = glfx.render(_nested(GLASS, GLASS), SIZE, SIZE, **OPTS)
+    one = glfx.render(_scene([glfx.Object(meshes.sphere(1.0, 4), GLASS)]), SIZE, SIZE, trace_depth=8, **OPTS)
+    two = glfx.render(_nested(GLASS, GLASS), SIZE, SIZE, trace_depth=8, **OPTS)    # (auto would give 16)
     assert np.abs(two - one).max() < 1e-4                 # measured 2e-6 (spawn offsets)
 
 

@@ -38,7 +38,8 @@ BVH_STACK = 32
 TRACE_STACK = 8
 """Rays waiting on the tracer's branch stack."""
 MIN_WEIGHT = 1e-4
-"""Branches lighter than this go straight to the environment."""
+"""Branches whose true weight (throughput times the R or 1 - R of their tree) is lighter than this
+go straight to the environment."""
 EPSILON = 1e-4
 """Spawn offset along the normal, as a fraction of the scene's size (float32 hits err ~1e-6)."""
 BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
@@ -63,6 +64,11 @@ class DepthOption(Option):
 TRACE_DEPTH = DepthOption("trace_depth", "auto", low=1, high=32, kind=int,
                           doc="bounce depth of the traced reference; 'auto': 8 per glass object and 2 per "
                               "mirror in the scene, in 8 .. 32")
+
+
+TRACE_PRUNE = Option("trace_prune", 0.0, low=0.0, high=0.5, kind=float,
+                     doc="path-weight budget per pixel of the traced reference: weaker branches that fit go "
+                         "straight to the environment; error <= trace_prune * max radiance (0: exact)")
 
 
 def auto_trace_depth(scene) -> tuple:
@@ -99,19 +105,34 @@ MAX_MEDIA = 64
 
 # ----------------------------------------------------------------------------- BVH (numpy)
 
-def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
-    """Median-split bounding-volume hierarchy over boxes, built one level at a time.
+BVH_METHOD = "sah"
+"""How :func:`pack_scene` builds the tree (:func:`build_bvh`'s ``method``)."""
+SAH_BINS = 16
+"""Candidate planes per axis of the binned SAH build."""
+SAH_TRAVERSAL = 1.0
+"""Cost of visiting an inner node relative to one ray-triangle test (the SAH's C_t / C_i)."""
+MEDIAN_BELOW = 24
+"""Levels deeper than this split at the median, so the tree stays within the traversal stack."""
 
-    Each node with more than ``leaf_size`` primitives (and centroids not all equal) is split at
-    the median of its centroids along their longest extent; nodes are numbered breadth first, so
-    the two children of a node are adjacent.
+
+def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE, method: str = "sah"):
+    """Bounding-volume hierarchy over boxes, built one level at a time (vectorised numpy).
+
+    ``method="sah"`` (default): each node's split is the best of :data:`SAH_BINS` - 1 planes per
+    axis by the surface area heuristic (MacDonald & Booth 1990; binned as in Wald 2007, "On fast
+    construction of SAH-based bounding volume hierarchies"): cost = C_t + (N_L A_L + N_R A_R) / A,
+    in triangle tests; a node becomes a leaf when it holds at most ``leaf_size`` primitives or no
+    split is cheaper than testing them all (``N``), up to 4 ``leaf_size``. ``"median"``: the
+    median of the centroids along their longest extent. Nodes are numbered breadth first, so the
+    two children of a node are adjacent.
 
     Parameters
     ----------
     lo, hi : array_like, shape (N, 3)
         Each primitive's box corners, N >= 1.
     leaf_size : int, default 4
-        Most primitives per leaf, >= 1.
+        Most primitives per leaf that is not split further for cost, >= 1.
+    method : {"sah", "median"}
 
     Returns
     -------
@@ -130,6 +151,8 @@ def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
         raise ValueError(f"build_bvh needs (N, 3) box corners with N >= 1; got {lo.shape} and {hi.shape}")
     if int(leaf_size) < 1:
         raise ValueError(f"leaf_size must be >= 1; got {leaf_size}")
+    if method not in ("sah", "median"):
+        raise ValueError(f"build_bvh method must be 'sah' or 'median'; got {method!r}")
     n = len(lo)
     centre = (lo + hi) / 2
     order = np.arange(n)
@@ -139,28 +162,85 @@ def build_bvh(lo, hi, leaf_size: int = LEAF_SIZE):
     next_id, depth = 1, 0
     while len(ids):
         c_min, c_max = _segment_reduce(centre[order], starts, ends)
-        nodes_lo[ids] = _segment_reduce(lo[order], starts, ends)[0]
-        nodes_hi[ids] = _segment_reduce(hi[order], starts, ends)[1]
-        split = ((ends - starts) > leaf_size) & ((c_max - c_min).max(axis=1) > 0.0)
-        first[ids[~split]], count[ids[~split]] = starts[~split], (ends - starts)[~split]
+        b_lo, b_hi = _segment_reduce(lo[order], starts, ends)[0], _segment_reduce(hi[order], starts, ends)[1]
+        nodes_lo[ids], nodes_hi[ids] = b_lo, b_hi
+        sizes = ends - starts
+        split = (sizes > leaf_size) & ((c_max - c_min).max(axis=1) > 0.0)
+        segment = np.repeat(np.arange(len(ids)), sizes)
+        position = np.repeat(starts - np.cumsum(sizes) + sizes, sizes) + np.arange(sizes.sum())
+        if method == "sah" and depth < MEDIAN_BELOW and split.any():
+            left, worth = _sah_split(centre[order[position]], lo[order[position]], hi[order[position]], segment,
+                                     c_min, c_max, b_lo, b_hi, sizes)
+            split &= worth | (sizes > 4 * leaf_size)
+            use_sah = split[segment] & worth[segment]
+        else:
+            left, use_sah = np.zeros(len(position), bool), np.zeros(len(position), bool)
+        first[ids[~split]], count[ids[~split]] = starts[~split], sizes[~split]
         if not split.any():
             break
         depth += 1
         axis = np.argmax(c_max - c_min, axis=1)
-        sizes = ends - starts
-        segment = np.repeat(np.arange(len(ids)), sizes)
-        position = np.repeat(starts - np.cumsum(sizes) + sizes, sizes) + np.arange(sizes.sum())
-        key = np.where(split[segment], centre[order[position], axis[segment]], 0.0)
+        median_key = centre[order[position], axis[segment]]
+        # SAH nodes: left side first (key 0 / 1); median nodes: by centroid along the longest axis
+        key = np.where(use_sah, np.where(left, 0.0, 1.0), np.where(split[segment], median_key, 0.0))
         order[position] = order[position][np.lexsort((key, segment))]
+        n_left = np.bincount(segment, weights=(use_sah & left).astype(np.float64), minlength=len(ids)).astype(np.int64)
+        sah_node = np.bincount(segment, weights=use_sah.astype(np.float64), minlength=len(ids)) > 0
+        mid = np.where(sah_node, starts + n_left, (starts + ends) // 2)
         s_idx = np.flatnonzero(split)
         child = next_id + 2 * np.arange(len(s_idx))
         first[ids[s_idx]] = child
-        mid = (starts[s_idx] + ends[s_idx]) // 2
+        mid = mid[s_idx]
         starts = np.stack([starts[s_idx], mid], 1).ravel()
         ends = np.stack([mid, ends[s_idx]], 1).ravel()
         ids = np.stack([child, child + 1], 1).ravel()
         next_id += 2 * len(s_idx)
     return nodes_lo[:next_id], nodes_hi[:next_id], first[:next_id], count[:next_id], order, depth
+
+
+def _half_area(lo, hi):
+    e = np.maximum(hi - lo, 0.0)
+    return e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0]
+
+
+def _sah_split(c, lo, hi, segment, c_min, c_max, b_lo, b_hi, sizes):
+    """Binned SAH over this level's nodes. Returns, per primitive, whether it goes left of its
+    node's best plane, and per node whether that plane is worth splitting at (cheaper than a leaf
+    and both sides non-empty)."""
+    K, B = len(sizes), SAH_BINS
+    extent = np.maximum(c_max - c_min, 1e-300)
+    bins = np.clip(((c - c_min[segment]) / extent[segment] * B).astype(np.int64), 0, B - 1)   # (P, 3)
+    inf = np.inf
+    best_cost = np.full(K, inf)
+    best_axis = np.zeros(K, np.int64)
+    best_bin = np.zeros(K, np.int64)
+    for axis in range(3):
+        cell = segment * B + bins[:, axis]
+        cnt = np.bincount(cell, minlength=K * B).reshape(K, B)
+        blo = np.full((K * B, 3), inf)
+        bhi = np.full((K * B, 3), -inf)
+        np.minimum.at(blo, cell, lo)
+        np.maximum.at(bhi, cell, hi)
+        blo, bhi = blo.reshape(K, B, 3), bhi.reshape(K, B, 3)
+        l_lo = np.minimum.accumulate(blo, axis=1)[:, :-1]
+        l_hi = np.maximum.accumulate(bhi, axis=1)[:, :-1]
+        r_lo = np.minimum.accumulate(blo[:, ::-1], axis=1)[:, ::-1][:, 1:]
+        r_hi = np.maximum.accumulate(bhi[:, ::-1], axis=1)[:, ::-1][:, 1:]
+        n_l = np.cumsum(cnt, axis=1)[:, :-1]
+        n_r = sizes[:, None] - n_l
+        with np.errstate(invalid="ignore"):
+            cost = n_l * _half_area(l_lo, l_hi) + n_r * _half_area(r_lo, r_hi)
+        cost = np.where((n_l > 0) & (n_r > 0), cost, inf)
+        k = np.argmin(cost, axis=1)
+        c_best = cost[np.arange(K), k]
+        better = c_best < best_cost
+        best_cost = np.where(better, c_best, best_cost)
+        best_axis = np.where(better, axis, best_axis)
+        best_bin = np.where(better, k, best_bin)
+    area = np.maximum(_half_area(b_lo, b_hi), 1e-300)
+    worth = np.isfinite(best_cost) & (SAH_TRAVERSAL + best_cost / area < sizes)
+    left = bins[np.arange(len(c)), best_axis[segment]] <= best_bin[segment]
+    return left, worth
 
 
 def _segment_reduce(a, starts, ends):
@@ -213,7 +293,7 @@ def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
     stats : dict
         ``triangles``, ``nodes``, ``depth``.
     """
-    lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size)
+    lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size, BVH_METHOD)
     if depth + 2 > BVH_STACK:
         raise ValueError(f"the scene's BVH is {depth} levels deep; the GLSL traversal stack holds {BVH_STACK}")
     nodes = np.zeros((len(lo), 2, 4), np.float32)
@@ -299,14 +379,15 @@ class TracedEffect(Effect):
     """Ray-traced refraction and reflection through the scene's triangles (the ground truth)."""
     name = "traced"
     order = 40
-    options = (TRACE_DEPTH,)
+    options = (TRACE_DEPTH, TRACE_PRUNE)
 
     def applies(self, scene, index, obj, opts):
         return isinstance(obj.material, Glass) and opts["refraction"] == "traced"
 
     def defines(self, scene, index, obj, opts):
         return {"TRACE_DEPTH": trace_depth(scene, opts), "TRACE_STACK": TRACE_STACK,
-                "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK}
+                "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK,
+                "TRACE_PRUNE": opts["trace_prune"] or None}
 
     def params(self, scene, index, obj, opts):
         return {"u_trace_self": index, "u_trace_epsilon": EPSILON * scene_size(scene),

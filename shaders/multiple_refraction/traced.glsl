@@ -28,6 +28,15 @@
 #ifndef TRACE_MIN_WEIGHT
 #define TRACE_MIN_WEIGHT 1e-4
 #endif
+// Path-weight pruning with a bounded error: a weaker branch whose true weight (its throughput
+// times the Fresnel weight of the tree it belongs to) still fits in the pixel's budget of
+// TRACE_PRUNE goes straight to the environment instead of being traced, and its weight is charged
+// to the budget. The pruned radiance differs from the traced one by at most the branch's weight
+// times max|L - L_env| <= max radiance, so each pixel's error is at most TRACE_PRUNE * max(env)
+// (per tree; reflection and refraction trees are weighted R and 1 - R, so in all). 0: exact.
+#ifndef TRACE_PRUNE
+#define TRACE_PRUNE 0.0
+#endif
 // per object row k: trace_objects[2k] = (ior, kind, outside ior, its medium rank, -1 if opaque),
 // trace_objects[2k+1] = (sigma or colour, row of the object of rank k); integers in w as float bits
 layout(std430, binding = 7) readonly buffer TraceObjects { vec4 trace_objects[]; };
@@ -48,6 +57,7 @@ struct TraceRay {
 };
 
 float g_trace_self_ior = 1.5;     // this dispersion sample's index for the object being shaded
+float g_trace_importance = 1.0;   // the weight the surface pass gives the tree being traced (R or 1 - R)
 
 float trace_max(vec3 w) { return max(w.x, max(w.y, w.z)); }
 
@@ -88,7 +98,7 @@ void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float
 // `inside` adds up the lengths of r's segments inside a medium other than air.
 bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout float inside) {
     weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media);
-    if (trace_max(r.w) < TRACE_MIN_WEIGHT) {
+    if (g_trace_importance * trace_max(r.w) < TRACE_MIN_WEIGHT) {
         color += r.w * trace_environment(r.d);
         return false;
     }
@@ -156,12 +166,16 @@ vec3 trace_paths(TraceRay start) {
     int sp = 0;
     vec3 color = vec3(0.0);
     float inside = 0.0;
+    float budget = TRACE_PRUNE;       // of true path weight, pruned so far charged against it
     TraceRay r = start;
     for (;;) {
         TraceRay weak;
         while (trace_step(r, weak, color, inside)) {
-            if (trace_max(weak.w) <= 0.0) continue;
-            if (trace_max(weak.w) < TRACE_MIN_WEIGHT || sp == TRACE_STACK) color += weak.w * trace_environment(weak.d);
+            float m = g_trace_importance * trace_max(weak.w);
+            if (m <= 0.0) continue;
+            bool prune = m <= budget;
+            budget -= prune ? m : 0.0;
+            if (prune || m < TRACE_MIN_WEIGHT || sp == TRACE_STACK) color += weak.w * trace_environment(weak.d);
             else stack[sp++] = weak;
         }
         if (sp == 0) break;
@@ -208,17 +222,21 @@ float trace_sample_ior(float eta) {
 // Absorption is applied segment by segment above, so glass.glsl gets path_length = 0.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
+    g_trace_importance = 1.0 - fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), eta, 1.0);   // 0 under TIR
     path_length = 0.0;
     return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media()));
 }
 
 vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
     g_trace_self_ior = trace_objects[2 * u_trace_self].x;
+    g_trace_importance = fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), trace_medium_ior(trace_medium(trace_eye_media())),
+                                       trace_medium_ior(trace_medium(trace_through_media())));
     return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media()));
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
+    g_trace_importance = 1.0;
     vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1, trace_through_media()), path_length);
     path_length += trace_eye_segment(P);
     return e;
