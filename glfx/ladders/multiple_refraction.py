@@ -1,5 +1,6 @@
 """Multiple-refraction ladder: single, Wyman, Oliveira & Brauwers (4 to 64 steps), Davis & Wyman
-(k TIR bounces), traced (depth 2 to 8), against the traced reference at depth 16.
+(k TIR bounces), traced (depth 2 to 8; depth 4 with path-weight pruning 0.02 and 0.1), against the
+traced reference at depth 16.
 
 Slide "Multiple Refractions"; PHYSICS.md section 6, ladder. The object is a glass torus seen from
 above: not convex, so a ray can leave and re-enter it, and its tube traps light by total internal
@@ -49,6 +50,10 @@ def build(width, height, quick, scene=None):
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
+    if not quick:       # path-weight pruning: error <= trace_prune * max radiance
+        rungs += [Rung(f"traced, depth 4, pruned {p}", scene,
+                       {**base, "refraction": "traced", "trace_depth": 4, "trace_prune": p}, note=note)
+                  for p in (0.02, 0.1)]
     if not quick:       # the reference's own cost, to set beside a peer's
         rungs.append(Rung(f"traced, depth {REFERENCE_DEPTH}", scene,
                           {**base, "refraction": "traced", "trace_depth": REFERENCE_DEPTH}, note=note, reference=True))
