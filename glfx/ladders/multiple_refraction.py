@@ -50,10 +50,9 @@ def build(width, height, quick, scene=None):
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
-    if not quick:       # path-weight pruning: error <= trace_prune * max radiance
-        rungs += [Rung(f"traced, depth 4, pruned {p}", scene,
-                       {**base, "refraction": "traced", "trace_depth": 4, "trace_prune": p}, note=note)
-                  for p in (0.02, 0.1)]
+    rungs += [Rung(f"traced, depth 4, pruned {p}", scene,       # error <= trace_prune * max radiance
+                   {**base, "refraction": "traced", "trace_depth": 4, "trace_prune": p}, note=note)
+              for p in ((0.1,) if quick else (0.02, 0.1))]
     if not quick:       # the reference's own cost, to set beside a peer's
         rungs.append(Rung(f"traced, depth {REFERENCE_DEPTH}", scene,
                           {**base, "refraction": "traced", "trace_depth": REFERENCE_DEPTH}, note=note, reference=True))
