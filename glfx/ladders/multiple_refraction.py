@@ -1,5 +1,5 @@
 """Multiple-refraction ladder: single, Wyman, Oliveira & Brauwers (4 to 64 steps), Davis & Wyman
-(k TIR bounces), traced (depth 2 to 8; depth 4 with path-weight pruning 0.02 and 0.1), against the
+(k TIR bounces), traced (depth 2 to 8; depth 4 with path-weight pruning 0.02, 0.1 and 0.2), against the
 traced reference at depth 16.
 
 Slide "Multiple Refractions"; PHYSICS.md section 6, ladder. The object is a glass torus seen from
@@ -52,7 +52,7 @@ def build(width, height, quick, scene=None):
               for d in depths]
     rungs += [Rung(f"traced, depth 4, pruned {p}", scene,       # error <= trace_prune * max radiance
                    {**base, "refraction": "traced", "trace_depth": 4, "trace_prune": p}, note=note)
-              for p in ((0.1,) if quick else (0.02, 0.1))]
+              for p in ((0.2,) if quick else (0.02, 0.1, 0.2))]
     if not quick:       # the reference's own cost, to set beside a peer's
         rungs.append(Rung(f"traced, depth {REFERENCE_DEPTH}", scene,
                           {**base, "refraction": "traced", "trace_depth": REFERENCE_DEPTH}, note=note, reference=True))

@@ -31,7 +31,8 @@
 // Path-weight pruning with a bounded error: a weaker branch whose true weight (its throughput
 // times the Fresnel weight of the tree it belongs to) still fits in the pixel's budget of
 // TRACE_PRUNE goes straight to the environment instead of being traced, and its weight is charged
-// to the budget. The pruned radiance differs from the traced one by at most the branch's weight
+// to the budget (a whole tree whose weight fits, such as a weak first reflection, too). The
+// pruned radiance differs from the traced one by at most the branch's weight
 // times max|L - L_env| <= max radiance, so each pixel's error is at most TRACE_PRUNE * max(env)
 // (per tree; reflection and refraction trees are weighted R and 1 - R, so in all). 0: exact.
 #ifndef TRACE_PRUNE
@@ -167,6 +168,8 @@ vec3 trace_paths(TraceRay start) {
     vec3 color = vec3(0.0);
     float inside = 0.0;
     float budget = TRACE_PRUNE;       // of true path weight, pruned so far charged against it
+    float m0 = g_trace_importance * trace_max(start.w);
+    if (m0 <= budget) return start.w * trace_environment(start.d);     // the whole tree fits (a weak reflection)
     TraceRay r = start;
     for (;;) {
         TraceRay weak;
