@@ -105,6 +105,8 @@ MAX_MEDIA = 64
 
 # ----------------------------------------------------------------------------- BVH (numpy)
 
+BOX_PAD = 1e-5
+"""Node boxes are widened by this fraction of the scene's extent (conservative: no hit is lost)."""
 BVH_METHOD = "sah"
 """How :func:`pack_scene` builds the tree (:func:`build_bvh`'s ``method``)."""
 SAH_BINS = 16
@@ -296,8 +298,11 @@ def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
     lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size, BVH_METHOD)
     if depth + 2 > BVH_STACK:
         raise ValueError(f"the scene's BVH is {depth} levels deep; the GLSL traversal stack holds {BVH_STACK}")
+    # boxes widened by BOX_PAD of the scene's extent: float32 rounding never shrinks a box, and a
+    # ray running exactly along a flat leaf's plane (a box face seen edge on) stays inside its slab
+    pad = BOX_PAD * max(float(np.max(hi[0] - lo[0])), 1e-30)
     nodes = np.zeros((len(lo), 2, 4), np.float32)
-    nodes[:, 0, :3], nodes[:, 1, :3] = lo, hi
+    nodes[:, 0, :3], nodes[:, 1, :3] = lo - pad, hi + pad
     nodes[:, 0, 3] = first.astype(np.int32).view(np.float32)
     nodes[:, 1, 3] = count.astype(np.int32).view(np.float32)
     p, n, obj = p[order], n[order], obj[order]
