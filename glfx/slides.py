@@ -152,7 +152,7 @@ SLIDES = (
           twins=("glfx.multiple_refraction",),
           passes=("glfx.passes.multiple_refraction", "glfx.passes.multiple_refraction_traced"),
           effects=("MultipleRefractionEffect", "TracedEffect"),
-          options=("refraction", "march_steps", "tir_bounces", "trace_depth"),
+          options=("refraction", "march_steps", "tir_bounces", "trace_depth", "trace_prune"),
           reference=("glfx.reference.multiple_refraction", "glfx.reference.sphere"), ladders=("refraction",),
           figures=("glfx.figures.multiple_refraction",), tests=("tests/test_multiple_refraction.py",),
           note="refraction='traced' is the in-GPU reference; glfx.reference.multiple_refraction.trace_glass its twin"),
