@@ -173,7 +173,7 @@ SLIDES = (
           passes=("glfx.passes.multiple_refraction", "glfx.passes.multiple_refraction_traced",
                   "glfx.passes.multiple_refraction_layered"),
           effects=("MultipleRefractionEffect", "TracedEffect", "LayeredEffect"),
-          options=("refraction", "march_steps", "tir_bounces", "trace_depth", "layered_layers", "layered_depth",
+          options=("refraction", "march_steps", "tir_bounces", "trace_depth", "trace_prune", "layered_layers", "layered_depth",
                    "layered_pixels"),
           reference=("glfx.reference.multiple_refraction", "glfx.reference.sphere"), ladders=("refraction",),
           figures=("glfx.figures.multiple_refraction",), tests=("tests/test_multiple_refraction.py", "tests/test_layered.py"),

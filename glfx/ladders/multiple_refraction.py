@@ -1,6 +1,7 @@
 """Multiple-refraction ladder: single, Wyman, Oliveira & Brauwers (4 to 64 steps), Davis & Wyman
 (k TIR bounces), layered (Umenhoffer, Patow & Szirmay-Kalos 2007: K peeled layers, every interface
-marched in image space), traced (depth 2 to 8), against the traced reference at depth 16.
+marched in image space), traced (depth 2 to 8; depth 4 with path-weight pruning 0.02, 0.1 and 0.2), against
+the traced reference at depth 16.
 
 Slide "Multiple Refractions"; PHYSICS.md section 6, ladder. The object is a glass torus seen from
 above: not convex, so a ray can leave and re-enter it, and its tube traps light by total internal
@@ -54,6 +55,9 @@ def build(width, height, quick, scene=None):
               for k, px in layered]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
+    rungs += [Rung(f"traced, depth 4, pruned {p}", scene,       # error <= trace_prune * max radiance
+                   {**base, "refraction": "traced", "trace_depth": 4, "trace_prune": p}, note=note)
+              for p in ((0.2,) if quick else (0.02, 0.1, 0.2))]
     if not quick:       # the reference's own cost, to set beside a peer's
         rungs.append(Rung(f"traced, depth {REFERENCE_DEPTH}", scene,
                           {**base, "refraction": "traced", "trace_depth": REFERENCE_DEPTH}, note=note, reference=True))
