@@ -316,13 +316,19 @@ HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float
               "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
 
 
+WORKER_MB = 112       # a grading worker: Python with glfx and numpy imported (about 100 MB here)
+
+
 def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
     """``glfx grade --batch`` (one worker, ``[grading] memory_mb = 512``) grades a macro bomb and a
     huge array while the resident memory of the worker's whole process tree (the grading
     process, its fork server, the test child) is sampled: it stays below the budget, each
     submission scores 0 with a message, and the summary counts the dead test processes."""
     a = FRESNEL
-    budget = 512
+    from glfx.grading.sandbox import MARGIN_MB, MIN_CHILD_MB
+    m = box.measure()              # this machine's fork server and GL-context child, as the worker's will be
+    fixed = m["server_mb"] + m["child_base_mb"] + WORKER_MB + MARGIN_MB + MIN_CHILD_MB
+    budget = max(512, int(fixed) + 1)   # 512 on a usual machine; more where a bare child is larger
     text = a.public_tests.read_text()
     one = text[:text.index("[[test]]", text.index("[[test]]") + 1)]        # the first test only
     public = tmp_path / "tests.toml"
@@ -341,8 +347,9 @@ def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
     assert code == 0, err[-3000:]
     assert 0 < peak < budget, f"the grading tree reached {peak:.0f} MB (budget {budget} MB)"
     summary = json.loads((tmp_path / "results" / "summary.json").read_text())
-    outputs = {n: json.loads((tmp_path / "results" / f"{n}.json").read_text()) for n in ("bomb", "huge_array")}
-    assert summary["children_died"] == 2 and summary["workers_died"] == 0, (summary, outputs)
+    outputs = {n: json.loads((tmp_path / "results" / f"{n}.json").read_text())["tests"][0]["output"][:400]
+               for n in ("bomb", "huge_array")}
+    assert summary["children_died"] == 2 and summary["workers_died"] == 0, f"budget {budget} MB ({m}): {outputs}"
     for name in ("bomb", "huge_array"):
         data = json.loads((tmp_path / "results" / f"{name}.json").read_text())
         valid_results(data)
