@@ -112,15 +112,7 @@ def refract_bec97(L, N, n):
     -------
     ndarray (..., 3) float64; zero vector on total internal reflection.
     """
-    L = _vec3("L", L)
-    N = _vec3("N", N)
-    n = _positive("n", n, _ETA_WHY)
-    w = n * _dot(L, N)
-    radicand = 1.0 + (w - n) * (w + n)
-    total_internal_reflection = radicand < 0.0
-    k = np.sqrt(np.maximum(radicand, 0.0))
-    t = (w - k)[..., None] * N - n[..., None] * L
-    return np.where(total_internal_reflection[..., None], 0.0, t)
+    return _bec97(L, N, n, k_scale=False)
 
 
 def refract_bec97_slide(L, N, n):
@@ -143,12 +135,17 @@ def refract_bec97_slide(L, N, n):
     -------
     ndarray (..., 3) float64; zero vector where the radicand is negative.
     """
+    return _bec97(L, N, n, k_scale=True)
+
+
+def _bec97(L, N, n, k_scale):
+    """Both versions of the slide's formula: ``k_scale`` multiplies k by n, as the slide prints it."""
     L = _vec3("L", L)
     N = _vec3("N", N)
     n = _positive("n", n, _ETA_WHY)
     w = n * _dot(L, N)
     radicand = 1.0 + (w - n) * (w + n)
     total_internal_reflection = radicand < 0.0
-    k = n * np.sqrt(np.maximum(radicand, 0.0))
+    k = np.sqrt(np.maximum(radicand, 0.0)) * (n if k_scale else 1.0)
     t = (w - k)[..., None] * N - n[..., None] * L
     return np.where(total_internal_reflection[..., None], 0.0, t)
