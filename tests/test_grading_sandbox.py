@@ -311,12 +311,25 @@ BOMB = (f"#define A0 x = x * 1.0001 + {LONG};\n" + "".join(f"#define A{i} A{i - 
                                                           for i in range(1, 14))
         + f"float fresnel_exact(float cos_i, float n1, float n2) {{ float x = cos_i; float {LONG} = 1.0; A13 return x; }}\n"
           "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
-HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float big[50000000];\n"
+HUGE_ARRAY = ("float fresnel_exact(float cos_i, float n1, float n2) {\n    float big[200000000];\n"
               "    big[int(cos_i * 1000.0)] = n1;\n    return big[int(n2)];\n}\n"
               "float fresnel_schlick(float cos_i, float n1, float n2) { return 0.0; }\n")
 
 
-WORKER_MB = 112       # a grading worker: Python with glfx and numpy imported (about 100 MB here)
+def _worker_measure(public, data) -> dict:
+    """What a batch worker holds before its first submission (its peak, its fork server, a child
+    with a GL context), measured in a process set up as :func:`glfx.grading.batch._worker` sets
+    one up: the budget below is sized from the same figures the worker will find."""
+    code = (f"import sys, json; sys.path.insert(0, {str(ROOT)!r})\n"
+            "from pathlib import Path\nfrom glfx.grading.grader import Grader, Sources\n"
+            "from glfx.grading.sandbox import Sandbox\n"
+            f"g = Grader('fresnel', Sources(Path({str(public)!r}), None, Path({str(data)!r}), build_missing=False), "
+            "sandbox=Sandbox(memory_mb=4096))\n"
+            "g.sandbox.warm()\nprint(json.dumps(g.sandbox.measure()))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert out.returncode == 0, out.stderr[-3000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
@@ -326,18 +339,19 @@ def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
     submission scores 0 with a message, and the summary counts the dead test processes."""
     a = FRESNEL
     from glfx.grading.sandbox import MARGIN_MB, MIN_CHILD_MB
-    m = box.measure()              # this machine's fork server and GL-context child, as the worker's will be
-    fixed = m["server_mb"] + m["child_base_mb"] + WORKER_MB + MARGIN_MB + MIN_CHILD_MB
-    budget = max(512, int(fixed) + 1)   # 512 on a usual machine; more where a bare child is larger
     text = a.public_tests.read_text()
     one = text[:text.index("[[test]]", text.index("[[test]]") + 1)]        # the first test only
     public = tmp_path / "tests.toml"
-    public.write_text(f"[grading]\nmemory_mb = {budget}\n\n" + one)
+    public.write_text(one)
     subs = tmp_path / "subs"
     for name, body in (("bomb", BOMB), ("huge_array", HUGE_ARRAY)):
         submit(subs, a, body, name=name)
     from glfx.grading import batch, references
     references.build(a, spec.load(public), tmp_path / "data", box)
+    m = _worker_measure(public, tmp_path / "data")
+    fixed = m["parent_mb"] + m["server_mb"] + m["child_base_mb"] + MARGIN_MB + MIN_CHILD_MB
+    budget = max(512, int(fixed) + 96)  # 512 on a usual machine; more where the worker or a bare child is larger
+    public.write_text(f"[grading]\nmemory_mb = {budget}\n\n" + one)
     runner = (f"import sys; sys.path.insert(0, {str(ROOT)!r})\n"
               "from pathlib import Path\nfrom glfx.grading import batch\nfrom glfx.grading.grader import Sources\n"
               f"batch.grade_batch('fresnel', {str(subs)!r}, 1, {str(tmp_path / 'results')!r}, "
@@ -347,8 +361,9 @@ def test_the_grading_tree_stays_below_the_platform_memory(box, tmp_path):
     assert code == 0, err[-3000:]
     assert 0 < peak < budget, f"the grading tree reached {peak:.0f} MB (budget {budget} MB)"
     summary = json.loads((tmp_path / "results" / "summary.json").read_text())
-    outputs = {n: json.loads((tmp_path / "results" / f"{n}.json").read_text())["tests"][0]["output"][:400]
-               for n in ("bomb", "huge_array")}
+    results = {n: json.loads((tmp_path / "results" / f"{n}.json").read_text()) for n in ("bomb", "huge_array")}
+    outputs = {n: (d["tests"][0]["output"] if d["tests"] else d.get("output", ""))[:400] for n, d in results.items()}
+    assert all(d["tests"] for d in results.values()), f"budget {budget} MB (worker before grading: {m}): {outputs}"
     assert summary["children_died"] == 2 and summary["workers_died"] == 0, f"budget {budget} MB ({m}): {outputs}"
     for name in ("bomb", "huge_array"):
         data = json.loads((tmp_path / "results" / f"{name}.json").read_text())
