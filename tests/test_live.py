@@ -327,3 +327,51 @@ def test_nbconvert_html_shows_the_last_frame(tmp_path):
     shown = iio.imread(io.BytesIO(base64.b64decode(out.data["image/png"])))
     expected = encode.to_rgb8(glfx.render(scenes.glass_sphere(), 64, 64, fresnel="schlick"), exact=False)
     assert np.array_equal(shown, expected), "the saved picture is not the last frame"
+
+
+def test_input_on_a_running_event_loop_is_coalesced_into_one_frame():
+    """In a kernel the handlers return at once (the kernel reports idle, the front end sends the
+    next value while the frame renders); values that arrive before the render are all shown by
+    one frame, the last value wins, and nothing queues up."""
+    import asyncio
+    scene = scenes.glass_sphere()
+    v = glfx.live(scene, width=32, height=32)
+    seq0 = v.session.seq
+
+    async def drag():
+        for ior in (1.2, 1.3, 1.4, 1.6):                   # four slider values in one burst
+            v._on_control("material:0:ior", ior)
+        assert v.session.seq == seq0                       # nothing rendered inside the handlers
+        await asyncio.sleep(0)
+        await asyncio.sleep(0)
+        return v.session.seq
+    seq1 = asyncio.run(drag())
+    assert seq1 == seq0 + 1                                # one frame for the four values ...
+    assert scene.objects[0].material.ior == pytest.approx(1.6)
+    assert v.session.last.quality == "interactive"
+    assert np.array_equal(v.session.last.image, glfx.render(scene, v.session.last.width, v.session.last.height))
+
+
+def test_the_kernel_keeps_at_most_two_frames_ahead_of_the_front_end():
+    """Once a front end reports the frames it has drawn, a render waits while two sent frames
+    are not drawn yet, and goes on when a "drawn" report arrives (or after a while)."""
+    import asyncio
+    from glfx.live import widget as LW
+    v = glfx.live(scenes.glass_sphere(), width=32, height=32)
+
+    async def run():
+        v._on_msg(v._canvas, {"type": "drawn", "seq": v.session.seq}, [])     # a front end is there
+        v._on_control("material:0:ior", 1.3)
+        await asyncio.sleep(0.01)
+        v._on_control("material:0:ior", 1.35)
+        await asyncio.sleep(0.01)
+        sent = v.session.seq                                 # two frames out, none drawn
+        v._on_control("material:0:ior", 1.4)
+        await asyncio.sleep(0.05)
+        held = v.session.seq
+        v._on_msg(v._canvas, {"type": "drawn", "seq": sent - 1}, [])          # the front end caught up
+        await asyncio.sleep(0.05)
+        return sent, held, v.session.seq
+    sent, held, after = asyncio.run(run())
+    assert held == sent and after == sent + 1
+    assert LW.MAX_IN_FLIGHT == 2

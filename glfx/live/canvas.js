@@ -1,7 +1,10 @@
 // glfx.live front end (an anywidget module): shows the frames the kernel renders and sends
 // the mouse back. Flow control: at most one camera message is in flight; motion that happens
-// meanwhile is accumulated and sent with the next one, when the frame it caused has arrived
-// (so nothing queues up however slow the rung). The split view's divider moves here, without
+// meanwhile is accumulated and sent with the next one once the kernel has acknowledged the
+// message before (it does so on receipt, then renders: the next motion travels while the frame
+// renders, and the kernel coalesces what arrives into one frame, so nothing queues up however
+// slow the rung). Each frame drawn is reported ("drawn"): the kernel keeps at most two frames
+// in flight. The split view's divider moves here, without
 // the kernel. Each frame drawn is logged in window.__glfx_live (seq, time, size) for the tests
 // and the latency benchmark.
 
@@ -112,15 +115,19 @@ function render({ model, el }) {
     const t = performance.now();
     S.arrivals.push(t);
     while (S.arrivals.length && t - S.arrivals[0] > 1000) S.arrivals.shift();
-    hud.textContent = `${a.width}x${a.height} · ${S.arrivals.length} fps`;
     let st = {};
     try { st = JSON.parse(stateText || "{}"); } catch (e) { st = {}; }
+    if (!S.hudT || t - S.hudT > 250 || st.quality === "full") {   // text changes cost a layout: 4 a second
+      S.hudT = t;
+      hud.textContent = `${a.width}x${a.height} · ${S.arrivals.length} fps`;
+    }
     root.dataset.state = stateText;
     root.dataset.quality = st.quality || "";
     root.dataset.size = `${a.width}x${a.height}`;
     root.dataset.viewId = model.get("view_id");
     root.dataset.seq = String(seq);
     if (initial !== true) log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height, inst });
+    model.send({ type: "drawn", seq });   // the kernel sends at most two frames ahead of what is drawn
     release();
   }
 

@@ -6,7 +6,16 @@ registered and runs in JupyterLab, Notebook 7, VS Code and Colab (after
 ``google.colab.output.enable_custom_widget_manager()``). Frames go to the browser as binary
 PNG (settled) or JPEG (while moving) in a ``Bytes`` trait; mouse motion comes back as custom
 messages, one in flight at a time. Controls are standard ipywidgets, whose front end sends a
-new value only when the kernel has finished with the previous one, so nothing queues up.
+new value only when the kernel has finished with the previous one.
+
+Flow (what makes it fast and keeps it from queueing): a handler only applies the input and
+returns; the frame renders on the kernel's event loop right after (:meth:`LiveView._request`),
+so the kernel reports idle (and acknowledges a camera message) at once and the next value
+travels while this frame renders. Input that arrives during a render is merged into the next
+frame, never queued. The front end reports each frame it has drawn; the kernel keeps at most
+:data:`MAX_IN_FLIGHT` frames ahead of it (as jupyter_rfb's ``max_buffered_frames``), so a slow
+browser gets fewer frames instead of a backlog. While moving, the readout below the view is
+refreshed a few times a second, not on every frame (its HTML costs the browser a layout).
 Without anywidget the view falls back to a plain ``ipywidgets.Image`` with camera sliders.
 
 The displayed output also carries an ``image/png`` of the last settled frame, so a saved
@@ -39,6 +48,10 @@ REFINE_S = 0.12      # still this long after the last change: render at full qua
 DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
 SLOW_REFINE_S = 0.6  # ... when the next refinement step is predicted to take over 150 ms
 SNAPSHOT_S = 20.0    # still this long after a settled frame: refresh the saved snapshot (it re-creates the view)
+MAX_IN_FLIGHT = 2    # frames sent but not yet drawn by the front end before the kernel waits (as jupyter_rfb's
+                     # max_buffered_frames): transport and decoding overlap the next render, nothing queues
+IN_FLIGHT_WAIT_S = 0.5  # ... and how long it waits for a "drawn" before sending anyway (a closed or hidden view)
+READOUT_S = 0.25     # while moving, the readout (HTML under the view) is refreshed at most this often
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
 
@@ -99,6 +112,23 @@ def _later(delay, fn):
     return loop.call_later(delay, fn)
 
 
+def _soon(fn):
+    """Run ``fn`` on the kernel's event loop once the message being handled is done (after
+    the kernel has said idle); ``None`` when no loop runs."""
+    try:
+        loop = asyncio.get_event_loop()
+    except RuntimeError:
+        return None
+    if not loop.is_running():
+        return None
+    return loop.call_soon(fn)
+
+
+def _now():
+    import time
+    return time.perf_counter()
+
+
 class LiveView(W.VBox):
     """The interactive view :func:`glfx.live` returns (CONVENTIONS.md's public surface).
 
@@ -128,6 +158,12 @@ class LiveView(W.VBox):
         self._updating = False
         self._refine = None
         self._refine_steps = []
+        self._wanted = None                 # (quality, refine_after) of input not rendered yet
+        self._render_soon = None            # the event-loop callback that renders it
+        self._sent_seq = -1                 # the last frame sent to the front end ...
+        self._drawn_seq = None              # ... and the last it reported drawn (None: no front end reports)
+        self._drawn_t = 0.0
+        self._readout_t = 0.0
         self._snap = None
         self._snap_seq = 0
         self._display_id = None
@@ -191,7 +227,7 @@ class LiveView(W.VBox):
     def set(self, key, value):
         """Move control ``key`` (``"option:NAME"`` or ``"material:I:PARAM"``) as a person would:
         an interactive frame now, the full-quality one when the motion stops."""
-        self._on_control(key, value)
+        self._on_control(key, value, defer=False)
 
     def refresh(self):
         """Re-render at full quality now (after editing ``view.scene`` by hand)."""
@@ -375,7 +411,7 @@ class LiveView(W.VBox):
         return [W.HTML("<b>camera</b>")] + sl
 
     # ---- events
-    def _on_control(self, key, value):
+    def _on_control(self, key, value, defer=True):
         if self._updating:
             return
         if key in self._widgets and _echo(self._widgets[key][0], self._widgets[key][2].value, value):
@@ -387,7 +423,10 @@ class LiveView(W.VBox):
             self._sync_controls()
             return
         self._sync_controls()
-        self._update("interactive")
+        if defer:
+            self._request("interactive")
+        else:
+            self._update("interactive")
 
     def _on_exposure(self, change):
         self._exposure = float(change["new"])
@@ -403,13 +442,54 @@ class LiveView(W.VBox):
             s.orbit(float(ox), float(oy))
             s.pan(float(px), float(py))
             s.zoom(float(content.get("wheel", 0)))
+            # received: the front end may send the motion that follows while this frame renders
+            self._canvas.send({"type": "ack"})
             # the button is still down: refine on "end" (or after a longer pause, should it be lost)
-            self._update("interactive", ack=True, refine_after=DRAG_REFINE_S)
+            self._request("interactive", refine_after=DRAG_REFINE_S)
+        elif t == "drawn":
+            self._drawn_seq = max(int(content.get("seq", -1)), self._drawn_seq if self._drawn_seq is not None else -1)
+            self._drawn_t = _now()
+            if self._wanted is not None:     # a frame waits for this report: render it now
+                self._cancel("_render_soon")
+                self._render_soon = _soon(self._render_wanted)
         elif t == "end":
-            self._schedule_refine(0.0)
+            if self._wanted is not None:     # the last motion is not drawn yet: refine after it
+                self._wanted = (self._wanted[0], 0.0)
+            else:
+                self._schedule_refine(0.0)
         elif t == "reset":
             s.reset_camera()
             self._update("full")
+
+    def _request(self, quality, refine_after=None):
+        """Input from the front end: render its frame as soon as the kernel is free. The handler
+        returns at once, so the kernel reports idle and the front end sends the next value while
+        this frame renders; input that arrives meanwhile only updates the state, and one frame
+        shows all of it (coalesced, never queued). Without an event loop: render now."""
+        self._cancel("_refine")
+        self._refine_steps = []
+        if self._wanted is not None:         # merge: a full request wins, the longer refine delay wins
+            q0, r0 = self._wanted
+            quality = "full" if "full" in (q0, quality) else quality
+            refine_after = r0 if refine_after is None else (refine_after if r0 is None else max(r0, refine_after))
+        self._wanted = (quality, refine_after)
+        if self._render_soon is None:
+            self._render_soon = _soon(self._render_wanted)
+            if self._render_soon is None:    # no event loop (a script, a test): now
+                self._render_wanted()
+
+    def _render_wanted(self, force=False):
+        self._render_soon = None
+        if self._wanted is None:
+            return
+        if not force and self._drawn_seq is not None and self._sent_seq - self._drawn_seq >= MAX_IN_FLIGHT:
+            # the front end is MAX_IN_FLIGHT frames behind: wait for its "drawn" (or give up waiting)
+            self._render_soon = _later(IN_FLIGHT_WAIT_S, lambda: self._render_wanted(force=True))
+            if self._render_soon is not None:
+                return
+        quality, refine_after = self._wanted
+        self._wanted = None
+        self._update(quality, refine_after=refine_after)
 
     def _update(self, quality, ack=False, scale=None, step=False, refine_after=None):
         """Render and show one frame. An interactive frame (from input) schedules the
@@ -417,6 +497,8 @@ class LiveView(W.VBox):
         if not step:
             self._cancel("_refine")
             self._refine_steps = []
+            if quality == "full" or self._render_soon is None:
+                self._wanted = None          # this frame shows the input that waited
         try:
             f = self.session.frame(quality, scale=scale)
         except Exception as e:  # noqa: BLE001 - shown in the readout; the last good frame stays
@@ -458,7 +540,11 @@ class LiveView(W.VBox):
                 cv.frame_b = enc(b8) if b8 is not None else b""
                 cv.split, cv.labels, cv.state = split, labels, state
                 cv.seq = f.seq
-        self._readout.value = _readout_html(self.session, f)
+        self._sent_seq = f.seq
+        now = _now()
+        if f.quality == "full" or now - self._readout_t >= READOUT_S:
+            self._readout_t = now
+            self._readout.value = _readout_html(self.session, f)
 
     def _error(self, e):
         msg = str(e).strip() or type(e).__name__
