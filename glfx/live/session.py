@@ -25,7 +25,7 @@ import numpy as np
 from . import orbit as _orbit
 from .sources import source_for
 
-SCALES = (1.0, 0.75, 0.5, 0.375, 0.25, 0.1875, 0.125)
+SCALES = (1.0, 0.75, 0.5, 0.375, 0.25, 0.1875, 0.125, 0.09375, 0.0625)   # 512 px: 512 ... 64, 48, 32
 
 
 def _fit_predict(samples: dict, px: int) -> float:
@@ -183,7 +183,8 @@ class LiveSession:
 
     def interactive_size(self):
         """``(w, h, scale)`` an interactive frame renders at: the largest of the scales 1, 3/4,
-        1/2, 3/8, 1/4, 3/16 and 1/8 whose predicted time fits ``budget_ms``."""
+        1/2, 3/8, 1/4, 3/16, 1/8, 3/32 and 1/16 whose predicted time fits ``budget_ms`` (the
+        smallest where none does: the traced rung on this CPU, a few frames a second)."""
         for s in SCALES:
             w, h = self._scaled(s)
             p = self.predict_ms(w, h)
