@@ -165,6 +165,19 @@ def cmd_plan(a):
 
 def cmd_bench(a):
     from . import bench
+    if a.scaling:
+        from . import bench_scaling
+        if a.ladders or a.scene or a.peers:
+            raise UsageError("--scaling measures its own scenes and rungs: give no ladders, --scene or --peers with it")
+        try:
+            result = bench_scaling.run([x.strip() for x in a.scaling.split(",") if x.strip()], quick=a.quick,
+                                       frames=a.frames, out_dir=a.out)
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+        print(bench_scaling.markdown(result))
+        out = Path(a.out)
+        print(f"wrote {out / 'scaling.csv'}, {out / 'scaling.md'} and {out / 'scaling.png'}")
+        return 0
     scene = load_scene(a.scene)[0] if a.scene else None
     peers = None
     if a.peers:
@@ -414,6 +427,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "measured under the same load (default 3)")
     p.add_argument("--peer-seconds", type=float, default=30.0, metavar="S",
                    help="stop doubling Mitsuba's spp once one render takes longer than this (default 30)")
+    p.add_argument("--scaling", nargs="?", const="pixels,triangles,objects", metavar="AXES",
+                   help="instead of the ladders: how each rung's frame time grows with pixels (128^2-1024^2), "
+                        "triangles (1k-1M) and objects (1-50), and which choices are superlinear "
+                        "(AXES: a comma-separated subset; default all; --quick: smaller sizes)")
     p.set_defaults(fn=cmd_bench)
 
     p = sub.add_parser("peers", help="Mitsuba 3 as a peer renderer: setup (fetch libLLVM >= 16), status, render")

@@ -32,7 +32,7 @@ def texts(fig):
     """``[(where, Text)]``: every visible, non-empty text of ``fig`` (titles, axis labels, tick
     labels inside the view, legends, annotations, figure texts)."""
     out = [("figure", t) for t in fig.texts if _visible(t)]
-    if fig._suptitle is not None and _visible(fig._suptitle):
+    if fig._suptitle is not None and _visible(fig._suptitle) and fig._suptitle not in fig.texts:
         out.append(("suptitle", fig._suptitle))
     for i, ax in enumerate(fig.axes):
         if not ax.get_visible():

@@ -61,6 +61,18 @@ class DynamicCubeEffect(Effect):
     def in_cube(self, scene, index, obj, opts):
         return False            # no nested dynamic maps
 
+    def plan_notes(self, scene, opts):
+        """The cost that grows faster than the scene: ``k`` cube maps, each drawing the other
+        ``n - 1`` objects into six faces, are ``6 k (n - 1)`` object draws a frame, quadratic in
+        the number of objects when every one gets a map (measured: ``glfx bench --scaling objects``)."""
+        k = sum(1 for i in range(len(scene.objects)) if wants_dynamic_cube(scene, i, opts))
+        n = len(scene.objects)
+        if k < 2:
+            return []
+        return [f"cost: {k} dynamic cube maps x 6 faces x {n - 1} other objects = {6 * k * (n - 1)} object draws "
+                "a frame, quadratic in the number of objects (glfx bench --scaling objects measures it); "
+                "dynamic_cube='off' or refraction='traced' avoids it"]
+
     def defines(self, scene, index, obj, opts):
         d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
         d.update(ENVMAP_TYPE_CUBE=True, ENV_PROCEDURAL=None)
