@@ -181,7 +181,7 @@ SLIDES = (
     Slide("caustics", "Caustics: water caustics on a pool floor (GSC, the forward mesh, photons)", "7",
           "07_caustics", "caustics",
           chunks=("caustics/water_surface.glsl", "caustics/refract_to_floor.glsl", "caustics/caustic_irradiance.glsl",
-                  "caustics/area_ratio.glsl", "caustics/gsc_sun.glsl", "caustics/caustic_light.glsl",
+                  "caustics/area_ratio.glsl", "caustics/pixel_coverage.glsl", "caustics/gsc_sun.glsl", "caustics/caustic_light.glsl",
                   "programs/caustics_gsc.vert", "programs/caustics_gsc.frag", "programs/caustics_mesh.vert",
                   "programs/caustics_mesh.geom", "programs/caustics_mesh.frag"),
           twins=("glfx.caustics",), passes=("glfx.passes.caustics",), effects=("CausticsEffect",),

@@ -128,18 +128,46 @@ def test_mesh_matches_photon_histogram(gl, photons_64, area, depth, rel_max, ssi
     assert rel <= rel_max and s >= ssim_min, f"{area}, depth {depth}: relative error {rel:.4f}, SSIM {s:.4f}"
 
 
+@pytest.fixture(scope="module")
+def photons_64_raw():
+    """Unfiltered float64 photon references at 64 x 64 (256 photons a pixel), keyed by depth."""
+    return {d: C.WaterCaustics(POOL, d, method="photons", photons=1024).render(64, 64, time=T) for d in (0.5, 1.0)}
+
+
+@pytest.mark.parametrize("depth,grid,ssim_min,rel_max", [(1.0, 64, 0.99, 0.03), (0.5, 64, 0.99, 0.02),
+                                                         (1.0, 32, 0.96, 0.10), (0.5, 32, 0.96, 0.06)])
+def test_no_moire_at_the_default_grid(gl, photons_64_raw, depth, grid, ssim_min, rel_max):
+    """Unfiltered, grid = map size (the default's ratio, 128 on 128): landing triangles about a
+    pixel in size, where pixel-centre sampling with 2 x 2 splats drew rings of dark dots (SSIM
+    0.915 / 0.944, mean error 0.12 / 0.042 at depth 1 / 0.5; grid 32: 0.889 / 0.879). The exact
+    triangle-pixel footprint (caustics/pixel_coverage.glsl) leaves the mesh's own error."""
+    ref = photons_64_raw[depth]
+    img = C.WaterCaustics(POOL, depth, grid=grid).render(64, 64, time=T)
+    s, rel = metrics.ssim(img, ref, exposure=-1.0), rel_error(img, ref)
+    assert s >= ssim_min and rel <= rel_max, f"depth {depth}, grid {grid}: SSIM {s:.4f}, mean error {rel:.4f}"
+
+
 def test_point_sampled_derivatives_are_noisy_at_cusps(gl, photons_64):
     """With folds (depth 1) a cusp sliver can cover a pixel centre and carry A0/A1 ~ 1e2..1e4:
-    the derivative rung is then several times worse than the splatting geometry rung."""
+    the derivative rung is then several times worse than the exact-footprint geometry rung."""
     ref = photons_64[1.0]
     errs = {a: rel_error(C.WaterCaustics(POOL, 1.0, area=a).render(64, 64, time=T, box=5), ref) for a in C.AREAS}
     assert errs["derivatives"] > 3 * errs["geometry"], errs
 
 
-def test_geometry_and_derivative_ratios_agree_without_splats(gl):
-    """Triangles larger than a pixel (grid 16 on 128 px, shallow floor): the same A0/A1 both ways."""
-    imgs = [C.WaterCaustics(POOL, 0.3, grid=16, area=a).render(128, 128) for a in C.AREAS]
-    assert np.abs(imgs[0] - imgs[1]).max() < 1e-4 * imgs[1].max()
+def test_geometry_and_derivative_ratios_agree_inside_large_triangles(gl):
+    """Triangles larger than a pixel (grid 16 on 128 px, shallow floor): the same A0/A1 both ways
+    inside a triangle; a pixel across triangle edges is the exact area-weighted mean of the
+    triangles it straddles (box-filtered), where point sampling takes the one under its centre,
+    so it lies within the point-sampled values of its 3 x 3 neighbourhood; the flux is the same."""
+    d, g = (C.WaterCaustics(POOL, 0.3, grid=16, area=a).render(128, 128)[..., 0].astype(np.float64)
+            for a in ("derivatives", "geometry"))
+    assert abs(g.mean() / d.mean() - 1.0) < 1e-3
+    assert np.median(np.abs(g - d)) < 1e-4 * d.max()                 # most pixels lie inside one triangle
+    p = np.pad(d, 1, mode="edge")
+    win = np.stack([p[i:i + 128, j:j + 128] for i in range(3) for j in range(3)])
+    slack = 1e-3 * d.max()
+    assert np.all(g >= win.min(0) - slack) and np.all(g <= win.max(0) + slack)
 
 
 # ----------------------------------------------------------------------------- cusps and folds
@@ -157,7 +185,7 @@ def test_no_nan_or_inf_at_cusps(gl, area):
     line = C.WaterCaustics(C.WaterSurface([A], [0.25], [0.0], phases=[np.pi / 2]), focal, area=area, sigma=0.0)
     img = line.render(64, 64)
     assert np.isfinite(img).all() and img.max() <= line.max_ratio
-    if area == "geometry":    # splats keep the collapsed strips' flux; point samples mostly miss them
+    if area == "geometry":    # exact footprints keep the collapsed strips' flux; point samples mostly miss them
         assert img.max() > 3 * img.mean(), "the focus line should be bright"
 
 

@@ -18,8 +18,9 @@ mesh      the physically based forward mesh:      the light is a distant directi
           hit the floor, E = E0 (1 - F) (A0/A1)   etendue limit of a 0.53 degree sun); no
           exp(-sigma len), blended additively;    self-shadowing between waves; cusps are
           A0/A1 from a geometry shader's triangle resolved only to the grid's projected
-          areas (sub-pixel triangles splatted),   cell size; with "derivatives", cusp
-          or from screen-space derivatives        slivers are point-sampled (noisy)
+          areas, each pixel taking the exact      cell size; with "derivatives", cusp
+          area of the triangle inside it, or      slivers are point-sampled (noisy)
+          from screen-space derivatives
 photons   the float64 reference: M^2 rays through the same as mesh, with Monte Carlo noise
           the analytic surface, binned on the     ~ 1/sqrt(photons per bin)
           floor, normalised by ray density
@@ -56,12 +57,13 @@ from .facade import FLOOR_MAP, WaterCaustics
 from .pool import MESH_OFFSET, Pool, Water, box_filter, check_light, floor_flux, patch_bilinear, pool_objects, pool_tiles
 from .waves import (AREAS, GRAVITY, GSC_NO_SUN, HALO_LEVEL, HALO_RADIUS_DEG, MAX_WAVES, METHODS, N_WATER,
                     SUN_RADIUS_DEG, TWIN_SURFACE, WATER_SIGMA, WaterSurface, area_ratio, caustic_weight,
-                    etendue_limit, gsc_angle, gsc_sun, refract_to_floor, triangle_area_ratio, water_gradient,
+                    barycentric_weights, etendue_limit, gsc_angle, gsc_sun, refract_to_floor, triangle_area_ratio,
+                    triangle_pixel_overlap, water_gradient,
                     water_height, water_normal, water_normal_from_gradient, wave_state)
 
 __all__ = ["WaterSurface", "Water", "Pool", "WaterCaustics", "pool_objects", "wave_state",
            "water_normal_from_gradient", "water_height", "water_gradient", "water_normal",
-           "refract_to_floor", "caustic_weight", "area_ratio", "triangle_area_ratio", "gsc_angle",
+           "refract_to_floor", "caustic_weight", "area_ratio", "triangle_area_ratio", "triangle_pixel_overlap", "barycentric_weights", "gsc_angle",
            "gsc_sun", "box_filter", "pool_tiles", "floor_flux", "etendue_limit", "N_WATER", "SUN_RADIUS_DEG",
            "HALO_RADIUS_DEG", "HALO_LEVEL", "WATER_SIGMA", "GSC_NO_SUN", "METHODS", "TWIN_SURFACE",
            "AREAS", "GRAVITY", "MAX_WAVES", "MESH_OFFSET", "FLOOR_MAP", "check_light", "patch_bilinear"]

@@ -49,9 +49,11 @@ class WaterCaustics:
         derivatives of the source position, per fragment (the WebGL-demo form); a triangle is
         point-sampled, so a cusp sliver that happens to cover a pixel centre deposits far more
         than its flux (smooth away from cusps, noisy at them). ``"geometry"``: the triangle's
-        area ratio in a geometry shader, and a landing triangle smaller than a pixel is
-        splatted like a photon, its flux shared between the 4 nearest pixels with bilinear
-        weights (energy exact; some photon-like grain when the grid is finer than the image).
+        area ratio in a geometry shader, and an exact footprint: each pixel gets the triangle's
+        irradiance times the area of the triangle inside it (energy exact, box-filtered: no
+        moire where the landing triangles are about a pixel in size, no dropped sub-pixel
+        triangles; a triangle inside one pixel or collapsed by a cusp puts its whole flux in
+        the pixel under its centroid).
     photons : int or None, default None, [2, 8192]
         Photons per patch side for method "photons" (M, so M^2 rays); None: 8 per pixel side.
     max_ratio : float or None, default None (:func:`etendue_limit`), > 0

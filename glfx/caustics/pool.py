@@ -140,8 +140,8 @@ class Pool:
         return x0 - ext * h, z0 - ext * h, (cells + 2 * ext) * h, cells + 2 * ext
 
     def mesh_region(self, grid: int, width: int, height: int):
-        """The mesh's source region: :meth:`source_region` widened by one pixel (a splat reaches
-        one pixel past its centroid) and shifted by an irrational fraction of a cell, so grid
+        """The mesh's source region: :meth:`source_region` widened by one pixel (a triangle's
+        footprint reaches past its centroid) and shifted by an irrational fraction of a cell, so grid
         vertices do not sit on pixel centres: a point-sampled vertex picks one of its triangles
         by angle, not area, which biases the flux."""
         sx, sz, side, cells = self.source_region(grid)

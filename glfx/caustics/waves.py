@@ -250,6 +250,80 @@ def triangle_area_ratio(a0, b0, c0, a1, b1, c1, max_ratio):
     return np.where(cusp, m, A0 / np.where(cusp, 1.0, A1))
 
 
+def triangle_pixel_overlap(a, b, c, lo):
+    """The triangle (a, b, c) clipped to the unit square [lo, lo + 1]^2: (area, first moment).
+
+    Twin of ``caustics/pixel_coverage.glsl``: Sutherland-Hodgman clipping by the square's four
+    sides, then the shoelace area and centroid of the clipped polygon (at most 7 vertices).
+
+    Parameters
+    ----------
+    a, b, c : array_like (..., 2), float64, pixels
+        The triangle's vertices, either winding.
+    lo : array_like (..., 2), float64, pixels
+        The square's lower corner.
+
+    Returns
+    -------
+    ndarray (..., 3), float64: the overlap's area (pixels^2, in [0, 1]) and its first moment about
+    ``lo`` (area times the centroid's offset from ``lo``; the centroid is ``lo + moment / area``),
+    zeros where they do not overlap.
+    """
+    a, b, c, lo = np.broadcast_arrays(*(_f64(v) for v in (a, b, c, lo)))
+    shape = a.shape[:-1]
+    a, b, c, lo = (v.reshape(-1, 2) for v in (a, b, c, lo))
+    m = a.shape[0]
+    P = np.zeros((m, 8, 2))
+    P[:, 0], P[:, 1], P[:, 2] = a - lo, b - lo, c - lo
+    n = np.full(m, 3)
+    rows = np.arange(m)
+    sides = (lambda p: p[..., 0], lambda p: 1.0 - p[..., 0], lambda p: p[..., 1], lambda p: 1.0 - p[..., 1])
+    for side in sides:
+        Q = np.zeros_like(P)
+        k = np.zeros(m, int)
+        for i in range(7):
+            live = i < n
+            p = P[:, i]
+            q = P[rows, np.where(i + 1 < n, i + 1, 0)]
+            dp, dq = side(p), side(q)
+            keep = live & (dp >= 0.0)
+            Q[rows[keep], k[keep]] = p[keep]
+            k = k + keep
+            cross = live & ((dp >= 0.0) != (dq >= 0.0))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x = p + (q - p) * (dp / (dp - dq))[:, None]
+            Q[rows[cross], k[cross]] = x[cross]
+            k = k + cross
+        P, n = Q, k
+    a2 = np.zeros(m)
+    cs = np.zeros((m, 2))
+    for i in range(7):
+        live = i < n
+        p = P[:, i]
+        q = P[rows, np.where(i + 1 < n, i + 1, 0)]
+        kk = np.where(live, p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1], 0.0)
+        a2 += kk
+        cs += (p + q) * kk[:, None]
+    empty = n < 3
+    out = np.empty((m, 3))
+    out[:, 0] = np.where(empty, 0.0, 0.5 * np.abs(a2))
+    out[:, 1:] = np.where(empty[:, None], 0.0, cs * (np.sign(a2) / 6.0)[:, None])
+    return out.reshape(shape + (3,))
+
+
+def barycentric_weights(p, a, b, c):
+    """``p``'s barycentric coordinates in the triangle (a, b, c), (..., 3); (1/3, 1/3, 1/3) for a
+    degenerate triangle. Twin of ``caustics/pixel_coverage.glsl``."""
+    p, a, b, c = (_f64(v) for v in (p, a, b, c))
+    u, v, w = b - a, c - a, p - a
+    d = _cross2(u, v)
+    bad = np.abs(d) <= 1e-20
+    d = np.where(bad, 1.0, d)
+    s, t = _cross2(w, v) / d, _cross2(u, w) / d
+    out = np.stack([1.0 - s - t, s, t], axis=-1)
+    return np.where(bad[..., None], 1.0 / 3.0, out)
+
+
 def gsc_angle(N, eta, s):
     """GSC's lookup angle: the reverse ray from the floor, refracted out of the water at a surface
     of normal N, makes this angle with the direction ``s`` toward the sun (radians).

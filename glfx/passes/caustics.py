@@ -107,8 +107,8 @@ class CausticsEffect(Effect):
         elif method == "mesh":
             cells = pool.source_region(n)[3]
             how = ("fragment shader: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area" if area == "derivatives"
-                   else "geometry shader: A0/A1 = source / landing triangle area, a landing triangle "
-                   "under a pixel splatted bilinearly over 2 x 2 pixels, worth exactly its flux")
+                   else "geometry shader: A0/A1 = source / landing triangle area, each pixel of its bounding "
+                   "box adding the exact area of the triangle inside it (box-filtered, worth exactly its flux)")
             geom = ("programs/caustics_mesh.geom",) if area == "geometry" else ()
             passes = [Pass(name, "caustics-mesh",
                            f"wave grid of {cells}x{cells} cells and a pixel's margin ({n} per patch side, widened by "

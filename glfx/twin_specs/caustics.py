@@ -115,6 +115,49 @@ _TRIANGLE_LABELS, _triangle_hard = table([
 ], ("a0", "b0", "c0", "a1", "b1", "c1", "max_ratio"))
 
 
+def _overlap_sample(rng, n):
+    lo = rng.integers(-5, 5, (n, 2)).astype(float)
+    a = lo + rng.uniform(-1.0, 2.0, (n, 2))
+    b = np.where(rng.uniform(size=(n, 1)) < 0.3, a + rng.uniform(-0.3, 0.3, (n, 2)), lo + rng.uniform(-1.0, 2.0, (n, 2)))
+    c = lo + rng.uniform(-1.0, 2.0, (n, 2))
+    return {"a": f32(a), "b": f32(b), "c": f32(c), "lo": f32(lo)}
+
+
+_OVERLAP_LABELS, _overlap_hard = table([
+    ("inside the pixel: the whole triangle", (3.2, 4.1), (3.9, 4.2), (3.5, 4.8), (3.0, 4.0)),
+    ("covers the pixel: 1, moment (1/2, 1/2)", (-2.0, -2.0), (4.0, -2.0), (-2.0, 4.0), (0.0, 0.0)),
+    ("reversed winding: the same", (-2.0, -2.0), (-2.0, 4.0), (4.0, -2.0), (0.0, 0.0)),
+    ("half the pixel (the diagonal)", (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)),
+    ("disjoint: 0", (5.0, 5.0), (6.0, 5.0), (5.0, 6.0), (0.0, 0.0)),
+    ("touching at a corner only: 0", (1.0, 1.0), (2.0, 1.0), (1.0, 2.0), (0.0, 0.0)),
+    ("sharing an edge, outside: 0", (1.0, 0.0), (2.0, 0.0), (1.0, 1.0), (0.0, 0.0)),
+    ("collinear (a cusp's line): 0", (-1.0, 0.5), (0.5, 0.5), (2.0, 0.5), (0.0, 0.0)),
+    ("a point: 0", (0.5, 0.5), (0.5, 0.5), (0.5, 0.5), (0.0, 0.0)),
+    ("a sliver across the pixel", (-3.0, 0.4), (4.0, 0.45), (-3.0, 0.41), (0.0, 0.0)),
+    ("clipped to a heptagon", (0.5, -0.4), (1.5, 0.9), (-0.45, 1.2), (0.0, 0.0)),
+    ("far from the origin", (1000.2, -700.3), (1000.9, -700.1), (1000.4, -699.2), (1000.0, -701.0 + 1.0)),
+], ("a", "b", "c", "lo"))
+
+
+def _bary_sample(rng, n):
+    a, b, c = (rng.uniform(-2.0, 2.0, (n, 2)) for _ in range(3))
+    w = rng.dirichlet((1.0, 1.0, 1.0), n)
+    p = w[:, :1] * a + w[:, 1:2] * b + w[:, 2:] * c + rng.normal(0.0, 0.2, (n, 2))
+    cross = (b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]
+    keep = np.abs(cross) > 0.5                 # well-conditioned triangles (degenerate ones are hard cases)
+    a, b, c = (np.where(keep[:, None], v, d) for v, d in ((a, [0.0, 0.0]), (b, [1.0, 0.0]), (c, [0.0, 1.0])))
+    return {"p": f32(p), "a": f32(a), "b": f32(b), "c": f32(c)}
+
+
+_BARY_LABELS, _bary_hard = table([
+    ("at vertex a: (1, 0, 0)", (0.0, 0.0), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0)),
+    ("the centroid: 1/3 each", (1.0, 1.0), (0.0, 0.0), (3.0, 0.0), (0.0, 3.0)),
+    ("outside: a negative weight", (-1.0, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0)),
+    ("collinear triangle: 1/3 each", (0.3, 0.3), (0.0, 0.0), (1.0, 1.0), (2.0, 2.0)),
+    ("a point triangle: 1/3 each", (0.3, 0.3), (0.5, 0.5), (0.5, 0.5), (0.5, 0.5)),
+], ("p", "a", "b", "c"))
+
+
 def _gsc_angle_sample(rng, n):
     tilt = rng.uniform(0.0, 70.0, n)
     tilt = np.where(np.abs(tilt - 48.6) < 1.0, tilt - 2.0, tilt)   # the critical angle's sqrt(k ~ 0)
@@ -168,6 +211,10 @@ TWIN_SPECS = {
     "area_ratio": spec(_ratio_sample, _ratio_hard, _RATIO_LABELS, 1e-6, "caustics/area_ratio.glsl", rtol=1e-5),
     "triangle_area_ratio": spec(_triangle_sample, _triangle_hard, _TRIANGLE_LABELS, 1e-6,
                                  "caustics/area_ratio.glsl", rtol=2e-3),
+    "triangle_pixel_overlap": spec(_overlap_sample, _overlap_hard, _OVERLAP_LABELS, 2e-5,
+                                    "caustics/pixel_coverage.glsl", rtol=1e-4),
+    "barycentric_weights": spec(_bary_sample, _bary_hard, _BARY_LABELS, 2e-6, "caustics/pixel_coverage.glsl",
+                                rtol=1e-5),
     "gsc_angle": spec(_gsc_angle_sample, _gsc_angle_hard, _GSC_ANGLE_LABELS, 2e-6, "caustics/gsc_sun.glsl",
                        rtol=1e-5),
     "gsc_sun": spec(_gsc_sun_sample, _gsc_sun_hard, _GSC_SUN_LABELS, 1e-6, "caustics/gsc_sun.glsl"),

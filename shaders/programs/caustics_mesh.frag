@@ -3,9 +3,11 @@
 //   rgb += E0 (1 - F)(-l . N~) exp(-sigma len) (A0/A1),   a += 1 (per sheet over the pixel centre,
 // when point-sampled: WaterCaustics.sheet_count).
 // CAUSTIC_AREA_DERIVATIVES: A0/A1 = |det[dFdx(x0), dFdy(x0)]| / pixel area, per fragment;
-// CAUSTIC_AREA_GEOMETRY: the triangle's A0/A1 from caustics_mesh.geom (sub-pixel triangles arrive
-// as 2 x 2 pixel splats with tent weights).
+// CAUSTIC_AREA_GEOMETRY: the triangle's A0/A1 from caustics_mesh.geom, times the area of the
+// triangle inside this pixel (exact, caustics/pixel_coverage.glsl), the weight taken at that part's
+// centroid (exact for a weight linear across the triangle); a += that area (coverage).
 #include "caustics/area_ratio.glsl"
+#include "caustics/pixel_coverage.glsl"
 uniform vec3 u_light_color;
 uniform float u_pixel_area;
 uniform float u_max_ratio;
@@ -13,9 +15,10 @@ uniform float u_max_ratio;
 in vec2 v_source;
 in vec3 v_weight;
 #elif defined(CAUSTIC_AREA_GEOMETRY)
-in vec3 g_weight;
-in vec2 g_tent;
+flat in vec2 g_p0, g_p1, g_p2;
+flat in vec3 g_w0, g_w1, g_w2;
 flat in float g_ratio;
+flat in float g_single;
 #else
 #error "no CAUSTIC_AREA_* defined: WaterCaustics(area=...) chooses derivatives or geometry"
 #endif
@@ -25,9 +28,23 @@ void main() {
     float ratio = area_ratio(dFdx(v_source), dFdy(v_source), u_pixel_area, u_max_ratio);
     vec3 weight = v_weight;
 #else
-    vec2 tent = max(1.0 - abs(g_tent), 0.0);      // bilinear share of a splatted triangle
-    float ratio = g_ratio * tent.x * tent.y;
-    vec3 weight = g_weight;
+    vec2 lo = floor(gl_FragCoord.xy);
+    vec3 cover;                                   // (share of A0/A1 over this pixel, centroid)
+    float alpha;
+    if (g_single >= 0.0) {                        // all of it here (caustics_mesh.geom drew one pixel)
+        cover = vec3(1.0, (g_p0 + g_p1 + g_p2) / 3.0);
+        alpha = g_single;
+    } else {
+        vec3 o = triangle_pixel_overlap(g_p0, g_p1, g_p2, lo);
+        if (o.x <= 0.0) discard;
+        cover = vec3(o.x, lo + o.yz / o.x);
+        alpha = o.x;
+    }
+    vec3 b = barycentric_weights(cover.yz, g_p0, g_p1, g_p2);
+    vec3 weight = b.x * g_w0 + b.y * g_w1 + b.z * g_w2;
+    float ratio = min(g_ratio * cover.x, u_max_ratio);   // this sheet's mean A0/A1 over the pixel
+    frag_caustic = vec4(u_light_color * weight * ratio, alpha);
+    return;
 #endif
     frag_caustic = vec4(u_light_color * weight * ratio, 1.0);
 }
