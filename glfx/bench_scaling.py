@@ -122,8 +122,9 @@ def run(axes=AXES, quick=False, frames=3, max_s=2.0, sizes=None, progress=True, 
     -------
     dict
         ``{"rows": [...], "fits": [...]}``: one row per point (axis, rung, n, ms, first_ms,
-        triangles, pixels, objects) and one fit per rung and axis (axis, rung, exponent,
-        superlinear).
+        triangles, pixels, objects, note; ``ms`` None with the reason in ``note`` where a
+        driver limit stopped the rung, e.g. the layered rung's fragment buffer at 1024^2) and
+        one fit per rung and axis (axis, rung, exponent, superlinear).
     """
     from .renderer import Renderer
     bad = [a for a in axes if a not in AXES]
@@ -136,6 +137,7 @@ def run(axes=AXES, quick=False, frames=3, max_s=2.0, sizes=None, progress=True, 
     rows = []
     for axis in axes:
         for label, opts in RUNGS[axis]:
+            limit = None                      # why this rung cannot go larger (a driver limit), once hit
             for s in sizes[axis]:
                 if axis == "pixels":
                     from . import scenes
@@ -144,18 +146,27 @@ def run(axes=AXES, quick=False, frames=3, max_s=2.0, sizes=None, progress=True, 
                     scene, w = torus_scene(s), FIXED_PX
                 else:
                     scene, w = row_scene(s), FIXED_PX
-                if progress:
-                    print(f"[bench --scaling] {axis}: {label} at {s}", file=sys.stderr, flush=True)
-                first, ms = _measure(renderer, scene, w, w, opts, frames, max_s)
                 tri = triangles_of(scene)
                 n = {"pixels": w * w, "triangles": tri, "objects": len(scene.objects)}[axis]
-                rows.append({"axis": axis, "rung": label, "n": n, "ms": ms, "first_ms": first, "pixels": w * w,
-                             "triangles": tri, "objects": len(scene.objects)})
+                row = {"axis": axis, "rung": label, "n": n, "ms": None, "first_ms": None, "pixels": w * w,
+                       "triangles": tri, "objects": len(scene.objects), "note": ""}
+                rows.append(row)
+                if limit is not None:
+                    row["note"] = "not run: a smaller size already exceeded a limit"
+                    continue
+                if progress:
+                    print(f"[bench --scaling] {axis}: {label} at {s}", file=sys.stderr, flush=True)
+                try:
+                    row["first_ms"], row["ms"] = _measure(renderer, scene, w, w, opts, frames, max_s)
+                except (ValueError, RuntimeError, MemoryError) as e:   # a driver limit: say so, go on
+                    limit = row["note"] = str(e).splitlines()[0][:300]
+                    if progress:
+                        print(f"[bench --scaling] {axis}: {label} at {s}: {limit}", file=sys.stderr, flush=True)
             renderer.cache.clear()          # the next rung starts with no meshes or BVHs of this one
     fits = []
     for axis in axes:
         for label, _ in RUNGS[axis]:
-            rs = [r for r in rows if r["axis"] == axis and r["rung"] == label]
+            rs = [r for r in rows if r["axis"] == axis and r["rung"] == label and r["ms"] is not None]
             k = exponent([r["n"] for r in rs], [r["ms"] for r in rs])
             fits.append({"axis": axis, "rung": label, "exponent": k, "superlinear": bool(k > SUPERLINEAR)})
     out = {"rows": rows, "fits": fits}
@@ -184,7 +195,10 @@ def markdown(result) -> str:
                      f"{'**superlinear**' if f['superlinear'] else ''} |")
     lines += ["", "| axis | rung | n | ms (median) | first frame ms |", "|---|---|---:|---:|---:|"]
     for r in result["rows"]:
-        lines.append(f"| {r['axis']} | {r['rung']} | {r['n']} | {r['ms']:.1f} | {r['first_ms']:.0f} |")
+        if r["ms"] is None:
+            lines.append(f"| {r['axis']} | {r['rung']} | {r['n']} | - | {r['note']} |")
+        else:
+            lines.append(f"| {r['axis']} | {r['rung']} | {r['n']} | {r['ms']:.1f} | {r['first_ms']:.0f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -192,7 +206,8 @@ def write_reports(result, out: Path):
     import csv
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "scaling.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["axis", "rung", "n", "ms", "first_ms", "pixels", "triangles", "objects"])
+        w = csv.DictWriter(f, fieldnames=["axis", "rung", "n", "ms", "first_ms", "pixels", "triangles", "objects",
+                                          "note"])
         w.writeheader()
         for r in result["rows"]:
             w.writerow(r)
@@ -217,7 +232,10 @@ def plot_figure(result):
         rungs = list(dict.fromkeys(r["rung"] for r in result["rows"] if r["axis"] == axis))
         lo = None
         for i, rung in enumerate(rungs):
-            rs = sorted((r for r in result["rows"] if r["axis"] == axis and r["rung"] == rung), key=lambda r: r["n"])
+            rs = sorted((r for r in result["rows"] if r["axis"] == axis and r["rung"] == rung and r["ms"] is not None),
+                        key=lambda r: r["n"])
+            if not rs:
+                continue
             f = fits[(axis, rung)]
             tag = ", superlinear" if f["superlinear"] else ""
             ax.plot([r["n"] for r in rs], [r["ms"] for r in rs], "o-", color=f"C{i}",

@@ -27,7 +27,7 @@ def test_every_rung_is_measured_at_every_size_of_its_axis(result):
         for rung, _ in B.RUNGS[axis]:
             rows = [x for x in r["rows"] if x["axis"] == axis and x["rung"] == rung]
             assert len(rows) == len(TINY[axis])
-            assert all(math.isfinite(x["ms"]) and x["ms"] > 0 and x["first_ms"] > 0 for x in rows)
+            assert all(math.isfinite(x["ms"]) and x["ms"] > 0 and x["first_ms"] > 0 and not x["note"] for x in rows)
     px = sorted({x["n"] for x in r["rows"] if x["axis"] == "pixels"})
     assert px == [32 * 32, 48 * 48]
     tri = sorted({x["n"] for x in r["rows"] if x["axis"] == "triangles"})
@@ -72,3 +72,18 @@ def test_the_command_line(gl, tmp_path):
     bad = subprocess.run([sys.executable, "-m", "glfx.cli", "bench", "--scaling", "colours"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode != 0 and "pixels, triangles, objects" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_a_driver_limit_is_reported_and_the_rung_stops_growing(gl, monkeypatch):
+    real = B._measure
+
+    def measure(renderer, scene, w, h, options, frames, max_s):
+        if options.get("refraction") == "layered" and w > 40:
+            raise ValueError("refraction='layered''s fragment list needs 256 MiB, more than this driver's limit")
+        return real(renderer, scene, w, h, options, frames, max_s)
+    monkeypatch.setattr(B, "_measure", measure)
+    r = B.run(["pixels"], frames=1, max_s=0.1, sizes={"pixels": (32, 48, 64)}, progress=False)
+    rows = [x for x in r["rows"] if x["rung"] == "layered"]
+    assert rows[0]["ms"] > 0 and rows[1]["ms"] is None and "256 MiB" in rows[1]["note"]
+    assert rows[2]["ms"] is None and "not run" in rows[2]["note"]
+    assert "256 MiB" in B.markdown(r) and problems(B.plot_figure(r)) == []
