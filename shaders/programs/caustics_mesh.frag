@@ -35,10 +35,24 @@ void main() {
         cover = vec3(1.0, (g_p0 + g_p1 + g_p2) / 3.0);
         alpha = g_single;
     } else {
-        vec3 o = triangle_pixel_overlap(g_p0, g_p1, g_p2, lo);
-        if (o.x <= 0.0) discard;
-        cover = vec3(o.x, lo + o.yz / o.x);
-        alpha = o.x;
+        // the triangle's edge functions at the pixel's corners (made positive inside): a pixel
+        // wholly inside is covered (1, its centre); one wholly outside an edge is not; only a
+        // pixel an edge crosses is clipped (the exact answer in all three cases)
+        float s = sign((g_p1.x - g_p0.x) * (g_p2.y - g_p0.y) - (g_p1.y - g_p0.y) * (g_p2.x - g_p0.x));
+        vec4 cx = lo.x + vec4(0.0, 1.0, 0.0, 1.0), cy = lo.y + vec4(0.0, 0.0, 1.0, 1.0);
+        vec4 e0 = s * ((g_p1.x - g_p0.x) * (cy - g_p0.y) - (g_p1.y - g_p0.y) * (cx - g_p0.x));
+        vec4 e1 = s * ((g_p2.x - g_p1.x) * (cy - g_p1.y) - (g_p2.y - g_p1.y) * (cx - g_p1.x));
+        vec4 e2 = s * ((g_p0.x - g_p2.x) * (cy - g_p2.y) - (g_p0.y - g_p2.y) * (cx - g_p2.x));
+        if (all(lessThanEqual(e0, vec4(0.0))) || all(lessThanEqual(e1, vec4(0.0))) ||
+            all(lessThanEqual(e2, vec4(0.0)))) discard;
+        if (all(greaterThan(min(min(e0, e1), e2), vec4(0.0)))) {
+            cover = vec3(1.0, lo + 0.5);
+        } else {
+            vec3 o = triangle_pixel_overlap(g_p0, g_p1, g_p2, lo);
+            if (o.x <= 0.0) discard;
+            cover = vec3(o.x, lo + o.yz / o.x);
+        }
+        alpha = cover.x;
     }
     vec3 b = barycentric_weights(cover.yz, g_p0, g_p1, g_p2);
     vec3 weight = b.x * g_w0 + b.y * g_w1 + b.z * g_w2;
