@@ -202,6 +202,23 @@ def markdown(result) -> str:
     return "\n".join(lines) + "\n"
 
 
+def from_csv(path) -> dict:
+    """A result read back from ``scaling.csv`` (its fits recomputed), e.g. to redraw the plot."""
+    import csv
+    rows = []
+    for r in csv.DictReader(open(path)):
+        rows.append({**r, "n": int(r["n"]), "ms": float(r["ms"]) if r["ms"] else None,
+                     "first_ms": float(r["first_ms"]) if r["first_ms"] else None,
+                     "pixels": int(r["pixels"]), "triangles": int(r["triangles"]), "objects": int(r["objects"]),
+                     "note": r.get("note", "")})
+    fits = []
+    for axis, rung in dict.fromkeys((r["axis"], r["rung"]) for r in rows):
+        rs = [r for r in rows if r["axis"] == axis and r["rung"] == rung and r["ms"] is not None]
+        k = exponent([r["n"] for r in rs], [r["ms"] for r in rs])
+        fits.append({"axis": axis, "rung": rung, "exponent": k, "superlinear": bool(k > SUPERLINEAR)})
+    return {"rows": rows, "fits": fits}
+
+
 def write_reports(result, out: Path):
     import csv
     out.mkdir(parents=True, exist_ok=True)
@@ -228,17 +245,19 @@ def plot_figure(result):
     axes_ = list(dict.fromkeys(r["axis"] for r in result["rows"]))
     fig, axs = plt.subplots(1, max(1, len(axes_)), figsize=(5.6 * max(1, len(axes_)), 6.0), squeeze=False)
     fits = {(f["axis"], f["rung"]): f for f in result["fits"]}
+    names = list(dict.fromkeys(r["rung"] for r in result["rows"]))
+    colour = {name: f"C{i % 10}" for i, name in enumerate(names)}     # a rung keeps its colour in every panel
     for ax, axis in zip(axs[0], axes_):
         rungs = list(dict.fromkeys(r["rung"] for r in result["rows"] if r["axis"] == axis))
         lo = None
-        for i, rung in enumerate(rungs):
+        for rung in rungs:
             rs = sorted((r for r in result["rows"] if r["axis"] == axis and r["rung"] == rung and r["ms"] is not None),
                         key=lambda r: r["n"])
             if not rs:
                 continue
             f = fits[(axis, rung)]
             tag = ", superlinear" if f["superlinear"] else ""
-            ax.plot([r["n"] for r in rs], [r["ms"] for r in rs], "o-", color=f"C{i}",
+            ax.plot([r["n"] for r in rs], [r["ms"] for r in rs], "o-", color=colour[rung],
                     label=f"{rung}: k = {f['exponent']:.2f}{tag}", lw=2.2 if f["superlinear"] else 1.4)
             lo = rs[0] if lo is None or rs[0]["ms"] < lo["ms"] else lo
         ns = sorted({r["n"] for r in result["rows"] if r["axis"] == axis})
