@@ -1,8 +1,10 @@
-"""Layout checks of a matplotlib figure: text that overlaps other text, and panels nobody labelled.
+"""Layout checks of a matplotlib figure: text that overlaps other text, panels nobody labelled,
+colour scales without a colour bar, and legends drawn over the data.
 
-The tour runs :func:`problems` on every matplotlib figure before it saves it
-(``tests/test_tour.py`` requires none), so a figure cannot ship with tick labels running into
-each other or a panel that says nothing about what it shows.
+The tour runs :func:`problems` on every matplotlib figure before it saves it, and counts a bare
+image (an array, not a Figure) as a problem of its own (``tests/test_tour.py`` requires none), so
+a figure cannot ship with tick labels running into each other, a panel that says nothing about
+what it shows, a colour scale nobody can read, or a legend hiding a curve.
 """
 from __future__ import annotations
 
@@ -32,8 +34,11 @@ def texts(fig):
     """``[(where, Text)]``: every visible, non-empty text of ``fig`` (titles, axis labels, tick
     labels inside the view, legends, annotations, figure texts)."""
     out = [("figure", t) for t in fig.texts if _visible(t)]
-    if fig._suptitle is not None and _visible(fig._suptitle):
+    if fig._suptitle is not None and _visible(fig._suptitle) and fig._suptitle not in fig.texts:
         out.append(("suptitle", fig._suptitle))
+    for leg in fig.legends:
+        if leg.get_visible():
+            out += [("figure legend", t) for t in leg.get_texts() if _visible(t)]
     for i, ax in enumerate(fig.axes):
         if not ax.get_visible():
             continue
@@ -90,6 +95,98 @@ def unlabelled(fig) -> list:
     return found
 
 
+def _scales(fig):
+    """``{(cmap name, clim)}`` of every mappable a colour bar was made for."""
+    out = set()
+    for ax in fig.axes:
+        for m in list(ax.images) + list(ax.collections):
+            if getattr(m, "colorbar", None) is not None:
+                out.add((m.get_cmap().name, tuple(float(v) for v in m.get_clim())))
+    return out
+
+
+def missing_colour_bars(fig) -> list:
+    """Colour-mapped images (a 2-D array shown through a colour map) whose scale no colour bar
+    of the figure shows: one colour bar serves every image with the same colour map and limits."""
+    fig.canvas.draw()                    # autoscaled limits are set when the image is drawn
+    bars = _scales(fig)
+    found = []
+    for i, ax in enumerate(fig.axes):
+        if not ax.get_visible() or ax.get_label() == "<colorbar>":
+            continue
+        for im in ax.images:
+            if not im.get_visible() or im.get_array() is None or im.get_array().ndim != 2:
+                continue
+            key = (im.get_cmap().name, tuple(float(v) for v in im.get_clim()))
+            if key not in bars:
+                found.append(f"axes {i}: a colour-mapped image ({key[0]}, {key[1][0]:.3g}..{key[1][1]:.3g}) "
+                             "without a colour bar")
+    return found
+
+
+#: Pixels a legend box is shrunk by before data under it counts (its antialiased frame).
+LEGEND_SLACK = 2.0
+
+
+def _data_paths(ax):
+    """``[(name, Path in display coordinates, points_only)]``: what ``ax`` plots (lines, line and
+    scatter collections, filled areas' outlines), clipped to nothing (the caller clips)."""
+    from matplotlib.collections import LineCollection, PathCollection, PolyCollection
+    out = []
+    for ln in ax.lines:
+        if not ln.get_visible() or len(ln.get_xydata()) == 0:
+            continue
+        path = ln.get_transform().transform_path(ln.get_path())
+        points_only = ln.get_linestyle() in ("None", "none", "", " ") or ln.get_linewidth() == 0
+        out.append((ln.get_label(), path, points_only))
+    for c in ax.collections:
+        if not c.get_visible():
+            continue
+        if isinstance(c, PathCollection):            # scatter: markers at offsets
+            from matplotlib.path import Path
+            pts = c.get_offset_transform().transform(c.get_offsets())
+            if len(pts):
+                out.append((c.get_label(), Path(pts), True))
+        elif isinstance(c, (LineCollection, PolyCollection)):
+            t = c.get_transform()
+            out += [(c.get_label(), t.transform_path(p), False) for p in c.get_paths()]
+    return out
+
+
+def legends_over_data(fig) -> list:
+    """Legends whose box (inside its axes) covers a plotted line, marker, collection or filled
+    area's edge of the same axes, in display coordinates: the legend hides the data it explains."""
+    from matplotlib.transforms import Bbox
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    found = []
+    for i, ax in enumerate(fig.axes):
+        leg = ax.get_legend()
+        if not ax.get_visible() or leg is None or not leg.get_visible():
+            continue
+        box = leg.get_window_extent(renderer)
+        frame = ax.get_window_extent(renderer)
+        x0, y0 = max(box.x0, frame.x0) + LEGEND_SLACK, max(box.y0, frame.y0) + LEGEND_SLACK
+        x1, y1 = min(box.x1, frame.x1) - LEGEND_SLACK, min(box.y1, frame.y1) - LEGEND_SLACK
+        if x1 <= x0 or y1 <= y0:
+            continue                                   # the legend sits outside the axes
+        inner = Bbox([[x0, y0], [x1, y1]])
+        for name, path, points_only in _data_paths(ax):
+            v = path.vertices
+            inside = ((v[:, 0] > x0) & (v[:, 0] < x1) & (v[:, 1] > y0) & (v[:, 1] < y1)).any()
+            if inside or (not points_only and path.intersects_bbox(inner, filled=False)):
+                found.append(f"axes {i}: the legend covers {name!r}")
+                break
+    return found
+
+
 def problems(fig) -> list:
-    """Every overlap and unlabelled panel of ``fig`` (an empty list: it reads well)."""
-    return overlaps(fig) + unlabelled(fig)
+    """Every overlap, unlabelled panel, colour scale without a bar and legend over the data of
+    ``fig`` (an empty list: it reads well)."""
+    return overlaps(fig) + unlabelled(fig) + missing_colour_bars(fig) + legends_over_data(fig)
+
+
+def bare_image(shape) -> str:
+    """The problem of a figure returned as a bare image: nothing in it says what it shows."""
+    return (f"a bare image {tuple(shape)}: no title, panel labels or colour bar inside the PNG "
+            "(return a matplotlib Figure)")

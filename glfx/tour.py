@@ -4,9 +4,10 @@ Figures live in modules under ``glfx/figures/`` and register themselves::
 
     @figure("02_refraction", "sphere_single", title="Single interface", caption="...")
     def make():
-        return image            # (H, W, 3) linear float32, or a matplotlib Figure
+        return fig              # a matplotlib Figure: titled, panels labelled, colour bars
 
-``run(out_dir)`` renders them all with progress, writes PNGs, an ``index.html`` gallery and a
+A bare (H, W, 3) linear image is still saved, but counts as a layout problem (nothing in the PNG
+says what it shows). ``run(out_dir)`` renders them all with progress, writes PNGs, an ``index.html`` gallery and a
 timing table, and returns the rows.
 """
 from __future__ import annotations
@@ -54,8 +55,9 @@ def load_figures() -> list:
 
 
 def _save(result, path: Path, exposure: float) -> list:
-    """Write ``result`` to ``path``; returns a matplotlib figure's layout problems
-    (:func:`glfx.figure_layout.problems`), [] for an image."""
+    """Write ``result`` to ``path``; returns its layout problems: a matplotlib figure's
+    (:func:`glfx.figure_layout.problems`), or for a bare image that it is one
+    (:func:`glfx.figure_layout.bare_image`: nothing inside the PNG says what it shows)."""
     from . import metrics
     if hasattr(result, "savefig"):
         import matplotlib.pyplot as plt
@@ -69,7 +71,8 @@ def _save(result, path: Path, exposure: float) -> list:
     if img.ndim not in (2, 3) or not np.all(np.isfinite(img)):
         raise ValueError(f"figure {path.stem} returned an unusable image (shape {img.shape})")
     metrics.save_png(path, img, exposure=exposure)
-    return []
+    from .figure_layout import bare_image
+    return [bare_image(img.shape)]
 
 
 class LessonNotFound(ValueError):

@@ -44,6 +44,57 @@ def test_layout_check_passes_a_clean_figure():
     plt.close(fig)
 
 
+def test_layout_check_finds_a_colour_scale_without_a_bar():
+    """A colour-mapped panel needs a colour bar; one bar serves every panel of the same scale."""
+    fig, (a, b, c) = plt.subplots(1, 3)
+    for ax, t in zip((a, b, c), "abc"):
+        ax.set_title(t)
+    a.imshow(np.random.default_rng(0).random((4, 4)), vmin=0, vmax=1)
+    shared = b.imshow(np.zeros((4, 4)), cmap="magma", vmin=0, vmax=2)
+    c.imshow(np.ones((4, 4)), cmap="magma", vmin=0, vmax=2)
+    found = figure_layout.problems(fig)
+    assert any(p.startswith("axes 0") and "without a colour bar" in p for p in found), found
+    cb = fig.colorbar(shared, ax=[b, c], label="x (units)")
+    found = figure_layout.problems(fig)
+    assert [p for p in found if "without a colour bar" in p] == [f for f in found if f.startswith("axes 0")]
+    assert cb is not None
+    plt.close(fig)
+
+
+def test_layout_check_finds_a_legend_over_the_data():
+    """A legend box that covers a curve, a horizontal reference line (two vertices, both outside the
+    box) or scattered markers is reported; one in an empty corner or outside the axes is not."""
+    x = np.linspace(0, 1, 50)
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot(x, np.ones_like(x), label="flat at 1")
+    ax.set_ylim(0, 1.05)
+    ax.set_title("t")
+    ax.legend(loc="upper right")
+    assert any("legend covers 'flat at 1'" in p for p in figure_layout.problems(fig))
+    ax.get_legend().remove()
+    ax.axhline(0.95, color="k", label="reference line")
+    ax.legend(loc="upper right")
+    assert any("legend covers" in p for p in figure_layout.problems(fig))
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot(x, x, ".", label="dots")
+    ax.set_title("t")
+    ax.legend(loc="upper left")
+    assert figure_layout.legends_over_data(fig) == []        # the diagonal leaves that corner empty
+    ax.legend(loc="center")
+    assert any("legend covers 'dots'" in p for p in figure_layout.legends_over_data(fig))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))   # outside the axes: covers nothing
+    assert figure_layout.legends_over_data(fig) == []
+    plt.close(fig)
+
+
+def test_a_bare_image_is_a_layout_problem(tmp_path):
+    from glfx import tour
+    found = tour._save(np.zeros((8, 8, 3), np.float32) + 0.5, tmp_path / "bare.png", 0.0)
+    assert found and "bare image" in found[0]
+
+
 @pytest.fixture(scope="module")
 def dispersion_views(gl):
     from glfx.figures import dispersion

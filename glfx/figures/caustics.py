@@ -70,8 +70,13 @@ def ray_fold():
     ax.set_ylim(-depth - 0.05, 0.27)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.legend(fontsize=7, loc="lower right", framealpha=0.9)
-    fig.tight_layout()
+    ax.set_title("Sunlight refracted by one sine wave (amplitude exaggerated)", fontsize=9)
+    from matplotlib.lines import Line2D
+    handles, labels = ax.get_legend_handles_labels()
+    handles += [Line2D([], [], color="#f0b000", lw=1), Line2D([], [], color="#1f77b4", lw=1)]
+    labels += ["sunlight (parallel, from the zenith)", "refracted rays (Snell, n = 1.333)"]
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     return fig
 
 
@@ -153,7 +158,12 @@ def folds():
                 "light), absorbed by pure water along the view ray (red fades first).", order=50,
         exposure=1.0)
 def pool_floor():
-    return WaterCaustics(surface(), DEPTH, grid=128).floor_image(256, 160, box=3)
+    from .common import hero
+    img = WaterCaustics(surface(), DEPTH, grid=128).floor_image(512, 320, box=3)
+    fig, _ = hero(img, "A pool floor 1 m deep lit by caustics, as a diver sees it",
+                  "albedo / pi x (caustic irradiance + 15 % sky light), absorbed by the water along the view ray",
+                  exposure=1.0)
+    return fig
 
 
 @figure(LESSON, "pool_scene", title="The pool through the planner",
@@ -163,4 +173,8 @@ def pool_floor():
 def pool_scene():
     from ..renderer import render
     from ..scenes import builtin
-    return render(builtin("pool"), 224, 168)
+    from .common import hero
+    fig, _ = hero(render(builtin("pool"), 512, 384), "The built-in 'pool' scene through glfx.render",
+                  "the floor reads its caustic map (caustics='mesh'); the water sees the lit floor "
+                  "through its dynamic cube map")
+    return fig

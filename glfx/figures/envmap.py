@@ -12,6 +12,7 @@ from ..materials import Diffuse, Glass, Mirror
 from ..renderer import render
 from ..scene import Camera, Environment, Object, Scene
 from ..tour import figure
+from .common import HERO, hero
 
 LESSON = "01_environment_maps"
 STUDIO = Environment.procedural("studio")
@@ -89,9 +90,19 @@ def seam_views(size=64):
 @figure(LESSON, "latlong_map", title="The studio as a lat-long map (Blinn & Newell)",
         caption="u = 0.5 + atan(x, -z)/2pi across, v = atan(|xz|, y)/pi down: row 0 is straight up, the centre "
                 "column looks down -Z, the left and right edges meet at the seam (+Z, the yellow panel). Each "
-                "pole is one point stretched over a whole row.", order=10)
+                "pole is one point stretched over a whole row. 256 x 512 texels, baked on the GPU.", order=10)
 def latlong_map():
-    return envmap_bake.make_latlong(STUDIO, 112)
+    plt = _plt()
+    img = envmap_bake.make_latlong(STUDIO, 256)
+    fig, ax = plt.subplots(figsize=(7.4, 4.3))
+    ax.imshow(metrics.tonemap(img), extent=(0.0, 1.0, 1.0, 0.0), aspect="auto", interpolation="antialiased")
+    ax.set_xticks([0.0, 0.25, 0.5, 0.75, 1.0], ["0: +Z\n(seam)", "0.25: -X", "0.5: -Z", "0.75: +X", "1: +Z\n(seam)"])
+    ax.set_yticks([0.0, 0.5, 1.0], ["0: +Y (pole)", "0.5: horizon", "1: -Y (pole)"])
+    ax.set_xlabel("u = 0.5 + atan(x, -z) / 2 pi")
+    ax.set_ylabel("v = atan(|xz|, y) / pi")
+    ax.set_title("The studio as a lat-long map (256 x 512 texels)", fontsize=10)
+    fig.tight_layout()
+    return fig
 
 
 @figure(LESSON, "sphere_map", title="The studio as a sphere map (Miller & Hoffman)",
@@ -99,14 +110,45 @@ def latlong_map():
                 "viewer's own direction (+Z), the whole rim is the one direction straight behind the ball (-Z).",
         order=20)
 def sphere_map():
-    return envmap_bake.make_sphere_map(STUDIO, 160)
+    n = HERO
+    fig, ax = hero(envmap_bake.make_sphere_map(STUDIO, n), "The studio as a sphere map (512 x 512)",
+                   "a mirrored ball photographed from +Z: the centre reflects +Z, the rim -Z")
+    ax.annotate("centre: +Z\n(toward the viewer)", (n / 2, n / 2), xytext=(n / 2, n * 0.62), ha="center",
+                fontsize=8, color="w", arrowprops=dict(arrowstyle="->", color="w", lw=0.8),
+                bbox=dict(boxstyle="round,pad=0.2", fc="0.15", ec="none", alpha=0.7))
+    ax.annotate("the whole rim: -Z", (n * 0.853, n * 0.853), xytext=(n * 0.97, n * 0.985), ha="right", va="bottom",
+                fontsize=8, color="w", arrowprops=dict(arrowstyle="->", color="w", lw=0.8),
+                bbox=dict(boxstyle="round,pad=0.2", fc="0.15", ec="none", alpha=0.7))
+    return fig
+
+
+#: Face names in OpenGL's order (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i).
+CUBE_FACES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
+#: (row, column) of each GL face in :func:`cube_cross`.
+CROSS_CELLS = {1: (1, 0), 4: (1, 1), 0: (1, 2), 5: (1, 3), 2: (0, 1), 3: (2, 1)}
 
 
 @figure(LESSON, "cube_cross", title="The studio as a cube map (Greene), unfolded",
         caption="Six 90-degree faces in OpenGL's table, stored as seen from outside the cube: -X, +Z, +X, -Z "
-                "across, +Y above and -Y below +Z. The faces meet without seams (seamless filtering).", order=30)
+                "across, +Y above and -Y below +Z. The faces meet without seams (seamless filtering). "
+                "6 faces of 128 x 128 texels.", order=30)
 def cube_cross_figure():
-    return cube_cross(envmap_bake.latlong_to_cube(STUDIO, 48))
+    plt = _plt()
+    n = 128
+    cross = cube_cross(envmap_bake.latlong_to_cube(STUDIO, n))
+    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    ax.imshow(metrics.tonemap(cross), interpolation="antialiased")
+    for face, (row, col) in CROSS_CELLS.items():
+        ax.add_patch(plt.Rectangle((col * n - 0.5, row * n - 0.5), n, n, fill=False, ec="0.35", lw=0.8))
+        ax.text(col * n + 6, row * n + 6, CUBE_FACES[face], ha="left", va="top", fontsize=13,
+                weight="bold", color="w", bbox=dict(boxstyle="round,pad=0.25", fc="0.1", ec="none", alpha=0.6))
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title("The studio as a cube map, unfolded (6 faces of 128 x 128, OpenGL's table)", fontsize=10)
+    ax.set_xlabel("-X, +Z, +X, -Z across; +Y above and -Y below +Z; every edge meets the edge it shares",
+                  fontsize=8)
+    fig.tight_layout()
+    return fig
 
 
 @figure(LESSON, "mirror_each_kind", title="A mirror sphere reflecting each map kind",
@@ -203,7 +245,13 @@ def texel_profile(kind, size):
                 "textureGrad with the smaller derivative of u and fract(u + 0.5) removes it.", order=70)
 def seam_fix():
     fixed, naive = seam_views(64)
-    return _panels([naive, fixed, np.abs(naive - fixed).max(-1)], ["naive texture()", "fixed", "|difference|"])
+    diff = np.abs(naive - fixed).max(-1)
+    fig = _panels([naive, fixed, diff], ["naive texture()", "fixed", "|naive - fixed|"])
+    im = fig.axes[2].images[0]
+    im.set_cmap("magma")
+    im.set_clim(0.0, float(diff.max()) or 1.0)
+    fig.colorbar(im, ax=fig.axes[2], fraction=0.046, label="max over RGB, linear radiance")
+    return fig
 
 
 @figure(LESSON, "dynamic_cube", title="A dynamic cube map (generated in real time)",

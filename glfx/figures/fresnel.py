@@ -48,7 +48,7 @@ def schlick_error():
     deg = np.linspace(0.0, 90.0, 901)
     ci = np.cos(np.radians(deg))
     r0 = float(optics.fresnel_r0(1.0, N_GLASS))
-    fig, ax = plt.subplots(figsize=(5.0, 3.0))
+    fig, ax = plt.subplots(figsize=(7.0, 3.0))
     ax.plot(deg, optics.fresnel_schlick(ci, 1.0, N_GLASS) - optics.fresnel_exact(ci, 1.0, N_GLASS),
             label="air to glass")
     ax.plot(deg, optics.fresnel_schlick(ci, N_GLASS, 1.0) - optics.fresnel_exact(ci, N_GLASS, 1.0),
@@ -57,7 +57,7 @@ def schlick_error():
             label="glass to air, cos theta_i (wrong)")
     ax.set(xlabel="angle of incidence (deg)", ylabel="Schlick - exact", ylim=(-1.0, 0.1),
            title=f"Schlick minus exact Fresnel, n = {N_GLASS:g}")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.tight_layout()
     return fig
 

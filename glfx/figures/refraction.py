@@ -14,6 +14,7 @@ from ..renderer import render
 from ..scene import Camera
 from ..scenes import glass_sphere
 from ..tour import figure
+from .common import HERO, hero
 
 SIZE = 160
 N_GLASS = 1.5
@@ -62,11 +63,11 @@ def bec97_slide():
         cos_err = np.clip(np.sum(slide * right, -1) / length, -1.0, 1.0)
         a.plot(np.degrees(theta), length, color=colour, label=f"slide, n = 1/{1 / n:.3g}")
         b.plot(np.degrees(theta), np.degrees(np.arccos(cos_err)), color=colour)
-    a.axhline(1.0, color="k", lw=1, label="corrected (= refract)")
-    a.set(xlabel="angle of incidence (deg)", ylabel="|t|", title="length of t")
+    a.axhline(1.0, color="k", lw=1, label="corrected k (= GLSL refract), both n")
+    a.set(xlabel="angle of incidence (deg)", ylabel="|t|", title="length of t", ylim=(0.3, 1.08))
     b.set(xlabel="angle of incidence (deg)", ylabel="degrees", title="direction error of the slide's t")
-    a.legend(fontsize=7)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    fig.legend(*a.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=8, frameon=False)
     return fig
 
 
@@ -74,14 +75,45 @@ def bec97_slide():
         caption="The slide's refraction shader: reflection and refraction mixed by exact Fresnel, the refracted "
                 "ray reading the environment directly (ior 1.5, per fragment).", order=20)
 def sphere_single():
-    return render(sphere(Glass(ior=N_GLASS)), SIZE, SIZE, envmap="procedural")
+    img = render(sphere(Glass(ior=N_GLASS)), HERO, HERO, envmap="procedural", samples=2)
+    fig, _ = hero(img, "A glass sphere (n = 1.5), single interface",
+                  "reflection and refraction mixed by exact Fresnel; the refracted ray reads the environment")
+    return fig
+
+
+#: The inside view: 0.9 R from the centre, looking through the far side.
+INSIDE_CAMERA = Camera(eye=(0.0, 0.0, 0.9), target=(0.0, 0.0, -1.0), fov_y=120.0)
+
+
+def inside_incidence(camera, width, height):
+    """Per pixel, float64: the camera ray from inside the unit sphere, the point where it meets
+    the sphere (its outward normal) and the cosine of the angle of incidence there."""
+    from .. import reference
+    d = reference.camera_rays(camera.eye, camera.target, camera.up, camera.fov_y, width, height)
+    e = np.asarray(camera.eye, np.float64)
+    b = d @ e
+    t = -b + np.sqrt(b * b - (e @ e - 1.0))
+    p = e + t[..., None] * d
+    return d, p, np.einsum("...k,...k->...", d, p)
 
 
 @figure("02_refraction", "inside_tir_ring", title="From inside a glass sphere: the TIR ring",
         caption="Camera inside the sphere (0.9 R from the centre, 120 degree view), single interface: beyond the "
-                "critical angle (41.8 degrees) the surface is a perfect mirror, R = 1, and the ring reflects the "
-                "distant environment (one bounce, looked up in the map, not the sphere's inside); within it, the "
-                "refracted view out.", order=30)
+                "critical angle (41.8 degrees, dashed) the surface is a perfect mirror, R = 1, and the ring "
+                "reflects the distant environment (one bounce, looked up in the map, not the sphere's inside); "
+                "within it, the refracted view out.", order=30)
 def inside_tir_ring():
-    cam = Camera(eye=(0.0, 0.0, 0.9), target=(0.0, 0.0, -1.0), fov_y=120.0)
-    return render(sphere(Glass(ior=N_GLASS), cam), SIZE, SIZE, envmap="procedural")
+    n = HERO
+    img = render(sphere(Glass(ior=N_GLASS), INSIDE_CAMERA), n, n, envmap="procedural", samples=2)
+    critical = float(np.degrees(optics.critical_angle(N_GLASS, 1.0)))
+    fig, ax = hero(img, "From inside a glass sphere (n = 1.5): the TIR ring",
+                   "single interface: beyond the critical angle the ring mirrors the distant environment\n"
+                   "(one lookup in the map), not the inside of the sphere")
+    _, _, cos_i = inside_incidence(INSIDE_CAMERA, n, n)
+    ax.contour(np.degrees(np.arccos(np.clip(cos_i, -1, 1))), levels=[critical], colors="#ffcc00",
+               linestyles="--", linewidths=1.0)
+    ax.text(n * 0.5, n * 0.04, f"total internal reflection (incidence > {critical:.1f} deg)", ha="center",
+            va="top", fontsize=8, color="w", bbox=dict(boxstyle="round,pad=0.2", fc="0.1", ec="none", alpha=0.6))
+    ax.text(n * 0.5, n * 0.6, "refracted view out", ha="center", va="center", fontsize=8, color="w",
+            bbox=dict(boxstyle="round,pad=0.2", fc="0.1", ec="none", alpha=0.6))
+    return fig

@@ -37,16 +37,18 @@ def _show(ax, img, title):
 def wrap_lighting():
     import matplotlib.pyplot as plt
     c = np.linspace(-1.0, 1.0, 401)
-    fig, ax = plt.subplots(figsize=(5.2, 3.2))
+    fig, ax = plt.subplots(figsize=(7.4, 3.2))
     for w, col in zip((0.0, 0.25, 0.5, 1.0), ("k", "tab:blue", "tab:orange", "tab:red")):
-        ax.plot(c, optics.wrap_diffuse(c, w), color=col, label=f"wrap w = {w}")
+        ax.plot(c, optics.wrap_diffuse(c, w), color=col, label=f"Green's wrap, w = {w}" + (" (Lambert)" if w == 0 else ""))
         if w > 0:
-            ax.plot(c, sss.wrap_diffuse_normalised(c, w), color=col, ls="--", lw=1)
+            ax.plot(c, sss.wrap_diffuse_normalised(c, w), color=col, ls="--", lw=1,
+                    label="Hill, energy-conserving (dashed)" if w == 1.0 else "_")
     ax.fill_between(c, 0, sss.scatter_band(optics.wrap_diffuse(c, 0.5), 0.3), color="tab:orange", alpha=0.2,
                     label="scatter band (w = 0.5, W = 0.3)")
     ax.set_xlabel("N . L")
     ax.set_ylabel("diffuse term")
-    ax.legend(fontsize=7)
+    ax.set_title("Wrap lighting past the terminator (N . L < 0)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig

@@ -47,15 +47,22 @@ def thickness_and_complexity():
                 "faces entering the glass, red back faces leaving. d = sum of (leave - enter).",
         order=30)
 def peeled_layers():
+    import matplotlib
     import matplotlib.pyplot as plt
-    r = thickness_map(ladder_scene(), 0, 96, 96, "peel", 8)
-    vmax = float(np.nanmax(r.layers))
-    fig, axes = plt.subplots(2, 4, figsize=(8.0, 4.4))
+    r = thickness_map(ladder_scene(), 0, 128, 128, "peel", 8)
+    lo, hi = float(np.nanmin(r.layers)), float(np.nanmax(r.layers))
+    cmap = matplotlib.colormaps["cividis"].with_extremes(bad="white")
+    fig, axes = plt.subplots(2, 4, figsize=(9.6, 5.6))
     for k, ax in enumerate(axes.ravel()):
         front, back = int((r.facing[k] < 0).sum()), int((r.facing[k] > 0).sum())
-        _imshow(ax, r.layers[k], f"layer {k + 1}: {front} in, {back} out", cmap="cividis", vmax=vmax)
-        ax.title.set_color("tab:blue" if front >= back else "tab:red")
-    fig.tight_layout()
+        im = ax.imshow(r.layers[k], cmap=cmap, vmin=lo, vmax=hi)      # NaN: no surface left (white)
+        ax.set_title(f"layer {k + 1}: {front} in, {back} out", fontsize=9,
+                     color="tab:blue" if front >= back else "tab:red")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle("Depth peeling of the wine glass seen from above, 8 layers (white: no surface left)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 0.9, 0.96))
+    fig.colorbar(im, cax=fig.add_axes((0.91, 0.12, 0.018, 0.76)), label="distance along the view ray (world units)")
     return fig
 
 
@@ -69,16 +76,16 @@ def convex_assumption():
     two = thickness_map(scene, 0, 96, 96, "two-pass", with_layers=False).thickness
     exact = thickness_map(scene, 0, 96, 96, "additive", with_layers=False).thickness
     vmax = float(two.max())
-    fig, axes = plt.subplots(2, 2, figsize=(6.4, 6.4))
+    fig, axes = plt.subplots(2, 2, figsize=(6.8, 6.6), layout="constrained")
     _imshow(axes[0, 0], two, "two-pass thickness", vmax=vmax)
-    _imshow(axes[0, 1], exact, "additive thickness (exact)", vmax=vmax)
+    im = _imshow(axes[0, 1], exact, "additive thickness (exact)", vmax=vmax)
+    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.85, label="d (world units)")
     for ax, mode in zip(axes[1], ("two-pass", "additive")):
         img = render(scene, 96, 96, thickness=mode, samples=2)
         ax.imshow(np.clip(img, 0.0, 1.0) ** (1 / 2.2))
         ax.set_title(f"rendered, thickness={mode!r}", fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.tight_layout()
     return fig
 
 
