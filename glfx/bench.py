@@ -50,7 +50,10 @@ class Ladder:
 
 
 def ladder(key: str, title: str = "", order: int = 100):
-    """Decorator registering ``build(width, height, quick) -> (reference, rungs)``."""
+    """Decorator registering ``build(width, height, quick) -> (reference, rungs)``.
+
+    ``title`` names the effect and the scene, never the rungs: ``quick`` runs fewer of them, and
+    the reports add what this run measured against (:func:`ladder_title`)."""
     def deco(fn):
         LADDERS[key] = Ladder(key, title or key, fn, order)
         return fn
@@ -217,7 +220,7 @@ def markdown(rows, width, height, frames, regs=None) -> str:
              f"({info['version']}). Ratios are to the fastest rung of the same ladder, measured in this run. "
              "Errors are against each ladder's reference: RMSE of linear radiance, and SSIM after tone mapping.", ""]
     for lad in dict.fromkeys(r["ladder"] for r in rows):
-        title = regs[lad].title if regs and lad in regs else lad
+        title = ladder_title(lad, rows, regs)
         lines += [f"## {title}", "", "| rung | ms (wall) | ms (GPU query) | ratio | RMSE | rel. RMSE | max abs | SSIM | energy r/g/b |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for r in rows:
@@ -226,6 +229,18 @@ def markdown(rows, width, height, frames, regs=None) -> str:
                              f"{r['rmse']:.3g} | {r['rel_rmse']:.3g} | {r['max_abs']:.3g} | {r['ssim']:.4f} | {r.get('energy', '')} |")
         lines.append("")
     return "\n".join(lines)
+
+
+def ladder_title(lad, rows, regs=None) -> str:
+    """The title of ladder ``lad`` in a report: its registered title, and the reference its rows
+    of this run were measured against (the first clause their notes share, "reference: ..."), so a
+    ``--quick`` run names only what it ran."""
+    title = regs[lad].title if regs and lad in regs else lad
+    notes = [str(r.get("note") or "") for r in rows if r["ladder"] == lad]
+    first = {n.split(";")[0].strip() for n in notes}
+    if len(first) == 1 and next(iter(first)).startswith("reference"):
+        title += f"; {next(iter(first))}"
+    return title
 
 
 def pareto_front(rows) -> list:
@@ -313,7 +328,7 @@ def plot_figure(rows, regs=None):
         ax.margins(x=0.25, y=0.3)
         ax.set_xlabel("frame time, ms (median)")
         ax.set_ylabel("relative RMSE vs reference")
-        ax.set_title(textwrap.fill(regs[lad].title if regs and lad in regs else lad, 60), fontsize=9)
+        ax.set_title(textwrap.fill(ladder_title(lad, rows, regs), 60), fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="best")
     for ax in axes.ravel()[len(ladders):]:

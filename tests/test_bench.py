@@ -83,3 +83,34 @@ def test_pareto_front_and_plot_labels_do_not_overlap():
     assert len(names) == len(rows)
     assert not [p for p in figure_layout.overlaps(fig) if "text" in p.split(" overlaps ")[0]]
     plt.close(fig)
+
+
+#: Numbers a ladder's title may hold that are its scene's, not a rung's (the torus's anisotropy g).
+SCENE_NUMBERS = {"sss-torus": ["0.5"]}
+
+
+def test_quick_titles_name_only_what_ran(result):
+    """A --quick run's report titles (markdown headings and plot panels) carry no number that is
+    not in a rung it ran or in the reference it measured against: nothing like "N = 3..32" when
+    the quick ladder ran N = 4 and 16, or "256 samples" when its reference had 64."""
+    import re
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out, rows, _ = result
+    regs = bench.load_ladders()
+    md = (out / "bench.md").read_text()
+    fig = bench.plot_figure(rows, regs)
+    panels = " ".join(ax.get_title().replace("\n", " ") for ax in fig.axes)
+    plt.close(fig)
+    number = re.compile(r"(?<!\w)\d+(?:\.\d+)?(?!\w)")       # 3..32 is 3 and 32; N-SF11 is no number
+    for lad in {r["ladder"] for r in rows}:
+        title = bench.ladder_title(lad, rows, regs)
+        assert f"## {title}" in md
+        assert " ".join(title.split()) in " ".join(panels.split()), (lad, title)
+        ran = " ".join(f"{r['rung']} {r['note']}" for r in rows if r["ladder"] == lad)
+        stray = [n for n in number.findall(title) if n not in number.findall(ran) + SCENE_NUMBERS.get(lad, [])]
+        assert not stray, f"{lad}: the title {title!r} names {stray}, which this quick run did not run"
+        rates = [w for w in re.findall(r"per (vertex|fragment)", title) if f"per {w}" not in ran]
+        assert not rates, f"{lad}: the title {title!r} names shading per {rates}, which this quick run did not run"

@@ -24,8 +24,7 @@ def box_reference(scene, width, height, factor=4, samples=16, **options):
     return hi.reshape(height, factor, width, factor, 3).mean(axis=(1, 3)).astype(np.float32)
 
 
-@ladder("antialias", title="Anti-aliasing: samples per pixel (traced torus; reference: 256 samples, box filter)",
-        order=90)
+@ladder("antialias", title="Anti-aliasing: samples per pixel (traced torus)", order=90)
 def build(width, height, quick):
     """Rungs: ``samples`` = 1, 2, 4, 8, 16 (1 and 4 with ``quick``), each traced to depth 4."""
     from .multiple_refraction import torus_scene

@@ -31,8 +31,7 @@ def _rung(name, wc, width, height, box, note):
     return Rung(name, render=lambda: wc.render(width, height, box=box), note=note)
 
 
-@ladder("caustics", title="Water caustics on a pool floor (GSC, forward mesh N = 32..256, photons) "
-                          "vs a float64 photon histogram", order=70)
+@ladder("caustics", title="Water caustics on a pool floor: GSC, the forward mesh and photons", order=70)
 def build(width, height, quick):
     surface = WaterSurface.pool(1.0)
     box = box_for(width)

@@ -15,8 +15,7 @@ from .fresnel import sphere_scene
 REFERENCE_WAVELENGTHS = 64
 
 
-@ladder("dispersion", title="Dispersion (single eta, rgb, spectral N = 3..32; reference 64 wavelengths)",
-        order=40)
+@ladder("dispersion", title="Dispersion: one index, rgb and spectral (N-SF11 sphere)", order=40)
 def build(width, height, quick):
     from ..renderer import render
     scene = sphere_scene(Glass(ior="sf11"), subdivisions=6)

@@ -95,7 +95,7 @@ def sphere_scene(material, subdivisions=6, environment="studio"):
     return glass_sphere(material, subdivisions=subdivisions, environment=environment)
 
 
-@ladder("fresnel", title="Fresnel (Schlick vs exact) and shading rate (per vertex vs per fragment)", order=30)
+@ladder("fresnel", title="Fresnel: Schlick against exact (glass sphere)", order=30)
 def build(width, height, quick):
     fine, coarse = sphere_scene(Glass(ior=1.5)), sphere_scene(Glass(ior=1.5), subdivisions=3)
     reference = sphere_shader_twin(fine.camera, width, height, fine.environment, 1.5, fresnel="exact")

@@ -30,8 +30,7 @@ def torus_scene():
                  objects=[Object(meshes.torus(), Glass(ior=1.5), transform=tilt)])
 
 
-@ladder("refraction", title="Multiple refractions (single, Wyman, Oliveira & Brauwers, Davis & Wyman, "
-        f"layered, traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
+@ladder("refraction", title="Multiple refractions: the refraction modes against the tracer", order=60)
 def build(width, height, quick, scene=None):
     """Reference: traced to depth 16; rungs: every refraction mode. ``scene``: another scene to
     measure (default: the glass torus), e.g. ``glfx bench refraction --scene knot``."""
