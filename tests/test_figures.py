@@ -145,3 +145,107 @@ def test_thin_edges_show_the_beam_through_the_rim(gl):
     shown = metrics.tonemap(img, exposure=thin_edge_exposure(img)).max(-1)
     assert np.percentile(shown, 99.5) > 0.5
     assert shown[28:36, 28:36].max() < 0.1 * shown.max()
+
+
+def test_inside_tir_ring_mirrors_the_distant_environment(gl):
+    """Beyond the critical angle the single interface shows exactly the environment along the
+    reflected ray (R = 1, one lookup, no sphere inside it); within it, something else."""
+    from glfx.figures.refraction import INSIDE_CAMERA, N_GLASS, inside_incidence, sphere
+    from glfx.materials import Glass
+    from glfx.renderer import render
+    n = 96
+    scene = sphere(Glass(ior=N_GLASS), INSIDE_CAMERA)
+    img = render(scene, n, n, envmap="procedural")
+    d, p, cos_i = inside_incidence(INSIDE_CAMERA, n, n)
+    mirrored = scene.environment.evaluate(d - 2 * cos_i[..., None] * p)
+    cos_c = np.sqrt(1 - 1 / N_GLASS ** 2)
+    ring, inner = cos_i < cos_c - 0.05, cos_i > cos_c + 0.05
+    assert ring.sum() > 0.2 * n * n and inner.sum() > 0.1 * n * n
+    err = np.abs(img - mirrored).max(-1)
+    assert np.median(err[ring]) < 0.02, np.median(err[ring])
+    assert np.median(err[inner]) > 5 * np.median(err[ring])
+
+
+def test_high_absorption_is_visibly_deeper(gl):
+    """The same colour at depth 0.05 makes the torus far darker and bluer-poorer than at 1.5."""
+    from glfx.figures.absorption import absorption_views
+    high, low = absorption_views(size=64, samples=1)
+    glass = np.abs(high - low).max(-1) > 0.02
+    assert glass.sum() > 400
+    assert high[glass].mean() < 0.7 * low[glass].mean()
+    assert (high[glass][:, 2] / (high[glass][:, 0] + 1e-6)).mean() < 0.6 * (low[glass][:, 2] / (low[glass][:, 0] + 1e-6)).mean()
+
+
+def test_transmittance_curves_are_all_visible():
+    """Lesson 05's six curves: one panel per channel, the right and wrong curve of a panel differ
+    in colour and line style (red's two coincide at T = 1 and still both show); green and blue
+    differ visibly."""
+    from glfx.figures.absorption import transmittance_curves, transmittance_figure
+    d, right, wrong = transmittance_curves()
+    assert np.allclose(right[:, 0], 1) and np.allclose(wrong[:, 0], 1)
+    assert (np.abs(right - wrong)[:, 1:].max(0) > 0.1).all()
+    fig = transmittance_figure()
+    panels = [ax for ax in fig.axes if ax.lines]
+    assert len(panels) == 3
+    for ax in panels:
+        a, b = ax.lines[:2]
+        assert a.get_color() != b.get_color() and a.get_linestyle() != b.get_linestyle()
+    assert figure_layout.problems(fig) == []
+    plt.close(fig)
+
+
+def test_cube_cross_names_every_face_on_it(gl):
+    from glfx.figures.envmap import CROSS_CELLS, CUBE_FACES, cube_cross_figure
+    fig = cube_cross_figure()
+    ax = fig.axes[0]
+    n = ax.images[0].get_array().shape[0] // 3
+    names = {t.get_text(): t.get_position() for t in ax.texts}
+    assert set(names) == set(CUBE_FACES)
+    for face, (row, col) in CROSS_CELLS.items():
+        x, y = names[CUBE_FACES[face]]
+        assert col * n <= x < (col + 1) * n and row * n <= y < (row + 1) * n, CUBE_FACES[face]
+    plt.close(fig)
+
+
+def test_folds_colour_bar_is_discrete_with_odd_integer_ticks(gl):
+    from matplotlib.colors import BoundaryNorm
+    from glfx.figures.caustics import folds
+    fig = folds()
+    im = fig.axes[1].images[0]
+    assert isinstance(im.norm, BoundaryNorm)
+    ticks = im.colorbar.get_ticks()
+    assert len(ticks) >= 2 and all(float(t).is_integer() and int(t) % 2 == 1 for t in ticks)
+    plt.close(fig)
+
+
+def _spikes(img):
+    from scipy.ndimage import median_filter
+    lum = img.max(-1)
+    return int((lum - median_filter(lum, 3) > 0.3).sum())
+
+
+def test_no_bright_dots_along_the_cube_edges(gl):
+    """Davis & Wyman on the turned glass cube (modes_cube): the heightfield lookup keeps to one
+    side of a crease, so no isolated bright pixels line the edges (49 at 112 px when normals were
+    blended across them), and following TIR beats Oliveira & Brauwers against the tracer."""
+    from glfx import metrics
+    from glfx.figures.multiple_refraction import SIZE, cube_scene
+    from glfx.renderer import render
+    scene = cube_scene()
+    imgs = {m: render(scene, SIZE, SIZE, refraction=m, envmap="procedural")
+            for m in ("davis-wyman", "two-interface", "traced")}
+    assert _spikes(imgs["davis-wyman"]) <= 8
+    assert metrics.ssim(imgs["davis-wyman"], imgs["traced"]) > 0.93
+    assert metrics.ssim(imgs["davis-wyman"], imgs["traced"]) > metrics.ssim(imgs["two-interface"], imgs["traced"]) + 0.1
+
+
+def test_tir_prism_following_the_reflection_finds_the_exit(gl):
+    """tir_prism's claim: k = 1 and 2 come far closer to the tracer than Oliveira & Brauwers."""
+    from glfx import metrics
+    from glfx.figures.multiple_refraction import SIZE, prism_scene
+    from glfx.renderer import render
+    scene = prism_scene()
+    ref = render(scene, SIZE, SIZE, refraction="traced", envmap="procedural")
+    ob = metrics.ssim(render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural"), ref)
+    k2 = metrics.ssim(render(scene, SIZE, SIZE, refraction="davis-wyman", tir_bounces=2, envmap="procedural"), ref)
+    assert k2 > 0.97 and k2 > ob + 0.15, (ob, k2)

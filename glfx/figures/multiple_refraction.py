@@ -65,7 +65,9 @@ def _panels(images, titles, width=2.0):
         caption="A glass cube (n = 1.5) turned toward the camera. The single interface reads the environment "
                 "right after the front face; Wyman estimates the exit point, Oliveira & Brauwers march to it "
                 "in the back faces' depth; Davis & Wyman also follow total internal reflection; the traced "
-                "reference splits every ray by Fresnel to 8 interfaces. SSIM against traced in the titles.",
+                "reference splits every ray by Fresnel to 8 interfaces. SSIM against traced in the titles. The "
+                "layers' normals are never blended across the cube's edges (a blend is the normal of neither face: "
+                "rays totally reflected by both would refract out through it, bright dots along every edge).",
         order=10)
 def modes_cube():
     scene = cube_scene()
@@ -128,7 +130,11 @@ def wyman_distance():
 @figure(LESSON, "tir_prism", title="Total internal reflection in a prism",
         caption="Every ray entering the front face meets the hypotenuse at more than the critical angle "
                 "(41.8 degrees). Oliveira & Brauwers (and Davis & Wyman with k = 0) send it out there anyway; "
-                "k = 1 reflects once and finds the real exit. 2 samples per pixel.", order=40)
+                "k = 1 reflects once and finds the real exit, k = 2 also the second reflection (the green panel). "
+                "2 samples per pixel. The one-pixel lines left along the prism's outline and at its corners (red, "
+                "green) belong to the method: there a pixel's back layer holds a face seen edge-on, about 0.04 "
+                "units behind the front face (0.45 inside), so the march leaves through it at once; one surface per "
+                "pixel cannot resolve the edge.", order=40)
 def tir_prism():
     scene = prism_scene()
     runs = [("two-interface", {}), ("davis-wyman", {"tir_bounces": 1}), ("davis-wyman", {"tir_bounces": 2}),

@@ -36,19 +36,30 @@ bool heightfield_window(vec3 X, out vec2 xy) {
     return true;
 }
 
-// Bilinear lookup between texel centres over the covered texels only (w = 0 where none is).
+// Texels whose normals differ by more than this from the nearest texel's lie across a crease
+// (a cube's edge): cos 25.8 degrees. A smooth mesh turns far less from one pixel to the next.
+#ifndef HEIGHTFIELD_CREASE_COS
+#define HEIGHTFIELD_CREASE_COS 0.9
+#endif
+
+// Bilinear lookup between texel centres over the covered texels on the nearest texel's side of
+// any crease (w = 0 where none is). Blending across a crease would make a normal that belongs to
+// neither face: a ray totally reflected by both faces then refracts out through the blend (the
+// bright dots along a glass cube's edges), and its reflection turns the wrong way.
 vec4 heightfield_sample(sampler2D layer, vec2 xy) {
     vec2 f = xy - 0.5;
     ivec2 i0 = ivec2(floor(f));
     vec2 a = f - vec2(i0);
     ivec2 last = ivec2(u_resolution) - 1;
+    vec4 nearest = texelFetch(layer, clamp(ivec2(floor(xy)), ivec2(0), last), 0);
     vec4 sum = vec4(0.0);
     float weight = 0.0;
     for (int k = 0; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
         vec4 v = texelFetch(layer, clamp(i0 + o, ivec2(0), last), 0);
         float w = (o.x == 1 ? a.x : 1.0 - a.x) * (o.y == 1 ? a.y : 1.0 - a.y);
-        if (v.w > 0.0) { sum += w * v; weight += w; }
+        bool same_side = nearest.w <= 0.0 || dot(v.xyz, nearest.xyz) > HEIGHTFIELD_CREASE_COS;
+        if (v.w > 0.0 && same_side) { sum += w * v; weight += w; }
     }
     return weight > 0.0 ? sum / weight : vec4(0.0);
 }
