@@ -30,6 +30,14 @@ def test_pngs_exist_and_are_images(gallery):
         assert img[..., :3].std() > 0, f"{r['file']} is a flat image"
 
 
+def test_every_figure_is_projector_sized(gallery):
+    """Each PNG is at least 512 pixels on its long side (a lecturer's slide, not a thumbnail)."""
+    out, rows = gallery
+    small = [f"{r['file']}: {tour._png_size(out / r['file'])}" for r in rows
+             if max(tour._png_size(out / r["file"])) < 512]
+    assert not small, "\n".join(small)
+
+
 def test_index_lists_every_figure_and_the_timings(gallery):
     out, rows = gallery
     page = (out / "index.html").read_text()

@@ -96,7 +96,7 @@ def fringe_profile(zoom_img, rows=slice(96, 160)):
                 "and normalised so each channel sums to 1: a white environment stays white.", order=20)
 def spectral_weights():
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(5.0, 3.0))
+    fig, ax = plt.subplots(figsize=(5.8, 3.5))
     lam = optics.spectral_wavelengths(16)
     w = optics.spectral_weights(lam)
     for c, colour in enumerate(("tab:red", "tab:green", "tab:blue")):
@@ -122,7 +122,7 @@ def spectral_ladder():
     ref = image("spectral", 64)
     counts = (2, 3, 4, 6, 8, 16, 32)
     err = [metrics.rmse(image("spectral", n), ref) for n in counts]
-    fig, ax = plt.subplots(figsize=(5.0, 3.0))
+    fig, ax = plt.subplots(figsize=(5.8, 3.5))
     ax.loglog(counts, err, "o-", label="spectral N")
     for mode, colour in (("none", "tab:red"), ("rgb", "tab:green")):
         ax.axhline(metrics.rmse(image(mode), ref), color=colour, ls="--", label=mode)

@@ -115,13 +115,15 @@ def wyman_distance():
     cos_i = np.clip(-np.einsum("ijk,ijk->ij", dirs, eye + t[..., None] * dirs), 0, 1)
     theta = np.degrees(np.arccos(cos_i))[e["glass"]]
     true = 2 * np.cos(np.arcsin(np.sin(np.radians(theta)) / N_GLASS))
-    fig, ax = plt.subplots(figsize=(5.0, 3.0))
-    ax.plot(theta, 100 * (true - e["path_length"][e["glass"]]) / true, ".", ms=2, alpha=0.4, label="rendered")
+    fig, ax = plt.subplots(figsize=(5.8, 3.5))
+    ax.plot(theta, 100 * (true - e["path_length"][e["glass"]]) / true, "o", ms=4, mew=0, alpha=0.35,
+            color="tab:blue", label="rendered, one dot per pixel")
     grid = np.linspace(0, 85, 200)
-    ax.plot(grid, 100 * reference.wyman_distance_error(grid, N_GLASS), "k", label="formula (float64)")
+    ax.plot(grid, 100 * reference.wyman_distance_error(grid, N_GLASS), "k", lw=0.8, label="formula (float64)")
     marks = np.array([10, 30, 45, 60, 75])
     ax.plot(marks, 100 * reference.wyman_distance_error(marks, N_GLASS), "o", color="tab:red", label="PHYSICS.md")
-    ax.set(xlabel="angle of incidence (deg)", ylabel="underestimate (%)", xlim=(0, 85), ylim=(-2, 40))
+    ax.set(xlabel="angle of incidence (deg)", ylabel="underestimate (%)", xlim=(0, 85), ylim=(-2, 40),
+           title=f"Wyman's d~ against the true chord (glass sphere, n = {N_GLASS:g})")
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
@@ -152,10 +154,12 @@ def tir_prism():
 def fallback_coverage():
     scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=30.0), environment=Environment.procedural("studio"),
                   objects=[Object(meshes.box((4.0, 4.0, 1.0)), Glass(N_GLASS), transform=_rotation([0, 1, 0], 60))])
-    img = render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural")
+    n = 256
+    img = render(scene, n, n, refraction="two-interface", envmap="procedural")
     flag = (coverage() < 0.5)[..., None]
     overlay = np.where(flag, 0.35 * np.clip(img, 0, 1) + 0.65 * np.array([1.0, 0.0, 1.0]), img)
-    return _panels([img, overlay], ["Oliveira & Brauwers", f"fallback flag ({int(flag.sum())} pixels)"])
+    return _panels([img, overlay], ["Oliveira & Brauwers", f"fallback flag ({int(flag.sum())} of {n}^2 pixels)"],
+                   width=2.8)
 
 
 @figure(LESSON, "absorption_paths", title="Absorption along the refracted path",

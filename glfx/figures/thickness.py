@@ -104,7 +104,7 @@ def peel_convergence():
     crossings = np.moveaxis(np.nan_to_num(peel.layers) * peel.facing, 0, -1)
     ks = np.arange(1, 9)
     errs = np.array([np.abs(resolve_crossings(crossings[..., :k]) - exact) for k in ks])
-    fig, ax = plt.subplots(figsize=(5.2, 3.4))
+    fig, ax = plt.subplots(figsize=(5.8, 3.7))
     ax.semilogy(ks, np.maximum(errs.max(axis=(1, 2)), 1e-7), "o-", label="peel: max error")
     ax.semilogy(ks, np.maximum(errs.mean(axis=(1, 2)), 1e-9), "s--", label="peel: mean error")
     for mode, k, color, ls in (("two-pass", 2, "r", ":"), ("kbuffer", 4, "g", "-."), ("kbuffer", 8, "k", "-")):
