@@ -249,3 +249,27 @@ def test_tir_prism_following_the_reflection_finds_the_exit(gl):
     ob = metrics.ssim(render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural"), ref)
     k2 = metrics.ssim(render(scene, SIZE, SIZE, refraction="davis-wyman", tir_bounces=2, envmap="procedural"), ref)
     assert k2 > 0.97 and k2 > ob + 0.15, (ob, k2)
+
+
+def test_exact_and_schlick_differ_in_a_ring_not_at_the_centre(gl):
+    """sphere_exact_schlick's claim: Schlick is exact at normal incidence (no difference within
+    20 degrees of it) and differs visibly from 40 degrees of incidence outward."""
+    from glfx import reference
+    from glfx.figures.refraction import N_GLASS, sphere
+    from glfx.materials import Glass
+    from glfx.renderer import render
+    n = 96
+    scene = sphere(Glass(ior=N_GLASS))
+    diff = np.abs(render(scene, n, n, envmap="procedural")
+                  - render(scene, n, n, envmap="procedural", fresnel="schlick")).max(-1)
+    c = scene.camera
+    d = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, n, n)
+    e = np.asarray(c.eye, np.float64)
+    b = d @ e
+    disc = b * b - (e @ e - 1.0)
+    p = e + (-b - np.sqrt(np.maximum(disc, 0.0)))[..., None] * d
+    incidence = np.degrees(np.arccos(np.clip(-(d * p).sum(-1), -1, 1)))
+    centre, ring = (disc > 0) & (incidence < 20), (disc > 0) & (incidence > 40) & (incidence < 85)
+    assert diff[centre].max() < 1e-3                              # measured 2e-4
+    assert np.median(diff[ring]) > 5e-3 and np.percentile(diff[ring], 95) > 0.02    # 0.008, > 0.03
+    assert diff[disc <= 0].max() == 0.0                           # the background is the same
