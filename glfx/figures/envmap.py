@@ -261,7 +261,7 @@ def seam_fix():
                 "and flipped.", order=80)
 def dynamic_cube():
     scene = dynamic_cube_scene()
-    size = 128
+    size = 256
     off = render(scene, size, size, dynamic_cube="off")
     on = render(scene, size, size, dynamic_cube="on", cube_size=128)
-    return _panels([off, on], ["static map (dynamic_cube='off')", "dynamic cube map ('on')"], width=2.4)
+    return _panels([off, on], ["static map (dynamic_cube='off')", "dynamic cube map ('on')"], width=2.9)
