@@ -57,6 +57,7 @@ CHECKED_BY_IMAGE = {
     "shade_translucent": "tests/test_sss.py: rungs against their float64 twins",
     "light_depth_in": "tests/test_sss.py: depth-map path is the sphere chord",
     "light_path": "tests/test_sss.py: depth-map path is the sphere chord",
+    "body_exit_distance": "tests/test_sss.py: the traced paths are the sphere's and the torus's chords and thicknesses",
     "sss_light": "tests/test_sss.py: lights add up",
     **{name: "tests/test_sss_traced.py: the half space against Chandrasekhar's H, the slab against the float64 walk"
        # (sss_random, sss_light_connection and sss_walk take inout/out parameters: shaderlib.functions

@@ -534,3 +534,22 @@ def slab_transmittance(s, sigma_tr, z_r, z_v, alpha_prime):
     grow = np.exp(-k * (d + zb)) * np.expm1((k - sp) * d) / (k - sp)
     decay = np.exp(-k * (L + zb)) * np.expm1(-(k + sp) * d) / (k + sp)
     return ap * sp * (grow + decay) / -np.expm1(-2.0 * k * L) + np.exp(-sp * d)
+
+
+def thin_part_path(chord, thickness):
+    """The path light diffuses through in a thin part: ``max(min(chord, thickness), 0)``.
+
+    ``chord`` is the distance from P toward the light to where the light entered P's body (the depth-map
+    path, traced without air gaps), ``thickness`` the body's thickness at P along its inward normal: light
+    that entered along a long chord (a ring lit nearly along its tube) has a shorter way across the part.
+    The ``depth-map`` rung's ``sss_path="shorter"`` (shaders/sss/thin_path.glsl).
+
+    Parameters
+    ----------
+    chord, thickness : array_like (...), float64, lengths (negative values count as 0).
+
+    Returns
+    -------
+    ndarray (...) float64 >= 0.
+    """
+    return np.maximum(np.minimum(_f64(chord), _f64(thickness)), 0.0)

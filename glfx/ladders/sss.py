@@ -15,7 +15,9 @@ dipole model computed exactly, not a light-transport ground truth: on flat slabs
 (:func:`glfx.reference.sss.random_walk_slab`) agrees with the dipole's total reflectance to a
 few per cent (tests/test_sss.py). Rungs, cheapest first: ``wrap`` (no thickness),
 ``frostbite`` (a static local thickness), ``depth-map`` with Green's ``exp(-sigma_t s)`` and with
-the dipole's tail as its lookup, and the dipole summed over light-space maps of 8, 16 and 32
+the dipole's tail as its lookup, the slab law through the body's thickness along the inward normal
+(``sss_path="normal"``) or the shorter of that and the traced chord (``"shorter"``), and the dipole summed over
+light-space maps of 8, 16 and 32
 texels per side (the cost grows with the square of the map size).
 """
 from __future__ import annotations
@@ -37,9 +39,12 @@ RUNGS = [("wrap", {"sss": "wrap"}), ("wrap, the slide's", {"sss": "wrap", "sss_w
          ("depth-map dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole"}),
          ("depth-map slab", {"sss": "depth-map", "sss_attenuation": "slab"}),
          ("traced path, dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole", "sss_path": "traced"}),
-         ("traced path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "traced"})] + \
+         ("traced path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "traced"}),
+         ("normal thickness, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "normal"}),
+         ("shorter path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "shorter"})] + \
     [(f"dipole map {m}", {"sss": "dipole", "sss_map_size": m}) for m in (8, 16, 32)]
-QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "dipole map 8")
+QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "normal thickness, slab",
+         "shorter path, slab", "dipole map 8")
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
 QUICK_SAMPLES = 4

@@ -40,9 +40,11 @@ SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole", "t
 SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole", "slab"),
                          doc="sss='depth-map': Green's exp(-sigma_t s), the dipole's reflectance beyond s, or "
                              "the diffuse transmittance of a slab s thick")
-SSS_PATH = Option("sss_path", "light-map", ("light-map", "traced"),
-                  doc="sss='depth-map': the path inside from Green's light-space depth map, or by one ray through the "
-                      "scene's BVH toward the light (no air gaps between parts)")
+SSS_PATH = Option("sss_path", "light-map", ("light-map", "traced", "normal", "shorter"),
+                  doc="sss='depth-map': the path inside from Green's light-space depth map, by one ray through the "
+                      "scene's BVH toward the light (no air gaps between parts), the body's thickness along the "
+                      "inward normal (one ray: the slab a thin part is), or the shorter of the traced path and "
+                      "that thickness (two rays)")
 SSS_WRAP = Option("sss_wrap", "normalised", ("normalised", "slide"),
                   doc="sss='wrap': Hill's energy-conserving (N.L + w)/(1 + w)^2, or the slide's (N.L + w)/(1 + w)")
 SSS_MAP_SIZE = Option("sss_map_size", 32, low=8, high=1024, kind=int,
@@ -155,7 +157,7 @@ class SssEffect(Effect):
             d["SSS_MAP_SIZE"] = opts["sss_map_size"]
         if mode == "depth-map":
             d[f"SSS_PATH_{opts['sss_path'].upper().replace('-', '_')}"] = True
-            if opts["sss_path"] == "traced":
+            if opts["sss_path"] in TRACED_PATHS:
                 from .multiple_refraction_traced import BVH_STACK
                 d["TRACE_BVH_STACK"] = BVH_STACK
         if mode == "traced":
@@ -201,8 +203,11 @@ class SssEffect(Effect):
         mode = opts["sss"]
         if _uses_bvh(opts):
             n = sum(len(o.mesh.faces) for o in scene.objects)
-            what = (f"random walk ({opts['sss_samples']} paths per pixel)" if mode == "traced"
-                    else "path to the light (one ray per pixel and light)")
+            what = (f"random walk ({opts['sss_samples']} paths per pixel)" if mode == "traced" else
+                    {"traced": "path to the light (one ray per pixel and light)",
+                     "normal": "thickness along the inward normal (one ray per pixel and light)",
+                     "shorter": "path to the light and thickness along the inward normal (two rays per pixel and "
+                                "light)"}[opts["sss_path"]])
             return [Pass(f"sss-trace-scene[{index}]", "sss-trace-scene",
                          f"bind the scene's {n} triangles and their BVH (storage buffers) for object {index}'s {what}",
                          object=index, writes=("sss-trace-scene",))]
@@ -224,14 +229,18 @@ class SssEffect(Effect):
         return []
 
 
+TRACED_PATHS = ("traced", "normal", "shorter")
+"""The ``sss_path`` values measured by rays through the scene's BVH instead of the light map."""
+
+
 def _uses_map(opts):
     """Whether the rung reads a light-space map (the dipole; the depth map unless its path is traced)."""
     return opts["sss"] == "dipole" or (opts["sss"] == "depth-map" and opts["sss_path"] == "light-map")
 
 
 def _uses_bvh(opts):
-    """Whether the rung traces the scene's BVH (the random walk; the depth map's traced path)."""
-    return opts["sss"] == "traced" or (opts["sss"] == "depth-map" and opts["sss_path"] == "traced")
+    """Whether the rung traces the scene's BVH (the random walk; the depth map's traced paths)."""
+    return opts["sss"] == "traced" or (opts["sss"] == "depth-map" and opts["sss_path"] in TRACED_PATHS)
 
 
 def _grow(obj, mode, size):

@@ -250,3 +250,23 @@ TWIN_SPECS.update({
     "refracted_beam_ratio": spec(_beam_sample, _beam_hard, _BEAM_LABELS, 1e-5, "sss/random_walk.glsl", rtol=2e-4),
     "pcg_unit": spec(_pcg_sample, _pcg_hard, ("0", "1", "2^31", "2^32 - 1", "12345"), 0.0, "sss/random_walk.glsl"),
 })
+
+_THIN_ROWS = [
+    ("zero thickness (a sheet)", 0.8, 0.0),
+    ("zero chord (P faces the light)", 0.0, 0.6),
+    ("chord along the tube, thin part", 3.5, 0.6),
+    ("chord shorter than the thickness (near the terminator)", 0.1, 2.0),
+    ("negative by bias (clamped to 0)", -1e-4, 0.5),
+    ("equal", 0.6, 0.6),
+    ("huge chord and thickness", 1e6, 3e5),
+]
+_THIN_LABELS, _thin_hard = table(_THIN_ROWS, ("chord", "thickness"))
+
+
+def _thin_sample(rng, n):
+    return f32_grid({"chord": rng.uniform(-0.1, 4.0, n), "thickness": rng.uniform(-0.1, 4.0, n)})
+
+
+TWIN_SPECS.update({
+    "thin_part_path": spec(_thin_sample, _thin_hard, _THIN_LABELS, 0.0, "sss/thin_path.glsl"),
+})

@@ -9,5 +9,5 @@ in vec3 v_normal;
 uniform int u_probe_light;
 out vec4 frag_probe;
 void main() {
-    frag_probe = vec4(v_world, light_path(u_probe_light, v_world, u_light_to[u_probe_light]));
+    frag_probe = vec4(v_world, light_path(u_probe_light, v_world, normalize(v_normal), u_light_to[u_probe_light]));
 }

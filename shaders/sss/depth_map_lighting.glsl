@@ -12,11 +12,16 @@
 // (what a thin part passes on), not the half space's reflectance beyond distance s.
 // Exact chord only for convex objects with the light map (SSS_PATH_LIGHT_MAP: Green's); SSS_PATH_TRACED measures
 // it with one ray, so parts in front of P along the light and the air between them are not counted.
+// SSS_PATH_NORMAL: s is the body's thickness at P along its inward normal (one ray through the BVH), the slab
+// a thin part is, whatever the light's angle; SSS_PATH_SHORTER: the shorter of that and the traced chord
+// (thin_part_path), so light that runs along a thin part (a ring lit nearly along its tube) crosses it by its
+// thickness, and near the light's terminator by the short chord.
 #include "optics/beer_lambert.glsl"
 #include "sss/light_space.glsl"
 #include "sss/dipole_profile.glsl"
 #include "optics/wrap_diffuse.glsl"
 #include "sss/slab_transmittance.glsl"
+#include "sss/thin_path.glsl"
 uniform float u_wrap;
 uniform vec3 u_sigma_t;
 uniform vec3 u_dipole_sigma_tr;
@@ -25,18 +30,30 @@ uniform vec3 u_dipole_z_v;
 uniform vec3 u_dipole_alpha;
 uniform vec3 u_dipole_total;   // P(inf), glfx.optics.dipole_total_reflectance
 uniform float u_r0;
-#if defined(SSS_PATH_TRACED)
+#if defined(SSS_PATH_TRACED) || defined(SSS_PATH_NORMAL) || defined(SSS_PATH_SHORTER)
 // sss_path="traced": s is the distance from P toward the light to the surface where the light entered P's own
 // body, by one ray through the scene's BVH (multiple_refraction/bvh.glsl): exact for any shape, and air gaps
 // between parts (a torus seen through its hole) are not counted; 0 where P faces the light.
 #include "multiple_refraction/bvh.glsl"
 uniform float u_sss_epsilon;
 
-float light_path(int j, vec3 P, vec3 L) {
-    TraceHit h = trace_closest(P + u_sss_epsilon * L, L);
+// Distance from P along D to the surface where the ray leaves P's body (0 if it meets none or enters one first).
+float body_exit_distance(vec3 P, vec3 D) {
+    TraceHit h = trace_closest(P + u_sss_epsilon * D, D);
     if (h.tri < 0) return 0.0;
     vec3 Ng = cross(trace_tris[6 * h.tri + 1].xyz, trace_tris[6 * h.tri + 2].xyz);
-    return dot(Ng, L) > 0.0 ? h.t + u_sss_epsilon : 0.0;      // leaving a body toward the light: P was inside it
+    return dot(Ng, D) > 0.0 ? h.t + u_sss_epsilon : 0.0;      // leaving a body along D: P was inside it
+}
+
+float light_path(int j, vec3 P, vec3 N, vec3 L) {
+#if defined(SSS_PATH_TRACED)
+    return body_exit_distance(P, L);
+#elif defined(SSS_PATH_NORMAL)
+    return body_exit_distance(P, -N);
+#else
+    float chord = body_exit_distance(P, L);
+    return chord > 0.0 ? thin_part_path(chord, body_exit_distance(P, -N)) : 0.0;
+#endif
 }
 #elif defined(SSS_PATH_LIGHT_MAP)
 uniform sampler2D u_light_map;
@@ -67,19 +84,19 @@ float light_depth_in(int j, vec2 uv, vec3 direction) {
     return weight > 0.0 ? sum / weight : -1.0;
 }
 
-// Green's s at P for light j (L toward it): 0 where the map holds no surface around P's texel.
-float light_path(int j, vec3 P, vec3 L) {
+// Green's s at P for light j (L toward it): 0 where the map holds no surface around P's texel (N unused).
+float light_path(int j, vec3 P, vec3 N, vec3 L) {
     vec3 ls = light_space(P, u_light_origin[j], u_light_right[j], u_light_up[j], -L, u_light_extent);
     float d_in = light_depth_in(j, ls.xy, -L);
     return d_in < 0.0 ? 0.0 : depth_map_path(ls.z, d_in);
 }
 
 #else
-#error "no SSS_PATH_* defined (LIGHT_MAP or TRACED)"
+#error "no SSS_PATH_* defined (LIGHT_MAP, TRACED, NORMAL or SHORTER)"
 #endif
 
 vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
-    float s = light_path(j, P, L);
+    float s = light_path(j, P, N, L);
 #if defined(SSS_ATTENUATION_EXTINCTION)
     vec3 T = u_albedo * beer_lambert(u_sigma_t, s);
 #elif defined(SSS_ATTENUATION_DIPOLE)
