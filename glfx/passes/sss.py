@@ -370,7 +370,9 @@ def light_path_map(scene, index=0, width=128, height=128, *, light=0, ctx=None, 
         Which light's path, in [0, len(scene.lights)).
     ctx : moderngl.Context, optional
     **options
-        Other render options (``sss_map_size``, ...); ``sss`` is always ``"depth-map"``.
+        Other render options (``sss_map_size``; ``sss_path``: the light map's path, the traced chord, the
+        thickness along the inward normal or the shorter of those, as that rung uses); ``sss`` is always
+        ``"depth-map"``.
 
     Returns
     -------
