@@ -192,6 +192,8 @@ def build(assignment, tests, data_dir, sandbox, *, force=False, reuse=None) -> l
             data = {"expected": out.value}
         data["key"] = np.array(expected_key(assignment, t))
         p = path_for(data_dir, t)
-        np.savez_compressed(p, **data)
+        tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp.npz")   # a reader never sees half a file
+        np.savez_compressed(tmp, **data)
+        os.replace(tmp, p)
         written.append(p)
     return written
