@@ -100,28 +100,27 @@ class ImageFrame(W.Image):
         return None
 
 
-def _later(delay, fn):
-    """Run ``fn`` after ``delay`` seconds on the kernel's event loop (the thread that handles
-    widget messages); ``None`` when no loop runs (then the caller does the work at once)."""
+def _running_loop():
+    """The kernel's event loop (the thread that handles widget messages) when it runs, else None."""
     try:
         loop = asyncio.get_event_loop()
     except RuntimeError:
         return None
-    if not loop.is_running():
-        return None
-    return loop.call_later(delay, fn)
+    return loop if loop.is_running() else None
+
+
+def _later(delay, fn):
+    """Run ``fn`` after ``delay`` seconds on the kernel's event loop; ``None`` when no loop runs
+    (then the caller does the work at once)."""
+    loop = _running_loop()
+    return None if loop is None else loop.call_later(delay, fn)
 
 
 def _soon(fn):
     """Run ``fn`` on the kernel's event loop once the message being handled is done (after
     the kernel has said idle); ``None`` when no loop runs."""
-    try:
-        loop = asyncio.get_event_loop()
-    except RuntimeError:
-        return None
-    if not loop.is_running():
-        return None
-    return loop.call_soon(fn)
+    loop = _running_loop()
+    return None if loop is None else loop.call_soon(fn)
 
 
 def _now():
