@@ -306,10 +306,15 @@ class Frame:
         return sub
 
     # ---- targets
-    def target(self, name, components=4, dtype="f4", depth=True, size=None):
-        """A cached colour texture (+ depth texture) and framebuffer for this frame size."""
+    def target(self, name, components=4, dtype="f4", depth=True, size=None, mipmaps=False):
+        """A cached colour texture (+ depth texture) and framebuffer for this frame size.
+
+        ``mipmaps=True``: the texture has its mip chain from the start (its owner calls
+        ``build_mipmaps()`` after drawing). Allocated before the framebuffer attaches it: Mesa
+        reallocates a texture's storage the first time it builds mipmaps, and a framebuffer
+        made before that keeps drawing into the old storage (draws silently lost)."""
         w, h = size or (self.width, self.height)
-        key = ("target", self.prefix + name, w, h, components, dtype, depth)
+        key = ("target", self.prefix + name, w, h, components, dtype, depth, mipmaps)
         if key not in self.cache.items:
             lim = context.limits(self.ctx)
             for limit_name, limit, v in (("GL_MAX_TEXTURE_SIZE", lim["GL_MAX_TEXTURE_SIZE"], max(w, h)),
@@ -324,6 +329,8 @@ class Frame:
         def build():
             tex = self.ctx.texture((w, h), components, dtype=dtype)
             tex.filter = (self.ctx.NEAREST if dtype == "f4" else self.ctx.LINEAR,) * 2
+            if mipmaps:
+                tex.build_mipmaps()
             dep = self.ctx.depth_texture((w, h)) if depth else None
             if dep is not None:
                 dep.compare_func = ""
@@ -335,7 +342,7 @@ class Frame:
             return {"tex": tex, "depth": dep, "fbo": fbo}
 
         from .context import gpu_alloc
-        nbytes = w * h * (components * int(dtype[1:]) + (4 if depth else 0))
+        nbytes = w * h * (components * int(dtype[1:]) * (4 if mipmaps else 3) // 3 + (4 if depth else 0))
         return self.cache.get(key, lambda: gpu_alloc(f"the {w}x{h} render target {name!r}", nbytes, build,
                                                       "render a smaller image"))
 

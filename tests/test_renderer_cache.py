@@ -143,3 +143,22 @@ def test_shader_expansion_is_skipped_on_a_repeat_request(own_ctx):
     p2 = shaderlib.program(own_ctx, "programs/fullscreen.vert", "programs/background.frag",
                            defines={"ENVMAP_TYPE_LATLONG": True})
     assert p1 is p2 and shaderlib.stats["cache_hits"] > before["cache_hits"]
+
+
+def test_a_mipmapped_target_keeps_every_draw(gl):
+    """Mesa reallocates a texture's storage the first time it builds mipmaps; a framebuffer made
+    before that drew into the old storage, so every later draw was lost (a caustic map showed
+    the first frame's light forever). ``target(mipmaps=True)`` allocates the chain first."""
+    from glfx.renderer import Frame
+    r = Renderer()
+    scene = glfx.scenes.glass_sphere()
+    from glfx import context
+    with context.use(r.ctx):
+        frame = Frame(r, scene, glfx.plan(scene), 8, 8)
+        t = frame.target("probe", depth=False, mipmaps=True)
+        for value in (1.0, 2.0, 3.0):
+            t["fbo"].use()
+            t["fbo"].clear(value, 0.0, 0.0, 0.0)
+            t["tex"].build_mipmaps()
+            assert np.frombuffer(t["tex"].read(), "f4")[0] == value
+            assert np.frombuffer(t["tex"].read(level=2), "f4")[0] == value     # the chain follows

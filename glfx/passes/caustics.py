@@ -132,8 +132,19 @@ class CausticsEffect(Effect):
 
 def _map_target(frame, p):
     w, h = p.params["size"] or (frame.width, frame.height)
-    t = frame.target(p.writes[0], components=4, dtype="f4", depth=False, size=(w, h))
+    t = frame.target(p.writes[0], components=4, dtype="f4", depth=False, size=(w, h), mipmaps=True)
     return t, w, h
+
+
+def _filter_map(ctx, tex):
+    """A receiver samples the map between texels (bilinear) and, where it is seen from afar (a
+    floor toward the horizon), from its mipmaps (trilinear): a pixel then averages the caustic
+    it covers instead of sparkling. Each level is the box mean of the one below, so the flux a
+    level holds is the same. Not anisotropic: llvmpipe's anisotropic filter also changes
+    magnified lookups (a floor seen from close by read 13 % off the bilinear map at the 99th
+    percentile, tests/test_caustics.py::test_pool_floor_render_is_lit_by_its_caustic_map)."""
+    tex.build_mipmaps()
+    tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
 
 
 class _Grid:
@@ -204,7 +215,7 @@ def _draw_map(frame, p, uniforms, region_cells, blend):
     finally:
         ctx.disable(ctx.BLEND)
         ctx.blend_func = ctx.DEFAULT_BLENDING
-    t["tex"].filter = (ctx.LINEAR, ctx.LINEAR)      # a receiver samples the map between texels
+    _filter_map(ctx, t["tex"])
     frame.res[p.writes[0]] = t
 
 
@@ -247,5 +258,5 @@ def run_caustics_photons(frame, p):
     img = np.zeros((h, w, 4), np.float32)
     img[..., :3] = e
     t["tex"].write(np.ascontiguousarray(img[::-1]).tobytes())
-    t["tex"].filter = (frame.ctx.LINEAR, frame.ctx.LINEAR)
+    _filter_map(frame.ctx, t["tex"])
     frame.res[p.writes[0]] = t
