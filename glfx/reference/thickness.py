@@ -49,6 +49,10 @@ def _box_hit(origins, dirs, bounds):
     return (t_far >= np.maximum(t_near, 0.0))
 
 
+RAY_CHUNK = 1024
+"""Rays handed to trimesh's intersector at a time (its candidate lists grow with all of them)."""
+
+
 def candidate_hits(mesh, origins, dirs):
     """Every forward ray-triangle hit, with its distance.
 
@@ -77,10 +81,14 @@ def candidate_hits(mesh, origins, dirs):
     if len(candidates) == 0:
         return empty
     intersector = trimesh.ray.ray_triangle.RayMeshIntersector(mesh)
-    tri, ray = intersector.intersects_id(origins[candidates], dirs[candidates],
-                                         multiple_hits=True, return_locations=False)
-    tri = np.asarray(tri, dtype=np.int64)
-    ray = candidates[np.asarray(ray, dtype=np.int64)]
+    tris, rays = [], []
+    for c in range(0, len(candidates), RAY_CHUNK):   # trimesh holds every ray's candidate triangles at once:
+        part = candidates[c:c + RAY_CHUNK]           # in chunks the memory stays bounded (128^2 rays on
+        tri, ray = intersector.intersects_id(origins[part], dirs[part],        # the wine glass: 1.9 GB at once)
+                                             multiple_hits=True, return_locations=False)
+        tris.append(np.asarray(tri, dtype=np.int64))
+        rays.append(part[np.asarray(ray, dtype=np.int64)])
+    tri, ray = np.concatenate(tris), np.concatenate(rays)
     normals = mesh.face_normals[tri]
     cos = np.einsum("ij,ij->i", dirs[ray], normals)
     with np.errstate(divide="ignore", invalid="ignore"):
