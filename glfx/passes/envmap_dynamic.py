@@ -6,8 +6,14 @@ into the six faces of a cube from the object's centre, with 90-degree cameras wh
 follow PHYSICS.md section 9, and that object's surface program reads it instead of the scene's
 map (``ENVMAP_TYPE_CUBE``, resource ``env_dynamic[i]``).
 
-Option ``dynamic_cube``: ``"on"`` gives every glass or mirror object one; ``"auto"`` (default)
-only when the scene has other objects for it to see; ``"off"`` never. Face size: ``cube_size``.
+Option ``dynamic_cube``: ``"on"`` gives every glass or mirror object one, drawing every other
+object; ``"auto"`` (default) pays only for what can be seen (:mod:`glfx.visibility`, a
+conservative test from the objects' boxes): an object gets a cube only when another object may be
+seen from it and the camera may see it, and its cube draws only the objects that may be seen from
+it (one hidden behind an opaque box is left out); ``"off"`` never. The plan's notes say what was
+left out and why (``glfx plan``). What ``"auto"`` drops is hidden, so it changes no pixel that
+``"on"`` would draw, except that an object with nothing to see reads the environment itself rather
+than a cube of it (the same light, without the cube's texel filtering). Face size: ``cube_size``.
 
 Approximations: the cube is seen from the centre, so reflections of nearby objects have
 parallax error (they are exact only for points at the centre). The other objects are drawn as
@@ -25,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import envmap
+from .. import envmap, visibility
 from ..materials import Glass, Mirror
 from ..planner import Effect, Option, Pass, plan_object, register_effect
 from ..renderer import executor
@@ -35,17 +41,48 @@ from .envmap_bake import copy_to_cube_face
 
 DYNAMIC_CUBE = Option("dynamic_cube", "auto", ("auto", "on", "off"),
                       doc="render a cube map from each glass or mirror object's centre "
-                          "('auto': when the scene has other objects for it to see)")
+                          "('auto': only where another object can be seen from it and the camera can see it)")
 
 
-def wants_dynamic_cube(scene, index, opts) -> bool:
-    """True when object ``index`` gets a dynamic cube map under ``opts["dynamic_cube"]``."""
+def _candidate(scene, index, opts) -> bool:
     if not isinstance(scene.objects[index].material, (Glass, Mirror)):
         return False
     if isinstance(scene.objects[index].material, Glass) and opts["refraction"] == "traced":
         return False            # the tracer sees the other objects themselves
-    mode = opts["dynamic_cube"]
-    return mode == "on" or (mode == "auto" and len(scene.objects) > 1)
+    return opts["dynamic_cube"] != "off"
+
+
+def cube_decision(scene, index, opts):
+    """``(cube, drawn, why)`` for object ``index`` under ``opts["dynamic_cube"]``: whether it gets
+    a dynamic cube map, the objects drawn into it, and why anything is left out (None when
+    nothing is; else a sentence for the plan). ``"on"``: a cube drawing every other object."""
+    if not _candidate(scene, index, opts):
+        return False, [], None
+    others = [j for j in range(len(scene.objects)) if j != index]
+    if opts["dynamic_cube"] == "on":
+        return True, others, None
+    me = visibility.label(scene, index)
+    if not others:
+        return False, [], f"{me} gets no dynamic cube map: it is alone in the scene (the environment is all it can show)"
+    k = visibility.hidden_by(scene, "camera", index)
+    if k is not None:
+        return False, [], (f"{me} gets no dynamic cube map: the camera cannot see it ({visibility.label(scene, k)}, "
+                           "an opaque box, hides it)")
+    seen = visibility.seen_from(scene, index)
+    drawn = [j for j in others if seen[j] is None]
+    hidden = "; ".join(f"{visibility.label(scene, j)} is hidden from it by {visibility.label(scene, seen[j])}"
+                       for j in others if seen[j] is not None)
+    if not drawn:
+        return False, [], f"{me} gets no dynamic cube map: no other object can be seen from it ({hidden})"
+    if hidden:
+        return True, drawn, f"{me}'s dynamic cube map leaves out what cannot be seen from it: {hidden}"
+    return True, drawn, None
+
+
+def wants_dynamic_cube(scene, index, opts) -> bool:
+    """True when object ``index`` gets a dynamic cube map under ``opts["dynamic_cube"]``
+    (:func:`cube_decision`)."""
+    return cube_decision(scene, index, opts)[0]
 
 
 @register_effect
@@ -61,6 +98,13 @@ class DynamicCubeEffect(Effect):
     def in_cube(self, scene, index, obj, opts):
         return False            # no nested dynamic maps
 
+    def plan_notes(self, scene, opts):
+        """What ``dynamic_cube="auto"`` left out, and why (:func:`cube_decision`); nothing for a
+        scene of one object, which never has a cube under "auto" (defaults are not noted)."""
+        if len(scene.objects) < 2 or opts["dynamic_cube"] != "auto":
+            return []
+        return [why for i in range(len(scene.objects)) for why in (cube_decision(scene, i, opts)[2],) if why]
+
     def defines(self, scene, index, obj, opts):
         d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
         d.update(ENVMAP_TYPE_CUBE=True, ENV_PROCEDURAL=None)
@@ -70,18 +114,19 @@ class DynamicCubeEffect(Effect):
         return {"env_resource": f"env_dynamic[{index}]"}
 
     def object_passes(self, scene, index, obj, opts):
-        n, size = len(scene.objects) - 1, opts["cube_size"]
+        drawn, size = cube_decision(scene, index, opts)[1], opts["cube_size"]
+        n, left = len(drawn), len(scene.objects) - 1 - len(drawn)
         before, faces = [], [background_pass(scene, opts)]
-        for j in range(len(scene.objects)):
-            if j != index:
-                pre, surface = plan_object(scene, j, opts, cube=True)
-                before += pre
-                faces += face_passes(scene, index, j, opts, surface)
+        for j in drawn:
+            pre, surface = plan_object(scene, j, opts, cube=True)
+            before += pre
+            faces += face_passes(scene, index, j, opts, surface)
         made = {r for q in faces for r in q.writes} - {"color"}
         reads = sorted(({r for q in faces for r in q.reads} - made) | {"env"})
         return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
                               f"render the background and {n} other object(s) into a {size}x{size} cube map from "
-                              f"object {index}'s centre, for its reflection and refraction",
+                              f"object {index}'s centre, for its reflection and refraction"
+                              + (f" ({left} hidden from it left out)" if left else ""),
                               object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
                               writes=(f"env_dynamic[{index}]",))]
 
