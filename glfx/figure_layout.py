@@ -31,7 +31,7 @@ def _tick_labels(axis):
 def texts(fig):
     """``[(where, Text)]``: every visible, non-empty text of ``fig`` (titles, axis labels, tick
     labels inside the view, legends, annotations, figure texts)."""
-    out = [("figure", t) for t in fig.texts if _visible(t)]
+    out = [("figure", t) for t in fig.texts if _visible(t) and t is not fig._suptitle]   # it is in texts too
     if fig._suptitle is not None and _visible(fig._suptitle):
         out.append(("suptitle", fig._suptitle))
     for i, ax in enumerate(fig.axes):

@@ -39,7 +39,8 @@ def test_layout_check_passes_a_clean_figure():
     ax.plot([0, 1], [0, 1], label="line")
     ax.set(xlabel="x", ylabel="y", title="clean")
     ax.legend()
-    fig.tight_layout()
+    fig.suptitle("a figure title")                  # in fig.texts too: not an overlap with itself
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     assert figure_layout.problems(fig) == []
     plt.close(fig)
 
@@ -94,3 +95,18 @@ def test_thin_edges_show_the_beam_through_the_rim(gl):
     shown = metrics.tonemap(img, exposure=thin_edge_exposure(img)).max(-1)
     assert np.percentile(shown, 99.5) > 0.5
     assert shown[28:36, 28:36].max() < 0.1 * shown.max()
+
+
+def test_scene_figures_label_each_rung_with_its_ssim_and_time(gl):
+    """The tour's glass_on_table figure (issue 13): traced beside the real-time rungs, each titled
+    with its SSIM against traced and its time; the layered march, which follows the ball's and the
+    stem's inner interfaces, is closer to traced than the single interface; nothing overlaps."""
+    from glfx.figures import multiple_refraction_scenes as scene_figs
+    fig = scene_figs.scene_glass_on_table()
+    titles = [ax.get_title() for ax in fig.axes]
+    assert titles[0].startswith("traced") and all("ms" in t for t in titles)
+    ssim = {t.split("\n")[0]: float(t.split("SSIM ")[1].split(",")[0]) for t in titles[1:]}
+    assert set(ssim) == {"single interface", "Davis & Wyman", "layered"}
+    assert ssim["layered"] > ssim["single interface"] and max(ssim.values()) < 0.99, ssim
+    assert figure_layout.problems(fig) == []
+    plt.close(fig)

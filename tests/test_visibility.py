@@ -79,7 +79,7 @@ def _cubes(plan):
 
 def test_objects_that_see_each_other_pay():
     s = scenes.builtin("sphere_capsule")
-    plan = glfx.plan(s, refraction="layered")
+    plan = glfx.plan(s, refraction="davis-wyman")
     cubes = _cubes(plan)
     assert "surface[1]@cube" in cubes[0] and "surface[0]@cube" in cubes[1]
     assert not any("dynamic cube" in n for n in plan.notes)
@@ -133,3 +133,26 @@ def test_an_object_alone_reads_the_environment_as_its_cube_would(gl):
     assert not np.array_equal(auto, on)                  # "on" really drew a cube
     assert metrics.ssim(auto, on) > 0.95
     assert metrics.ssim(auto, exact) >= metrics.ssim(on, exact)
+
+
+def test_layered_glass_is_seen_in_the_layers_not_the_cube():
+    """refraction="layered" marches through the layers of all glass: a glass object's cube draws
+    only what is not layered (the table), and glass alone needs no cube at all."""
+    plan = glfx.plan(scenes.builtin("sphere_capsule"), refraction="layered")
+    assert not plan.find("dynamic_cube")
+    assert any("object 1 (red capsule) is seen through the glass layers" in n for n in plan.notes)
+    cubes = _cubes(glfx.plan(scenes.builtin("glass_on_table"), refraction="layered"))
+    assert cubes == {0: ["background", "surface[2]@cube"], 1: ["background", "surface[2]@cube"]}
+    on = _cubes(glfx.plan(scenes.builtin("glass_on_table"), refraction="layered", dynamic_cube="on"))
+    assert "surface[1]@cube" in on[0]
+
+
+def test_leaving_layered_glass_out_of_the_cube_is_closer_to_traced(gl):
+    """The capsule drawn a second time, single-interface, in the sphere's cube is what the
+    march's escaping rays met; without it the layered image is closer to traced."""
+    s = scenes.builtin("sphere_capsule")
+    o = dict(envmap="procedural")
+    ref = glfx.render(s, W, H, refraction="traced", **o)
+    auto = glfx.render(s, W, H, refraction="layered", **o)
+    on = glfx.render(s, W, H, refraction="layered", dynamic_cube="on", **o)
+    assert metrics.ssim(auto, ref) > metrics.ssim(on, ref) + 0.01

@@ -34,7 +34,9 @@ def torus_scene():
         f"layered, traced; reference traced to depth {REFERENCE_DEPTH})", order=60)
 def build(width, height, quick, scene=None):
     """Reference: traced to depth 16; rungs: every refraction mode. ``scene``: another scene to
-    measure (default: the glass torus), e.g. ``glfx bench refraction --scene knot``."""
+    measure (default: the glass torus), e.g. ``glfx bench refraction --scene knot``, or
+    ``--scene sphere_capsule`` for two glass objects, one seen through the other (issue 13's goal:
+    the best real-time rung at SSIM >= 0.95 in a tenth of the traced mode's time, 320x240)."""
     from ..renderer import render
     scene = torus_scene() if scene is None else scene
     base = {"envmap": "procedural"}
@@ -49,10 +51,12 @@ def build(width, height, quick, scene=None):
                    {**base, "refraction": "two-interface", "march_steps": n}, note=note) for n in steps]
     rungs += [Rung(f"Davis & Wyman, k = {k}", scene,
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
-    layered = ((8, 2.0),) if quick else ((4, 4.0), (8, 2.0), (8, 1.0))
-    rungs += [Rung(f"layered (Umenhoffer et al.), {k} layers, {px:g} px steps", scene,
-                   {**base, "refraction": "layered", "layered_layers": k, "layered_pixels": px}, note=note)
-              for k, px in layered]
+    layered = ((8, 2.0, 8),) if quick else ((4, 4.0, 4), (4, 4.0, 8), (8, 2.0, 8), (8, 1.0, 8))
+    rungs += [Rung(f"layered (Umenhoffer et al.), {k} layers, {px:g} px steps"
+                   + (f", {d} interfaces" if d != 8 else ""), scene,
+                   {**base, "refraction": "layered", "layered_layers": k, "layered_pixels": px, "layered_depth": d},
+                   note=note)
+              for k, px, d in layered]
     rungs += [Rung(f"traced, depth {d}", scene, {**base, "refraction": "traced", "trace_depth": d}, note=note)
               for d in depths]
     rungs += [Rung(f"traced, depth 4, pruned {p}", scene,       # error <= trace_prune * max radiance
