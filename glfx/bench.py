@@ -68,34 +68,63 @@ def load_ladders() -> dict:
     return dict(sorted(LADDERS.items(), key=lambda kv: (kv[1].order, kv[0])))
 
 
-def _time_rung(rung, width, height, frames, renderer):
-    """Render once to warm caches, then ``frames`` times; returns (image, wall ms list, gpu ms list)."""
+def _frame(rung, width, height, renderer):
+    """One frame of ``rung``: its image (or None from a ``render`` callable)."""
+    if rung.render is not None:
+        return rung.render()
+    return renderer.render(rung.scene, width, height, **rung.options)
+
+
+def _timed_frame(rung, width, height, renderer):
+    """``(image, wall ms, gpu ms)`` of one frame."""
     ctx = renderer.ctx
-
-    def once():
-        if rung.render is not None:
-            return rung.render()
-        return renderer.render(rung.scene, width, height, **rung.options)
-
-    img = once()
-    walls, gpus = [], []
     from . import context
     with context.use(ctx):
-        for _ in range(frames):
-            q = ctx.query(time=True)
-            t0 = time.perf_counter()
-            with q:
-                out = once()
-            ctx.finish()
-            walls.append((time.perf_counter() - t0) * 1e3)
-            gpus.append(q.elapsed / 1e6)
+        q = ctx.query(time=True)
+        t0 = time.perf_counter()
+        with q:
+            out = _frame(rung, width, height, renderer)
+        ctx.finish()
+        return out, (time.perf_counter() - t0) * 1e3, q.elapsed / 1e6
+
+
+def _time_rung(rung, width, height, frames, renderer):
+    """Render once to warm caches, then ``frames`` times; returns (image, wall ms list, gpu ms list)."""
+    img = _frame(rung, width, height, renderer)
+    walls, gpus = [], []
+    out = None
+    for _ in range(frames):
+        out, wall, gpu = _timed_frame(rung, width, height, renderer)
+        walls.append(wall)
+        gpus.append(gpu)
     return (out if out is not None else img), walls, gpus
+
+
+def _time_interleaved(rungs, width, height, frames, renderer, progress=None):
+    """Every rung rendered once to warm caches, then ``frames`` rounds of one frame of every rung:
+    each rung's median is taken under the load the others met (a shared machine's load drifts
+    over a run of minutes). Returns ``[(image, wall ms list, gpu ms list)]`` in ``rungs``' order."""
+    out = []
+    for k, rung in enumerate(rungs):
+        if progress:
+            progress(f"{rung.name} (warm-up, {k + 1}/{len(rungs)})")
+        out.append([_frame(rung, width, height, renderer), [], []])
+    for f in range(frames):
+        if progress:
+            progress(f"round {f + 1}/{frames} of every rung")
+        for k, rung in enumerate(rungs):
+            img, wall, gpu = _timed_frame(rung, width, height, renderer)
+            out[k][0] = img if img is not None else out[k][0]
+            out[k][1].append(wall)
+            out[k][2].append(gpu)
+    return [tuple(o) for o in out]
 
 
 class Rows(list):
     """The rows of :func:`run`; ``peers`` holds what ``peers=`` measured beside them
     (:class:`glfx.peers.compare.LadderPeer`, one per ladder)."""
     peers: list = []
+    interleaved: bool = False
 
 
 def _build(lad, width, height, quick, scene):
@@ -109,7 +138,7 @@ def _build(lad, width, height, quick, scene):
 
 
 def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, progress=True,
-        scene=None, peers=None):
+        scene=None, peers=None, interleave=False):
     """Measure the ladders ``names`` (all when ``None``).
 
     Parameters
@@ -122,6 +151,10 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
         (:func:`glfx.peers.compare.peer_for_ladder`'s keywords: ``budget``, ``reference_spp``,
         ``rounds``, ``time_limit_s``); raises :class:`glfx.peers.PeerUnavailable` first when it
         cannot run.
+    interleave : bool, default False
+        Time the rungs of a ladder in ``frames`` rounds of one frame of every rung, rather than
+        each rung's frames in a row, so every median (and every ratio) is measured under the
+        same load (:func:`_time_interleaved`).
 
     Returns
     -------
@@ -148,10 +181,16 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
         ref, rungs = _build(lad, width, height, quick, scene)
         ref = np.asarray(ref, np.float32)
         lrows = []
+        if interleave:
+            log = (lambda m, n=n: print(f"[bench] {n}: {m}", file=sys.stderr, flush=True)) if progress else None
+            timed = _time_interleaved(rungs, width, height, frames, renderer, log)
         for k, rung in enumerate(rungs):
-            if progress:
-                print(f"[bench] {n}: {rung.name} ({k + 1}/{len(rungs)})", file=sys.stderr, flush=True)
-            img, walls, gpus = _time_rung(rung, width, height, frames, renderer)
+            if interleave:
+                img, walls, gpus = timed[k]
+            else:
+                if progress:
+                    print(f"[bench] {n}: {rung.name} ({k + 1}/{len(rungs)})", file=sys.stderr, flush=True)
+                img, walls, gpus = _time_rung(rung, width, height, frames, renderer)
             img = np.asarray(img, np.float32)
             if img.shape != ref.shape or not np.all(np.isfinite(img)):
                 raise ValueError(f"ladder {n!r}, rung {rung.name!r}: image of shape {img.shape} with "
@@ -175,6 +214,7 @@ def run(names=None, width=128, height=128, frames=5, quick=False, out_dir=None, 
         rows += lrows
         if out_dir is not None:
             _save_images(Path(out_dir), n, ref, lrows)
+    rows.interleaved = interleave
     if out_dir is not None:
         write_reports(rows, Path(out_dir), width, height, frames, regs)
         if rows.peers:
@@ -213,7 +253,10 @@ def markdown(rows, width, height, frames, regs=None) -> str:
     from . import context
     info = context.info()
     lines = ["# glfx bench: accuracy against time", "",
-             f"{width}x{height} pixels, median of {frames} frames after a warm-up, on {info['renderer']} "
+             f"{width}x{height} pixels, median of {frames} frames after a warm-up"
+             + (" (interleaved: each of the rounds renders every rung of a ladder once, so all are timed under "
+                "the same load)" if getattr(rows, "interleaved", False) else "")
+             + f", on {info['renderer']} "
              f"({info['version']}). Ratios are to the fastest rung of the same ladder, measured in this run. "
              "Errors are against each ladder's reference: RMSE of linear radiance, and SSIM after tone mapping.", ""]
     for lad in dict.fromkeys(r["ladder"] for r in rows):

@@ -173,7 +173,7 @@ def cmd_bench(a):
                  "rounds": a.peer_rounds}
     try:
         rows = bench.run(a.ladders or None, width=a.width, height=a.height, frames=a.frames,
-                         quick=a.quick, out_dir=a.out, scene=scene, peers=peers)
+                         quick=a.quick, out_dir=a.out, scene=scene, peers=peers, interleave=a.interleave)
     except ValueError as e:
         raise UsageError(str(e)) from None
     except RuntimeError as e:           # PeerUnavailable says what is missing and how to get it
@@ -398,6 +398,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="fewer, cheaper rungs")
     _size_args(p, 128)
     p.add_argument("--frames", type=_positive_int, default=5, help="timed frames per rung (default 5)")
+    p.add_argument("--interleave", action="store_true",
+                   help="time every rung once per round, --frames rounds, so all medians and ratios are "
+                        "measured under the same load (a shared machine)")
     p.add_argument("--out", default="glfx-bench", help="output folder (default glfx-bench)")
     p.add_argument("--scene", help="measure the ladders on this scene (a built-in name such as knot, or a .toml "
                                    "file) instead of their own; ladders that take one: refraction")

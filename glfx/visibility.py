@@ -65,7 +65,11 @@ def blocks(box, a_points, b_points, margin: float = 1e-6) -> bool:
     slabs separating them (module docstring). ``margin``: a fraction of the box's size the
     crossings must keep inside its faces (float rounding never turns "unsure" into "hidden")."""
     inv, lo, hi = box
-    a, b = _local(a_points, inv), _local(b_points, inv)
+    return _blocks_local(lo, hi, _local(a_points, inv), _local(b_points, inv), margin)
+
+
+def _blocks_local(lo, hi, a, b, margin=1e-6) -> bool:
+    """:func:`blocks` with the points already in the box's coordinates."""
     tol = margin * float(np.max(hi - lo))
     for ax in range(3):
         for p_, q_ in ((a, b), (b, a)):
@@ -91,25 +95,55 @@ def blocks(box, a_points, b_points, margin: float = 1e-6) -> bool:
     return False
 
 
+def _key(scene):
+    return (tuple(scene.camera.eye),) + tuple((o.uid, id(o.mesh), id(o.material), o.transform.tobytes())
+                                             for o in scene.objects)
+
+
+_TABLES: dict = {}
+
+
+def table(scene) -> dict:
+    """``{(i, j): occluder or None}`` for every pair of objects (both orders) and ``("camera", j)``:
+    the first solid box found hiding them from each other (:func:`blocks`). Worked out once per
+    geometry, materials and eye (a few recent scenes are kept), since every plan asks for it per
+    object and per cube face."""
+    key = _key(scene)
+    if key in _TABLES:
+        return _TABLES[key]
+    objs = scene.objects
+    boxes = [(k, b) for k, b in ((k, solid_box(o)) for k, o in enumerate(objs)) if b is not None]
+    pts = {i: corners(o) for i, o in enumerate(objs)}
+    pts["camera"] = np.asarray([scene.camera.eye], np.float64)
+    local = {k: {i: _local(p, b[0]) for i, p in pts.items()} for k, b in boxes}   # in each box's frame
+    out = {}
+    for i in ["camera", *range(len(objs))]:
+        for j in range(len(objs)):
+            if i == j or (i, j) in out:
+                continue
+            k = next((k for k, (_, lo, hi) in boxes
+                      if k not in (i, j) and _blocks_local(lo, hi, local[k][i], local[k][j])), None)
+            out[(i, j)] = k
+            if i != "camera":
+                out[(j, i)] = k
+    if len(_TABLES) > 16:
+        _TABLES.pop(next(iter(_TABLES)))
+    _TABLES[key] = out
+    return out
+
+
 def hidden_by(scene, i, j):
     """Index of an opaque solid box that hides objects ``i`` and ``j`` of ``scene`` from each
     other (:func:`blocks`), or None where rays may pass between them (or the test is unsure).
     ``i`` may be ``"camera"`` (the eye)."""
-    a = np.asarray([scene.camera.eye], np.float64) if i == "camera" else corners(scene.objects[i])
-    b = corners(scene.objects[j])
-    for k, o in enumerate(scene.objects):
-        if k in (i, j):
-            continue
-        box = solid_box(o)
-        if box is not None and blocks(box, a, b):
-            return k
-    return None
+    return table(scene)[(i, j)]
 
 
 def seen_from(scene, i) -> dict:
     """``{j: None or occluder}`` for every other object ``j``: None where ``j`` may be seen from
     object ``i`` (by rays leaving ``i``, refracted or reflected), else the object that hides it."""
-    return {j: hidden_by(scene, i, j) for j in range(len(scene.objects)) if j != i}
+    t = table(scene)
+    return {j: t[(i, j)] for j in range(len(scene.objects)) if j != i}
 
 
 def label(scene, k) -> str:

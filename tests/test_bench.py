@@ -83,3 +83,16 @@ def test_pareto_front_and_plot_labels_do_not_overlap():
     assert len(names) == len(rows)
     assert not [p for p in figure_layout.overlaps(fig) if "text" in p.split(" overlaps ")[0]]
     plt.close(fig)
+
+
+def test_interleaved_rounds_give_the_same_rows_and_say_so(result, tmp_path):
+    """--interleave times every rung once per round (same load for all); the images, so the
+    errors, are those of the plain run."""
+    _, rows, expected = result
+    lad = "transmittance"
+    got = bench.run([lad], width=W, height=H, frames=2, quick=True, out_dir=tmp_path, progress=False, interleave=True)
+    assert [r["rung"] for r in got] == expected[lad]
+    plain = {r["rung"]: r for r in rows if r["ladder"] == lad}
+    for r in got:
+        assert r["ssim"] == plain[r["rung"]]["ssim"] and math.isfinite(r["ms"]) and r["ms"] > 0
+    assert "interleaved" in (tmp_path / "bench.md").read_text()
