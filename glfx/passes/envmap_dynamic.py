@@ -112,11 +112,22 @@ class DynamicCubeEffect(Effect):
         return False            # no nested dynamic maps
 
     def plan_notes(self, scene, opts):
-        """What ``dynamic_cube="auto"`` left out, and why (:func:`cube_decision`); nothing for a
-        scene of one object, which never has a cube under "auto" (defaults are not noted)."""
-        if len(scene.objects) < 2 or opts["dynamic_cube"] != "auto":
-            return []
-        return [why for i in range(len(scene.objects)) for why in (cube_decision(scene, i, opts)[2],) if why]
+        """What ``dynamic_cube="auto"`` left out and why (:func:`cube_decision`; nothing for a
+        scene of one object, which never has a cube under "auto": defaults are not noted), and the
+        cost that grows faster than the scene: ``k`` cube maps, each drawing the objects it can
+        see into six faces, are ``6 k (n - 1)`` object draws a frame where every object sees every
+        other, quadratic in the number of objects (measured: ``glfx bench --scaling objects``)."""
+        n = len(scene.objects)
+        decisions = [cube_decision(scene, i, opts) for i in range(n)]
+        notes = [d[2] for d in decisions if d[2]] if n >= 2 and opts["dynamic_cube"] == "auto" else []
+        cubes = [d for d in decisions if d[0]]
+        if len(cubes) >= 2:
+            drawn = sum(len(d[1]) for d in cubes)
+            notes.append(f"cost: {len(cubes)} dynamic cube maps x 6 faces, drawing {drawn} objects in all "
+                         f"(at most {n - 1} each) = {6 * drawn} object draws a frame, quadratic in the number of "
+                         "objects (glfx bench --scaling objects measures it); dynamic_cube='off' or "
+                         "refraction='traced' avoids it")
+        return notes
 
     def defines(self, scene, index, obj, opts):
         d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
