@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .materials import Diffuse, Glass, Mirror
+from .materials import Diffuse, Mirror
 
 OPAQUE = (Diffuse, Mirror)
 """Materials no ray passes through (occluders, when their mesh is a solid box)."""
@@ -151,7 +151,3 @@ def label(scene, k) -> str:
     o = scene.objects[k]
     return f"object {k} ({o.name or type(o.material).__name__})"
 
-
-def transmissive(scene) -> list:
-    """Indices of the glass objects."""
-    return [i for i, o in enumerate(scene.objects) if isinstance(o.material, Glass)]

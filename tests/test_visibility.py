@@ -2,7 +2,6 @@
 (issue 13): the conservative box test of glfx.visibility, the plan's passes and notes both ways,
 and images unchanged where "auto" drops what "on" draws."""
 import numpy as np
-import pytest
 
 import glfx
 from glfx import metrics, scenes, visibility
@@ -60,17 +59,24 @@ def test_only_opaque_solid_boxes_occlude():
     assert visibility.solid_box(glfx.Object(mesh("box", size=1.0), glfx.Diffuse((0.5, 0.5, 0.5)))) is not None
     assert visibility.solid_box(glfx.Object(mesh("box", size=1.0), glfx.Mirror())) is not None
     assert visibility.solid_box(glfx.Object(mesh("box", size=1.0), glfx.Glass(1.5))) is None       # light passes
-    assert visibility.solid_box(glfx.Object(mesh("sphere", radius=1.0), glfx.Diffuse((0.5, 0.5, 0.5)))) is None  # unsure
+    ball = glfx.Object(mesh("sphere", radius=1.0), glfx.Diffuse((0.5, 0.5, 0.5)))
+    assert visibility.solid_box(ball) is None                       # not a box: unsure, so it hides nothing
 
 
 def _wall_scene(wall_material=None, wall_x=0.0):
     """A clear ball in front of an opaque wall and an absorbing ball behind it (camera in front)."""
     wall = glfx.Object(mesh("box", size=(3.0, 2.0, 0.2)), wall_material or glfx.Diffuse((0.6, 0.55, 0.5)),
                        translate(wall_x, 0, -0.5), name="wall")
-    front = glfx.Object(mesh("sphere", radius=0.5, subdivisions=3), glfx.Glass(1.5), translate(0, 0, 0.5), name="front ball")
+    front = glfx.Object(mesh("sphere", radius=0.5, subdivisions=3), glfx.Glass(1.5), translate(0, 0, 0.5),
+                        name="front ball")
     back = glfx.Object(mesh("sphere", radius=0.5, subdivisions=3), glfx.Glass(1.5, absorption_color=(0.9, 0.2, 0.2)),
                        translate(0.2, 0, -1.5), name="hidden ball")
     return glfx.Scene(camera=glfx.Camera(eye=(0, 0.3, 4)), objects=[front, wall, back])
+
+
+def _drops(note):
+    """A note saying dynamic_cube="auto" left something out."""
+    return "no dynamic cube map" in note or "leaves out" in note
 
 
 def _cubes(plan):
@@ -82,7 +88,7 @@ def test_objects_that_see_each_other_pay():
     plan = glfx.plan(s, refraction="davis-wyman")
     cubes = _cubes(plan)
     assert "surface[1]@cube" in cubes[0] and "surface[0]@cube" in cubes[1]
-    assert not any("dynamic cube" in n for n in plan.notes)
+    assert not any(_drops(n) for n in plan.notes)
     # moving the wall aside lets the balls see each other again: both drawn, both cubes made
     cubes = _cubes(glfx.plan(_wall_scene(wall_x=3.5)))
     assert set(cubes) == {0, 2}                          # the wall is diffuse: no cube of its own
@@ -103,7 +109,7 @@ def test_a_hidden_object_costs_nothing_and_the_plan_says_why():
     assert set(_cubes(glfx.plan(_wall_scene(glfx.Glass(1.5))))) == {0, 1, 2}
     on = _cubes(glfx.plan(s, dynamic_cube="on"))
     assert set(on) == {0, 2} and "surface[2]@cube" in on[0]   # the wall is diffuse: no cube of its own
-    assert not any("dynamic cube" in n for n in glfx.plan(s, dynamic_cube="on").notes)
+    assert not any(_drops(n) for n in glfx.plan(s, dynamic_cube="on").notes)
 
 
 def test_a_single_object_never_pays():

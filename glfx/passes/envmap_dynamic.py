@@ -69,7 +69,7 @@ def cube_decision(scene, index, opts):
         return True, others, None
     me = visibility.label(scene, index)
     if not others:
-        return False, [], f"{me} gets no dynamic cube map: it is alone in the scene (the environment is all it can show)"
+        return False, [], f"{me} gets no dynamic cube map: it is alone in the scene (the environment is all it shows)"
     k = visibility.hidden_by(scene, "camera", index)
     if k is not None:
         return False, [], (f"{me} gets no dynamic cube map: the camera cannot see it ({visibility.label(scene, k)}, "
