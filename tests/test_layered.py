@@ -129,3 +129,41 @@ def test_deterministic(gl):
     a = glfx.render(scene, 64, 48, refraction="layered", **BASE)
     b = glfx.render(scene, 64, 48, refraction="layered", **BASE)
     assert np.array_equal(a, b) and a.std() > 0.01
+
+
+def _water_ball(inner_ior):
+    water = glfx.Object(glfx.meshes.box(1.6), glfx.Glass(ior=1.333), name="water cube")
+    ball = glfx.Object(glfx.meshes.sphere(0.45, 3), glfx.Glass(ior=inner_ior), name="ball", inside=water)
+    return glfx.Scene(camera=glfx.Camera(eye=(0.3, 0.5, 4.0), fov_y=35.0), objects=[water, ball])
+
+
+def test_nested_media_an_index_matched_ball_vanishes(gl):
+    """The march travels in media (the resolve pass's rank after every layer), so a ball of the
+    water's own index inside the water is no interface at all: the image equals the water alone;
+    a glass ball there refracts visibly. Measured: RMSE 1.9e-6 of the mean (glass ball 0.18); with
+    the binary inside/outside before, the ball's far face was taken for the water's exit into air
+    (0.33)."""
+    o = dict(refraction="layered", dynamic_cube="off", **BASE)
+    alone = glfx.render(glfx.Scene(camera=_water_ball(1.333).camera, objects=[_water_ball(1.333).objects[0]]), 64, 64, **o)
+    matched = glfx.render(_water_ball(1.333), 64, 64, **o)
+    glass = glfx.render(_water_ball(1.5), 64, 64, **o)
+    mean = float(np.mean(alone))
+    assert metrics.rmse(matched, alone) < 0.02 * mean, metrics.rmse(matched, alone) / mean
+    assert metrics.rmse(glass, alone) > 10 * metrics.rmse(matched, alone)
+
+
+@pytest.mark.parametrize("name", ["paperweight", "glass_of_wine"])
+def test_nested_media_scenes_against_traced(gl, name):
+    """A bubble of air in glass (the interface ratio 1/1.5) and wine in a glass (its red kept where
+    the wine overlaps the bowl's wall): the layered image near the traced one, and closer than the
+    single interface. Measured at 96x72, SSIM against traced depth 16: paperweight 0.875 (single
+    0.805; binary inside/outside before 0.857), glass of wine 0.917 (single 0.803; before 0.861,
+    red/green 1.104 against traced 1.107, before 1.087, single 1.067)."""
+    scene = scenes.builtin(name)
+    got, ref = _pair(scene, 96, 72, depth=16)
+    single = glfx.render(scene, 96, 72, refraction="single", **BASE)
+    s = metrics.ssim(got, ref)
+    assert s > metrics.ssim(single, ref) + 0.02, (s, metrics.ssim(single, ref))
+    if name == "glass_of_wine":      # the wine's red comes through: red over green as traced, not clear glass
+        red = lambda img: float(img[..., 0].sum() / img[..., 1].sum())       # noqa: E731
+        assert abs(red(got) - red(ref)) < 0.25 * abs(red(ref) - red(single)), (red(got), red(ref), red(single))

@@ -75,10 +75,9 @@ def scene_glass_on_table():
 
 @figure(LESSON, "scene_glass_of_wine", title="Red wine in a clear glass: three media",
         caption="Air, glass (n = 1.5) and wine (n = 1.34, absorbing) meeting at the bowl's wall. The tracer keeps a "
-                "medium stack and crosses glass-wine with n = 1.34/1.5. No real-time rung shows the wine's red: "
-                "the bowl is nearest and shaded by its own pass, which sees the wine only in its cube map "
-                "(single, Davis & Wyman) or in its layers, whose inside/outside test is binary (the last layer "
-                "a front face): the wine's surface lies inside the bowl's wall, so the march never enters it.",
+                "medium stack and crosses glass-wine with n = 1.34/1.5, as does the layered march (the medium after "
+                "every layer, highest rank held). Single and Davis & Wyman shade the bowl, nearest, by its own pass, "
+                "which sees the wine only in its cube map, drawn from the glass's centre: the red is mostly lost.",
         order=71)
 def scene_glass_of_wine():
     return _figure("glass_of_wine")
@@ -86,9 +85,9 @@ def scene_glass_of_wine():
 
 @figure(LESSON, "scene_ice_in_water", title="Ice cubes (n = 1.309) in water (n = 1.333)",
         caption="The ice's index is close to the water's (ratio 0.98 at its faces), so in the traced reference "
-                "the cubes are faint. The real-time rungs see the ice only through the water's cube map or its "
-                "layers; the layered march, whose inside/outside test is binary, leaves the water at an ice "
-                "cube's far face as if into air, so it shows the cubes far too strongly.", order=72)
+                "the cubes are faint. Single and Davis & Wyman see the ice only in the water's cube map, drawn from "
+                "the block's centre; the layered march crosses water-ice with n = 1.309/1.333. The table reaches "
+                "every real-time rung only through cube maps.", order=72)
 def scene_ice_in_water():
     return _figure("ice_in_water")
 
@@ -96,7 +95,6 @@ def scene_ice_in_water():
 @figure(LESSON, "scene_paperweight", title="An air bubble inside a glass paperweight",
         caption="A bubble (n = 1) inside lead glass (n = 1.5): the interface ratio is 1/1.5, so the bubble is a "
                 "diverging lens that reflects totally at its rim. Single and Davis & Wyman see it only in the "
-                "sphere's cube map; the layered march shows it, but reads its far face as the sphere's exit "
-                "(its inside/outside test is binary, not a medium stack).", order=73)
+                "sphere's cube map; the layered march crosses glass-air at both of its faces.", order=73)
 def scene_paperweight():
     return _figure("paperweight")

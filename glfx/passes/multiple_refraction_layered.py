@@ -16,9 +16,21 @@ each inside segment, up to ``layered_depth`` interfaces. Unlike the heightfield 
 strands behind strands, glass behind glass (several objects) and light-pipe paths.
 
 The march's normals are bilinear over the neighbouring texels of the same surface (without that,
-nearest-texel normals cost SSIM 0.95 -> 0.98 on the knot). Resource ``glass-layers``: one RGBA32F texture array of K + ceil(K / 4) layers: layer k
-(k < K) = (outward normal, object row), layers K.. = the signed distances, four per texel
-(0 where there is no surface). Limits: only glass is peeled (opaque objects are not seen by the
+nearest-texel normals cost SSIM 0.95 -> 0.98 on the knot). Resource ``glass-layers``: one RGBA32F
+texture array of K + ceil(K / 4) + ceil((K + 1) / 4) layers: layer k (k < K) = (outward normal,
+object row), layers K.. = the signed distances, four per texel (0 where there is no surface), then
+the medium rank after the first m layers (m = 0..K, -1 for air), four per texel.
+
+Nested media (issue 13): the march travels in a medium, not "inside or outside". The resolve pass
+walks each pixel's layers from the eye (a front face enters its object, a back face leaves it; an
+object whose first surface is a back face holds the eye) and keeps the highest rank held, with
+the tracer's ranks (:func:`glfx.passes.multiple_refraction_traced.medium_ranks`: nesting depth,
+then index; Schmidt & Budge 2002); the march stops where the medium changes and refracts with
+n_before / n_after, so a bubble in a paperweight is a glass-air interface and the glass wall
+inside the wine that overlaps it is none. Measured at 96x72 against traced depth 16
+(tests/test_layered.py): paperweight SSIM 0.857 -> 0.875, glass of wine 0.861 -> 0.917 (its red
+comes through), an index-matched ball in water RMSE 0.33 -> 1.9e-6 of the mean (it vanishes).
+Limits: only glass is peeled (opaque objects are not seen by the
 refracted ray); a pixel crossed by more than K glass surfaces loses the farther ones; a ray that
 leaves the screen while inside glass goes on to the environment and is flagged (coverage 0).
 
@@ -91,13 +103,22 @@ def glass_bound(scene) -> tuple:
 
 
 def object_table(scene) -> np.ndarray:
-    """(2N, 4) float32: per object (ior at the d line, 0, index of the medium around it, 0),
-    (sigma, 0); zeros for objects that are not glass (they are never peeled)."""
+    """(2N, 4) float32: per object k (ior at the d line, its medium rank or -1, the index of the
+    medium around it, the rank of the object it is inside or -1), (sigma, the row of the object
+    of rank k or -1); zeros and -1 for objects that are not glass (they are never peeled). Ranks:
+    :func:`glfx.passes.multiple_refraction_traced.medium_ranks` (nesting depth, then index), as
+    the tracer's, so both keep the same medium where objects overlap."""
+    from .multiple_refraction_traced import medium_ranks
+    ranks = medium_ranks(scene)
     rows = np.zeros((max(1, len(scene.objects)), 2, 4), np.float32)
+    rows[:, 0, 1] = rows[:, 0, 3] = rows[:, 1, 3] = -1.0
     for k, o in enumerate(scene.objects):
         if isinstance(o.material, Glass):
-            rows[k, 0, :3] = (o.material.ior_d, 0.0, scene.outside_ior(k))
+            c = scene.container(k)
+            rows[k, 0, :] = (o.material.ior_d, ranks[k], scene.outside_ior(k), ranks.get(c, -1) if c is not None else -1)
             rows[k, 1, :3] = o.material.sigma()
+    for k, r in ranks.items():
+        rows[r, 1, 3] = k
     return rows.reshape(-1, 4)
 
 
@@ -130,7 +151,7 @@ class LayeredEffect(Effect):
                      f"capture the {len(glass)} glass object(s) in one geometry pass and sort each pixel's {k} "
                      f"nearest surfaces into layers (normal, object, signed eye distance) for the layered "
                      f"march{unseen}",
-                     params={"layers": k, "objects": tuple(glass)},
+                     params={"layers": k, "objects": tuple(glass), "table": object_table(scene)},
                      writes=("glass-layers",))]
 
 
@@ -149,7 +170,7 @@ def _buffers(frame, k):
     def build():
         return {"heads": c.buffer(reserve=4 * w * h), "nodes": c.buffer(reserve=capacity * NODE_BYTES),
                 "count": c.buffer(reserve=4), "capacity": capacity,
-                "layers": c.texture_array((w, h, k + packed_layers(k)), 4, dtype="f4")}
+                "layers": c.texture_array((w, h, k + packed_layers(k) + packed_layers(k + 1)), 4, dtype="f4")}
     return frame.cache.get(("glass-layers", frame.prefix, w, h, k), build)
 
 
@@ -179,8 +200,11 @@ def run_glass_layers(frame, p):
     finally:
         ctx.front_face = "ccw"
     context.shader_barrier(ctx)
-    resolve = shaderlib.compute(ctx, "programs/layered_resolve.comp", defines={"LAYERED_LAYERS": k})
+    table = p.params["table"]
+    resolve = shaderlib.compute(ctx, "programs/layered_resolve.comp",
+                                defines={"LAYERED_LAYERS": k, "LAYERED_ROWS": len(table)})
     resolve["u_size"].value = (w, h)
+    resolve["u_layered_objects"].write(np.ascontiguousarray(table, np.float32).tobytes())
     b["layers"].bind_to_image(0, read=False, write=True)
     resolve.run((w + 7) // 8, (h + 7) // 8)
     context.shader_barrier(ctx)

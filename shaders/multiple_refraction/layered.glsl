@@ -9,6 +9,11 @@
 // inside segment absorbs w *= exp(-sigma s). After LAYERED_DEPTH interfaces, or when the ray
 // leaves the glass's bounding sphere or the screen, the weight goes on to the environment (a ray
 // lost while inside is flagged, coverage 0). Only glass is peeled: opaque objects are not seen.
+// Nested media (issue 13): "inside" is the medium, as in the tracer (Schmidt & Budge 2002): the
+// resolve pass stores, per pixel, the medium rank after each layer (a front face enters its
+// object, a back face leaves it, the highest rank held wins), so a ray in a paperweight that meets
+// a bubble's surface crosses glass-air with n = 1.5/1, and a surface inside a higher-ranked medium
+// (the glass wall inside the wine that overlaps it) changes nothing and is not an interface.
 #include "common/camera.glsl"
 #include "envmap/environment.glsl"
 #include "multiple_refraction/exit_interface.glsl"
@@ -27,7 +32,9 @@
 #define LAYERED_REFINE 6
 #endif
 const int LAYERED_PACKED = (LAYERED_LAYERS + 3) / 4;
-// layers 0..K-1: (outward normal, object row); layers K..: the signed distances c, four per texel
+const int LAYERED_MEDIA = LAYERED_LAYERS + LAYERED_PACKED;
+// layers 0..K-1: (outward normal, object row); layers K..: the signed distances c, four per texel;
+// layers K + ceil(K/4)..: the medium rank after the first m layers (m = 0..K), four per texel
 uniform sampler2DArray u_layers;
 uniform vec4 u_layered_bound;     // every glass object inside: centre, radius (world)
 uniform float u_layered_pixels;   // longest step on screen, pixels
@@ -54,6 +61,19 @@ bool layered_hidden(vec3 X) {
 }
 
 float layered_ior(int row) { return row == u_layered_self ? g_layered_self_ior : u_layered_objects[2 * row].x; }
+
+// The medium (rank, -1: the scene's air) at texel px after its layer `below` (-1: at the eye).
+int layered_medium(ivec2 px, int below) {
+    int m = below + 1;
+    return int(texelFetch(u_layers, ivec3(px, LAYERED_MEDIA + m / 4), 0)[m % 4]);
+}
+// The index and absorption of the medium of rank `rank`.
+float layered_rank_ior(int rank) {
+    return rank < 0 ? 1.0 : layered_ior(int(u_layered_objects[2 * rank + 1].w + 0.5));
+}
+vec3 layered_rank_sigma(int rank) {
+    return rank < 0 ? vec3(0.0) : u_layered_objects[2 * int(u_layered_objects[2 * rank + 1].w + 0.5) + 1].xyz;
+}
 
 // X's texel and eye distance; false when X is behind the eye or off-screen.
 bool layered_pixel(vec3 X, out ivec2 px, out float r) {
@@ -89,6 +109,7 @@ struct LayeredHit {
     float s_before, s_after;      // the last sample on the ray's side and the first beyond
     int layer;                    // the crossed layer at texel px
     ivec2 px;
+    int medium;                   // the medium beyond (rank, -1: air)
 };
 
 // The layer nearest eye distance r among the pair about it at texel px: its distance from r.
@@ -102,9 +123,10 @@ float layered_candidate(ivec2 px, float r, out int layer) {
     return min(db, da);
 }
 
-// March X + s D, s in (0, s_max], from the side `inside` until the side changes.
-LayeredHit layered_march(vec3 X, vec3 D, bool inside, float s_max) {
-    LayeredHit h = LayeredHit(inside ? LAYERED_LOST : LAYERED_ESCAPED, 0.0, 0.0, -1, ivec2(0));
+// March X + s D, s in (0, s_max], in the medium `medium` until the medium changes.
+LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
+    bool inside = medium >= 0;
+    LayeredHit h = LayeredHit(inside ? LAYERED_LOST : LAYERED_ESCAPED, 0.0, 0.0, -1, ivec2(0), medium);
     float pixel_angle = 2.0 * u_tan_half_fov / u_resolution.y;
     float lo = 0.0, hi = -1.0, s = 0.0;
     ivec2 px;
@@ -120,7 +142,7 @@ LayeredHit layered_march(vec3 X, vec3 D, bool inside, float s_max) {
         if (s >= s_max) { if (!inside) h.s_before = s_max; return h; }
         if (!layered_pixel(X + s * D, px, r)) { h.s_before = lo; return h; }
         layered_bracket(px, r, below, cb, ca);
-        if ((below >= 0 && cb < 0.0) != inside) { hi = s; break; }
+        if (layered_medium(px, below) != medium) { hi = s; break; }
         lo = s;
     }
     h.s_before = lo;
@@ -130,7 +152,7 @@ LayeredHit layered_march(vec3 X, vec3 D, bool inside, float s_max) {
         bool same = layered_pixel(X + mid * D, px, r);
         if (same) {
             layered_bracket(px, r, below, cb, ca);
-            same = (below >= 0 && cb < 0.0) == inside;
+            same = layered_medium(px, below) == medium;
         }
         if (same) lo = mid; else hi = mid;
     }
@@ -142,6 +164,11 @@ LayeredHit layered_march(vec3 X, vec3 D, bool inside, float s_max) {
     float d0 = on0 ? layered_candidate(p0, r0, l0) : 1e30;
     float d1 = on1 ? layered_candidate(p1, r1, l1) : 1e30;
     if (min(d0, d1) >= 1e30) return h;
+    if (on1) {
+        layered_bracket(p1, r1, below, cb, ca);
+        h.medium = layered_medium(p1, below);
+    }
+    if (h.medium == medium) return h;
     h.kind = LAYERED_CROSSED;
     h.s_before = lo;
     h.s_after = hi;
@@ -176,15 +203,15 @@ vec4 layered_normal(vec3 X, LayeredHit h, float tol) {
     return vec4(dot(n, n) > 1e-16 ? normalize(n) : vec3(0.0), own.w);
 }
 
-// All interfaces of the stronger branch from X along D (side `inside`, of object row `row`),
+// All interfaces of the stronger branch from X along D (in the medium of rank `medium`, -1: air),
 // starting with weight w; `path` adds up the lengths inside glass.
-vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float path, out vec3 D_out) {
+vec3 layered_paths(vec3 X, vec3 D, int medium, vec3 w, inout float path, out vec3 D_out) {
     vec3 color = vec3(0.0);
     for (int depth = 1; depth < LAYERED_DEPTH; ++depth) {
-        LayeredHit h = layered_march(X, D, inside, layered_sphere_exit(X, D, u_layered_bound));
+        LayeredHit h = layered_march(X, D, medium, layered_sphere_exit(X, D, u_layered_bound));
         float seg = h.kind == LAYERED_CROSSED ? 0.5 * (h.s_before + h.s_after) : h.s_before;
-        if (inside) {
-            w *= exp(-min(u_layered_objects[2 * row + 1].xyz * seg, vec3(80.0)));
+        if (medium >= 0) {
+            w *= exp(-min(layered_rank_sigma(medium) * seg, vec3(80.0)));
             path += seg;
         }
         if (h.kind != LAYERED_CROSSED) {
@@ -194,11 +221,8 @@ vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float pat
         }
         vec3 X_hit = X + 0.5 * (h.s_before + h.s_after) * D;
         vec4 layer = layered_normal(X_hit, h, 3.0 * distance(X_hit, u_eye) * 2.0 * u_tan_half_fov / u_resolution.y);
-        int hit_row = int(layer.w + 0.5);
         vec3 N_out = dot(layer.xyz, layer.xyz) > 0.0 ? layer.xyz : -D;
-        if (!inside) row = hit_row;
-        float n_in = layered_ior(row), n_out = u_layered_objects[2 * row].z;
-        float n1 = inside ? n_in : n_out, n2 = inside ? n_out : n_in;
+        float n1 = layered_rank_ior(medium), n2 = layered_rank_ior(h.medium);
         vec3 N = faceforward(N_out, D, N_out);          // on D's side
         vec3 t = refract(D, N, n1 / n2);
         bool total_internal_reflection = dot(t, t) == 0.0;
@@ -214,11 +238,17 @@ vec3 layered_paths(vec3 X, vec3 D, bool inside, int row, vec3 w, inout float pat
             X += h.s_after * D;
             D = normalize(t);
             w *= 1.0 - R;
-            inside = !inside;
+            medium = h.medium;
         }
     }
     D_out = D;
     return color + w * layered_environment(D);
+}
+
+// The medium the refracted ray starts in: the shaded object's own entering it through a front face,
+// the one around it (its container's rank, -1: air) leaving it through a back face.
+int layered_start_medium() {
+    return int(gl_FrontFacing ? u_layered_objects[2 * u_layered_self].y : u_layered_objects[2 * u_layered_self].w);
 }
 
 // This dispersion sample's index of the shaded object, from the surface pass's eta = n1 / n2.
@@ -236,7 +266,7 @@ vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float pat
     g_layered_self_ior = layered_sample_ior(eta);
     float path = 0.0;
     vec3 D_out;
-    vec3 c = layered_paths(P, t, gl_FrontFacing, u_layered_self, vec3(1.0), path, D_out);
+    vec3 c = layered_paths(P, t, layered_start_medium(), vec3(1.0), path, D_out);
     path_length = gl_FrontFacing ? 0.0 : distance(P, u_eye);
     return c;
 }
@@ -245,7 +275,7 @@ vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_l
     g_layered_self_ior = layered_sample_ior(eta);
     float path = 0.0;
     vec3 D_out;
-    layered_paths(P, t, gl_FrontFacing, u_layered_self, vec3(1.0), path, D_out);
+    layered_paths(P, t, layered_start_medium(), vec3(1.0), path, D_out);
     path_length = path + (gl_FrontFacing ? 0.0 : distance(P, u_eye));
     return D_out;
 }
