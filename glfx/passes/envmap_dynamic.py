@@ -150,7 +150,7 @@ class DynamicCubeEffect(Effect):
         return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
                               f"render the background and {n} other object(s) into a {size}x{size} cube map from "
                               f"object {index}'s centre, for its reflection and refraction"
-                              + (f" ({left} hidden from it left out)" if left else ""),
+                              + (f" ({left} left out: the notes say why)" if left else ""),
                               object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
                               writes=(f"env_dynamic[{index}]",))]
 
