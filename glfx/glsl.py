@@ -86,7 +86,8 @@ CHECKED_BY_IMAGE = {
     "layered_environment": "tests/test_layered.py: white furnace",
     "layered_hidden": "tests/test_layered.py: layered against traced (an occluded fragment skips its march)",
     **{name: "tests/test_layered.py: nested media (a bubble in glass, an index-matched ball in water) against traced"
-       for name in ("layered_medium", "layered_rank_ior", "layered_rank_sigma", "layered_start_medium")},
+       for name in ("layered_medium", "layered_changed", "layered_rank_ior", "layered_rank_sigma",
+                    "layered_start_medium")},
     "trace_medium": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
     "trace_medium_bit": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",
     "trace_medium_row": "tests/test_nested_media.py: sphere in sphere against the analytic concentric cast",

@@ -102,6 +102,19 @@ def glass_bound(scene) -> tuple:
     return (*map(float, c), r * (1.0 + 1e-4) + 1e-6)
 
 
+def nested(scene) -> bool:
+    """Whether some glass object is inside another (``Object.inside``) or two glass objects' boxes
+    overlap (touching or undeclared media): then the march reads the media the resolve pass
+    stored (``LAYERED_NESTED``); else no point is in two glass objects, the distances alone tell
+    glass from air, and each march step fetches one texel less."""
+    glass = glass_objects(scene)
+    if any(scene.container(i) is not None for i in glass):
+        return True
+    boxes = [scene.objects[i].bounds() for i in glass]
+    return any(np.all(boxes[a][0] <= boxes[b][1]) and np.all(boxes[b][0] <= boxes[a][1])
+               for a in range(len(boxes)) for b in range(a))
+
+
 def object_table(scene) -> np.ndarray:
     """(2N, 4) float32: per object k (ior at the d line, its medium rank or -1, the index of the
     medium around it, the rank of the object it is inside or -1), (sigma, the row of the object
@@ -135,7 +148,8 @@ class LayeredEffect(Effect):
     def defines(self, scene, index, obj, opts):
         return {"LAYERED_LAYERS": opts["layered_layers"], "LAYERED_DEPTH": opts["layered_depth"],
                 "LAYERED_STEPS": STEPS, "LAYERED_REFINE": REFINE,
-                "LAYERED_ROWS": 2 * max(1, len(scene.objects))}
+                "LAYERED_ROWS": 2 * max(1, len(scene.objects)),
+                "LAYERED_NESTED": nested(scene) or None}
 
     def params(self, scene, index, obj, opts):
         return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),

@@ -67,6 +67,18 @@ int layered_medium(ivec2 px, int below) {
     int m = below + 1;
     return int(texelFetch(u_layers, ivec3(px, LAYERED_MEDIA + m / 4), 0)[m % 4]);
 }
+// Whether the medium at texel px after layer `below` (signed distance cb) differs from `medium`.
+// With LAYERED_NESTED (the planner defines it when some glass object is inside another) the
+// resolve pass's media are read; without, no object holds another, so the medium is glass
+// exactly where the last layer is a front face, and the distances alone decide (one fetch less
+// per step).
+bool layered_changed(ivec2 px, int below, float cb, int medium) {
+#ifdef LAYERED_NESTED
+    return layered_medium(px, below) != medium;
+#else
+    return (below >= 0 && cb < 0.0) != (medium >= 0);
+#endif
+}
 // The index and absorption of the medium of rank `rank`.
 float layered_rank_ior(int rank) {
     return rank < 0 ? 1.0 : layered_ior(int(u_layered_objects[2 * rank + 1].w + 0.5));
@@ -103,6 +115,7 @@ void layered_bracket(ivec2 px, float r, out int below, out float c_below, out fl
 const int LAYERED_CROSSED = 0;    // met an interface
 const int LAYERED_ESCAPED = 1;    // outside glass, left the bounding sphere or the screen
 const int LAYERED_LOST = 2;       // inside glass, off-screen or out of steps
+const int LAYERED_ENTER_HIT = -2; // (no nesting) the medium beyond is the crossed surface's object
 
 struct LayeredHit {
     int kind;
@@ -142,7 +155,7 @@ LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
         if (s >= s_max) { if (!inside) h.s_before = s_max; return h; }
         if (!layered_pixel(X + s * D, px, r)) { h.s_before = lo; return h; }
         layered_bracket(px, r, below, cb, ca);
-        if (layered_medium(px, below) != medium) { hi = s; break; }
+        if (layered_changed(px, below, cb, medium)) { hi = s; break; }
         lo = s;
     }
     h.s_before = lo;
@@ -152,7 +165,7 @@ LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
         bool same = layered_pixel(X + mid * D, px, r);
         if (same) {
             layered_bracket(px, r, below, cb, ca);
-            same = layered_medium(px, below) == medium;
+            same = !layered_changed(px, below, cb, medium);
         }
         if (same) lo = mid; else hi = mid;
     }
@@ -164,11 +177,15 @@ LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
     float d0 = on0 ? layered_candidate(p0, r0, l0) : 1e30;
     float d1 = on1 ? layered_candidate(p1, r1, l1) : 1e30;
     if (min(d0, d1) >= 1e30) return h;
+#ifdef LAYERED_NESTED
     if (on1) {
         layered_bracket(p1, r1, below, cb, ca);
         h.medium = layered_medium(p1, below);
     }
     if (h.medium == medium) return h;
+#else
+    h.medium = medium >= 0 ? -1 : LAYERED_ENTER_HIT;     // leave into air, or enter the object hit
+#endif
     h.kind = LAYERED_CROSSED;
     h.s_before = lo;
     h.s_after = hi;
@@ -222,6 +239,7 @@ vec3 layered_paths(vec3 X, vec3 D, int medium, vec3 w, inout float path, out vec
         vec3 X_hit = X + 0.5 * (h.s_before + h.s_after) * D;
         vec4 layer = layered_normal(X_hit, h, 3.0 * distance(X_hit, u_eye) * 2.0 * u_tan_half_fov / u_resolution.y);
         vec3 N_out = dot(layer.xyz, layer.xyz) > 0.0 ? layer.xyz : -D;
+        if (h.medium == LAYERED_ENTER_HIT) h.medium = int(u_layered_objects[2 * int(layer.w + 0.5)].y);
         float n1 = layered_rank_ior(medium), n2 = layered_rank_ior(h.medium);
         vec3 N = faceforward(N_out, D, N_out);          // on D's side
         vec3 t = refract(D, N, n1 / n2);
