@@ -48,10 +48,10 @@ sphere_capsule  0.886           0.947           0.966           2274 ms wall (si
 Since then (issue 13) a glass object's dynamic cube no longer draws the other glass under
 ``refraction="layered"`` (the march sees it in the layers; :mod:`glfx.passes.envmap_dynamic`), so
 a scene of glass alone needs no cube: ``glfx bench refraction --scene sphere_capsule --width 320
---height 240 --frames 3 --interleave`` (every rung timed once per round, load average 4-4.4):
-layered 4 layers, 4 px steps, 4 interfaces SSIM 0.989 in 165 ms wall, 0.065 of the traced mode's
-2547 ms (``trace_depth="auto"`` = 16 here; by the GL timer query 156 / 631 ms = 0.25); the default
-8 layers, 2 px 0.989 in 220 ms (0.086); single interface 0.888 in 284 ms (its two cubes).
+--height 240 --frames 5 --interleave`` (every rung timed once per round, load average 3.9-5.5):
+layered 4 layers, 4 px steps, 4 interfaces SSIM 0.989 in 192 ms wall, 0.093 of the traced mode's
+2067 ms (``trace_depth="auto"`` = 16 here; four runs: 0.065-0.101, benchmarks/bench_sphere_capsule.md);
+the default 8 layers, 2 px 0.989 in 294 ms; single interface 0.888 in 218 ms (its two cubes).
 
 On the knot that is 8.0x the single interface's wall time and 9.1x its CPU time (876 / 96 ms),
 1.2x Davis & Wyman's, and a tenth of traced depth 4 (0.995, 22.7 s): the goal of five single
