@@ -45,6 +45,57 @@ def test_layout_check_passes_a_clean_figure():
     plt.close(fig)
 
 
+def test_layout_check_finds_a_colour_scale_without_a_bar():
+    """A colour-mapped panel needs a colour bar; one bar serves every panel of the same scale."""
+    fig, (a, b, c) = plt.subplots(1, 3)
+    for ax, t in zip((a, b, c), "abc"):
+        ax.set_title(t)
+    a.imshow(np.random.default_rng(0).random((4, 4)), vmin=0, vmax=1)
+    shared = b.imshow(np.zeros((4, 4)), cmap="magma", vmin=0, vmax=2)
+    c.imshow(np.ones((4, 4)), cmap="magma", vmin=0, vmax=2)
+    found = figure_layout.problems(fig)
+    assert any(p.startswith("axes 0") and "without a colour bar" in p for p in found), found
+    cb = fig.colorbar(shared, ax=[b, c], label="x (units)")
+    found = figure_layout.problems(fig)
+    assert [p for p in found if "without a colour bar" in p] == [f for f in found if f.startswith("axes 0")]
+    assert cb is not None
+    plt.close(fig)
+
+
+def test_layout_check_finds_a_legend_over_the_data():
+    """A legend box that covers a curve, a horizontal reference line (two vertices, both outside the
+    box) or scattered markers is reported; one in an empty corner or outside the axes is not."""
+    x = np.linspace(0, 1, 50)
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot(x, np.ones_like(x), label="flat at 1")
+    ax.set_ylim(0, 1.05)
+    ax.set_title("t")
+    ax.legend(loc="upper right")
+    assert any("legend covers 'flat at 1'" in p for p in figure_layout.problems(fig))
+    ax.get_legend().remove()
+    ax.axhline(0.95, color="k", label="reference line")
+    ax.legend(loc="upper right")
+    assert any("legend covers" in p for p in figure_layout.problems(fig))
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot(x, x, ".", label="dots")
+    ax.set_title("t")
+    ax.legend(loc="upper left")
+    assert figure_layout.legends_over_data(fig) == []        # the diagonal leaves that corner empty
+    ax.legend(loc="center")
+    assert any("legend covers 'dots'" in p for p in figure_layout.legends_over_data(fig))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))   # outside the axes: covers nothing
+    assert figure_layout.legends_over_data(fig) == []
+    plt.close(fig)
+
+
+def test_a_bare_image_is_a_layout_problem(tmp_path):
+    from glfx import tour
+    found = tour._save(np.zeros((8, 8, 3), np.float32) + 0.5, tmp_path / "bare.png", 0.0)
+    assert found and "bare image" in found[0]
+
+
 @pytest.fixture(scope="module")
 def dispersion_views(gl):
     from glfx.figures import dispersion
@@ -110,3 +161,131 @@ def test_scene_figures_label_each_rung_with_its_ssim_and_time(gl):
     assert ssim["layered"] > ssim["single interface"] and max(ssim.values()) < 0.99, ssim
     assert figure_layout.problems(fig) == []
     plt.close(fig)
+
+
+def test_inside_tir_ring_mirrors_the_distant_environment(gl):
+    """Beyond the critical angle the single interface shows exactly the environment along the
+    reflected ray (R = 1, one lookup, no sphere inside it); within it, something else."""
+    from glfx.figures.refraction import INSIDE_CAMERA, N_GLASS, inside_incidence, sphere
+    from glfx.materials import Glass
+    from glfx.renderer import render
+    n = 96
+    scene = sphere(Glass(ior=N_GLASS), INSIDE_CAMERA)
+    img = render(scene, n, n, envmap="procedural")
+    d, p, cos_i = inside_incidence(INSIDE_CAMERA, n, n)
+    mirrored = scene.environment.evaluate(d - 2 * cos_i[..., None] * p)
+    cos_c = np.sqrt(1 - 1 / N_GLASS ** 2)
+    ring, inner = cos_i < cos_c - 0.05, cos_i > cos_c + 0.05
+    assert ring.sum() > 0.2 * n * n and inner.sum() > 0.1 * n * n
+    err = np.abs(img - mirrored).max(-1)
+    assert np.median(err[ring]) < 0.02, np.median(err[ring])
+    assert np.median(err[inner]) > 5 * np.median(err[ring])
+
+
+def test_high_absorption_is_visibly_deeper(gl):
+    """The same colour at depth 0.05 makes the torus far darker and bluer-poorer than at 1.5."""
+    from glfx.figures.absorption import absorption_views
+    high, low = absorption_views(size=64, samples=1)
+    glass = np.abs(high - low).max(-1) > 0.02
+    assert glass.sum() > 400
+    assert high[glass].mean() < 0.7 * low[glass].mean()
+    assert (high[glass][:, 2] / (high[glass][:, 0] + 1e-6)).mean() < 0.6 * (low[glass][:, 2] / (low[glass][:, 0] + 1e-6)).mean()
+
+
+def test_transmittance_curves_are_all_visible():
+    """Lesson 05's six curves: one panel per channel, the right and wrong curve of a panel differ
+    in colour and line style (red's two coincide at T = 1 and still both show); green and blue
+    differ visibly."""
+    from glfx.figures.absorption import transmittance_curves, transmittance_figure
+    d, right, wrong = transmittance_curves()
+    assert np.allclose(right[:, 0], 1) and np.allclose(wrong[:, 0], 1)
+    assert (np.abs(right - wrong)[:, 1:].max(0) > 0.1).all()
+    fig = transmittance_figure()
+    panels = [ax for ax in fig.axes if ax.lines]
+    assert len(panels) == 3
+    for ax in panels:
+        a, b = ax.lines[:2]
+        assert a.get_color() != b.get_color() and a.get_linestyle() != b.get_linestyle()
+    assert figure_layout.problems(fig) == []
+    plt.close(fig)
+
+
+def test_cube_cross_names_every_face_on_it(gl):
+    from glfx.figures.envmap import CROSS_CELLS, CUBE_FACES, cube_cross_figure
+    fig = cube_cross_figure()
+    ax = fig.axes[0]
+    n = ax.images[0].get_array().shape[0] // 3
+    names = {t.get_text(): t.get_position() for t in ax.texts}
+    assert set(names) == set(CUBE_FACES)
+    for face, (row, col) in CROSS_CELLS.items():
+        x, y = names[CUBE_FACES[face]]
+        assert col * n <= x < (col + 1) * n and row * n <= y < (row + 1) * n, CUBE_FACES[face]
+    plt.close(fig)
+
+
+def test_folds_colour_bar_is_discrete_with_odd_integer_ticks(gl):
+    from matplotlib.colors import BoundaryNorm
+    from glfx.figures.caustics import folds
+    fig = folds()
+    im = fig.axes[1].images[0]
+    assert isinstance(im.norm, BoundaryNorm)
+    ticks = im.colorbar.get_ticks()
+    assert len(ticks) >= 2 and all(float(t).is_integer() and int(t) % 2 == 1 for t in ticks)
+    plt.close(fig)
+
+
+def _spikes(img):
+    from scipy.ndimage import median_filter
+    lum = img.max(-1)
+    return int((lum - median_filter(lum, 3) > 0.3).sum())
+
+
+def test_no_bright_dots_along_the_cube_edges(gl):
+    """Davis & Wyman on the turned glass cube (modes_cube): the heightfield lookup keeps to one
+    side of a crease, so no isolated bright pixels line the edges (49 at 112 px when normals were
+    blended across them), and following TIR beats Oliveira & Brauwers against the tracer."""
+    from glfx import metrics
+    from glfx.figures.multiple_refraction import SIZE, cube_scene
+    from glfx.renderer import render
+    scene = cube_scene()
+    imgs = {m: render(scene, SIZE, SIZE, refraction=m, envmap="procedural")
+            for m in ("davis-wyman", "two-interface", "traced")}
+    assert _spikes(imgs["davis-wyman"]) <= 8
+    assert metrics.ssim(imgs["davis-wyman"], imgs["traced"]) > 0.93
+    assert metrics.ssim(imgs["davis-wyman"], imgs["traced"]) > metrics.ssim(imgs["two-interface"], imgs["traced"]) + 0.1
+
+
+def test_tir_prism_following_the_reflection_finds_the_exit(gl):
+    """tir_prism's claim: k = 1 and 2 come far closer to the tracer than Oliveira & Brauwers."""
+    from glfx import metrics
+    from glfx.figures.multiple_refraction import SIZE, prism_scene
+    from glfx.renderer import render
+    scene = prism_scene()
+    ref = render(scene, SIZE, SIZE, refraction="traced", envmap="procedural")
+    ob = metrics.ssim(render(scene, SIZE, SIZE, refraction="two-interface", envmap="procedural"), ref)
+    k2 = metrics.ssim(render(scene, SIZE, SIZE, refraction="davis-wyman", tir_bounces=2, envmap="procedural"), ref)
+    assert k2 > 0.97 and k2 > ob + 0.15, (ob, k2)
+
+
+def test_exact_and_schlick_differ_in_a_ring_not_at_the_centre(gl):
+    """sphere_exact_schlick's claim: Schlick is exact at normal incidence (no difference within
+    20 degrees of it) and differs visibly from 40 degrees of incidence outward."""
+    from glfx import reference
+    from glfx.figures.refraction import N_GLASS, sphere
+    from glfx.materials import Glass
+    from glfx.renderer import render
+    n = 96
+    scene = sphere(Glass(ior=N_GLASS))
+    diff = np.abs(render(scene, n, n, envmap="procedural")
+                  - render(scene, n, n, envmap="procedural", fresnel="schlick")).max(-1)
+    c = scene.camera
+    d = reference.camera_rays(c.eye, c.target, c.up, c.fov_y, n, n)
+    e = np.asarray(c.eye, np.float64)
+    b = d @ e
+    disc = b * b - (e @ e - 1.0)
+    p = e + (-b - np.sqrt(np.maximum(disc, 0.0)))[..., None] * d
+    incidence = np.degrees(np.arccos(np.clip(-(d * p).sum(-1), -1, 1)))
+    centre, ring = (disc > 0) & (incidence < 20), (disc > 0) & (incidence > 40) & (incidence < 85)
+    assert diff[centre].max() < 1e-3                              # measured 2e-4
+    assert np.median(diff[ring]) > 5e-3 and np.percentile(diff[ring], 95) > 0.02    # 0.008, > 0.03
+    assert diff[disc <= 0].max() == 0.0                           # the background is the same
