@@ -48,22 +48,26 @@ FIXED_PX = 128          # the image size of the triangles and objects axes
 
 def torus_scene(segments: int):
     """A glass torus with ``segments`` x ``segments / 2`` quads (``segments**2`` triangles)."""
-    from . import Camera, Environment, Glass, Object, Scene, meshes
-    m = meshes.torus(major=0.7, minor=0.3, segments=int(segments), rings=max(3, int(segments) // 2))
+    from .materials import Glass
+    from .meshes import torus
+    from .scene import Camera, Environment, Object, Scene
+    m = torus(major=0.7, minor=0.3, segments=int(segments), rings=max(3, int(segments) // 2))
     return Scene(camera=Camera(eye=(0.0, 1.6, 3.2), fov_y=40.0), environment=Environment.procedural("studio"),
                  objects=[Object(m, Glass(ior=1.5), name="glass torus")])
 
 
 def row_scene(n: int):
     """``n`` glass spheres of radius 0.3 in a row along x, all in view."""
-    from . import Camera, Environment, Glass, Object, Scene, meshes
+    from .materials import Glass
+    from .meshes import sphere
+    from .scene import Camera, Environment, Object, Scene
     n = int(n)
     width = max(1.0, 0.8 * n)
     objs = []
     for i in range(n):
         t = np.eye(4)
         t[0, 3] = -0.5 * (width - 0.8) + 0.8 * i if n > 1 else 0.0
-        objs.append(Object(meshes.sphere(radius=0.3, subdivisions=2), Glass(ior=1.5), transform=t, name=f"sphere {i}"))
+        objs.append(Object(sphere(radius=0.3, subdivisions=2), Glass(ior=1.5), transform=t, name=f"sphere {i}"))
     dist = 0.5 * width / math.tan(math.radians(20.0)) + 1.0
     return Scene(camera=Camera(eye=(0.0, 0.6, dist), fov_y=40.0), environment=Environment.procedural("studio"),
                  objects=objs)
@@ -140,8 +144,8 @@ def run(axes=AXES, quick=False, frames=3, max_s=2.0, sizes=None, progress=True, 
             limit = None                      # why this rung cannot go larger (a driver limit), once hit
             for s in sizes[axis]:
                 if axis == "pixels":
-                    from . import scenes
-                    scene, w = scenes.glass_sphere(subdivisions=4), int(s)
+                    from .scenes import glass_sphere
+                    scene, w = glass_sphere(subdivisions=4), int(s)
                 elif axis == "triangles":
                     scene, w = torus_scene(s), FIXED_PX
                 else:

@@ -176,7 +176,8 @@ SLIDES = (
           options=("refraction", "march_steps", "tir_bounces", "trace_depth", "trace_prune", "layered_layers", "layered_depth",
                    "layered_pixels"),
           reference=("glfx.reference.multiple_refraction", "glfx.reference.sphere"), ladders=("refraction",),
-          figures=("glfx.figures.multiple_refraction",), tests=("tests/test_multiple_refraction.py", "tests/test_layered.py"),
+          figures=("glfx.figures.multiple_refraction", "glfx.figures.multiple_refraction_scenes"),
+          tests=("tests/test_multiple_refraction.py", "tests/test_layered.py", "tests/test_visibility.py"),
           note="refraction='traced' is the in-GPU reference; glfx.reference.multiple_refraction.trace_glass its twin"),
     Slide("caustics", "Caustics: water caustics on a pool floor (GSC, the forward mesh, photons)", "7",
           "07_caustics", "caustics",
@@ -214,8 +215,10 @@ SHARED = {
     "ladders": ("antialias",),
     "reference": ("glfx.reference.rays", "glfx.reference.sphere"),
     "twins": ("glfx.numerics", "glfx.twin_specs"),
+    "figures": ("glfx.figures.common",),
 }
-"""What serves every slide: the surface program and its pass, the camera, the oracles' rays."""
+"""What serves every slide: the surface program and its pass, the camera, the oracles' rays, the
+figures' shared helpers."""
 
 
 def get(key: str) -> Slide:

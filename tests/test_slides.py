@@ -56,7 +56,7 @@ def test_every_passes_reference_and_figure_module_appears():
         return {f"glfx.{folder}.{p.stem}" for p in (ROOT / "glfx" / folder).glob("*.py") if p.stem != "__init__"}
     assert stems("passes") == set(_all("passes")) | set(slides.SHARED["passes"])
     assert stems("reference") <= set(_all("reference")) | set(slides.SHARED["reference"])
-    assert stems("figures") == set(_all("figures"))
+    assert stems("figures") == set(_all("figures")) | set(slides.SHARED["figures"])
     lessons = {f.lesson for f in tour.load_figures()}
     assert lessons <= {s.lesson for s in slides.SLIDES}
 
