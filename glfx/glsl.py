@@ -176,7 +176,7 @@ def _on_close(ctx, release):
 context.on_close(_on_close)
 
 
-def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
+def evaluate(name: str, *, ctx=None, defines=None, textures=None, **arrays) -> np.ndarray:
     """Evaluate GLSL function ``name`` element-wise over numpy arrays.
 
     Parameters
@@ -188,6 +188,9 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
         Defaults to glfx's context.
     defines : dict, optional
         Compile-time defines for the chunk.
+    textures : dict, optional
+        ``{sampler uniform: ndarray (H, W, C) float}`` for a chunk that reads a ``sampler2D`` uniform: each is
+        uploaded as a float32 texture of C (1-4) components, nearest filtering, row 0 at texel y = 0, and bound.
     **arrays : array_like
         One per GLSL parameter, by name. Scalars have any shape; vectors end in an axis of
         their size. Inputs broadcast against each other.
@@ -214,6 +217,18 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
         # feedback included) fail with GL_INVALID_FRAMEBUFFER_OPERATION and write nothing.
         fbo = _dummy_fbo(ctx)
         fbo.use()
+        texs = []
+        for unit, (uniform, data) in enumerate((textures or {}).items()):
+            a = np.ascontiguousarray(np.asarray(data, np.float32))
+            if a.ndim != 3 or not 1 <= a.shape[2] <= 4:
+                raise ValueError(f"evaluate({name}): texture {uniform} must be (H, W, 1..4); got {a.shape}")
+            if uniform not in prog:
+                raise ValueError(f"evaluate({name}): the program declares no sampler {uniform}")
+            tex = ctx.texture((a.shape[1], a.shape[0]), a.shape[2], a.tobytes(), dtype="f4")
+            tex.filter = (ctx.NEAREST, ctx.NEAREST)
+            tex.use(unit)
+            prog[uniform].value = unit
+            texs.append(tex)
         for s in range(0, n, BATCH):
             e = min(n, s + BATCH)
             bufs, content = [], []
@@ -229,6 +244,8 @@ def evaluate(name: str, *, ctx=None, defines=None, **arrays) -> np.ndarray:
             out[s:e] = np.frombuffer(res.read(), np.float32).reshape(-1, k_out)
             for obj in [vao, res, *bufs]:
                 obj.release()
+        for tex in texs:
+            tex.release()
     if sig.ret in ("int", "bool", "uint") or sig.ret.startswith(("ivec", "bvec")):
         out = out.astype(np.int32)
     return out.reshape(lead + ((k_out,) if k_out > 1 else ()))

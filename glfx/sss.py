@@ -25,7 +25,8 @@ from .numerics import dot as _dot, f64 as _f64, in_range as _in_range, non_negat
 __all__ = ["scattering_albedo", "reduced_albedo", "wrap_diffuse", "jensen_fdr", "dipole_rd",
            "dipole_total_reflectance", "wrap_diffuse_normalised", "scatter_band", "frostbite_back_light",
            "light_space", "depth_map_path", "dipole_coefficients", "dipole_profile", "dipole_cumulative",
-           "pcg_hash", "pcg_unit", "slab_transmittance", "hg_phase", "hg_sample_cos", "refracted_beam_ratio"]
+           "pcg_hash", "pcg_unit", "slab_transmittance", "hg_phase", "hg_sample_cos", "refracted_beam_ratio",
+           "slab_table_transmittance"]
 
 
 def _positive(name, x, why):
@@ -553,3 +554,46 @@ def thin_part_path(chord, thickness):
     ndarray (...) float64 >= 0.
     """
     return np.maximum(np.minimum(_f64(chord), _f64(thickness)), 0.0)
+
+
+def slab_table_transmittance(s, mu, s_max, decay, u_slab_table=None):
+    """The random walk's slab table read at thickness ``s`` and outside cosine ``mu`` (shaders/sss/slab_table.glsl).
+
+    ``u_slab_table`` (rows, bands, 3) is :func:`glfx.reference.sss.slab_walk_table`: row i at
+    ``s_max (i / (rows - 1))^2`` per channel, band j centred on ``mu^2 = (j + 1/2) / bands``. Bilinear in (row,
+    band) with the band clamped to the table and ``mu`` to [0, 1]; beyond ``s_max`` the last row times
+    ``e^(-decay (s - s_max))``. The ``depth-map`` rung's ``sss_attenuation="walk"``.
+
+    Parameters
+    ----------
+    s : array_like (...), float64, thickness (length); negative counts as 0.
+    mu : array_like (...), float64, cosine of the exit direction with the normal, outside.
+    s_max, decay : array_like (..., 3), float64, > 0 and >= 0: the table's thickest row and the decay beyond it.
+    u_slab_table : ndarray (rows, bands, 3), rows >= 2; the texture the GLSL reads.
+
+    Returns
+    -------
+    ndarray (..., 3) float64 >= 0: pi L / E.
+    """
+    if u_slab_table is None:
+        raise ValueError("slab_table_transmittance needs u_slab_table, the (rows, bands, 3) walk table")
+    t = _f64(u_slab_table)
+    if t.ndim != 3 or t.shape[0] < 2 or t.shape[2] != 3:
+        raise ValueError(f"slab_table_transmittance: u_slab_table must be (rows >= 2, bands, 3); got {t.shape}")
+    rows, bands = t.shape[:2]
+    d = np.maximum(_f64(s), 0.0)[..., None]
+    m = np.clip(_f64(mu), 0.0, 1.0)
+    sm = _positive("s_max", _f64(s_max), "the thickest slab of the table")
+    dec = _f64(decay)
+    x = np.clip(m * m * bands - 0.5, 0.0, bands - 1.0)
+    j = np.minimum(np.floor(x).astype(np.int64), max(bands - 2, 0))
+    j1 = np.minimum(j + 1, bands - 1)
+    fx = (x - j)[..., None]
+    r = np.minimum((rows - 1) * np.sqrt(d / sm), rows - 1.0)
+    i = np.minimum(np.floor(r).astype(np.int64), rows - 2)
+    fy = r - i
+    c = np.arange(3)
+    jj, jj1 = j[..., None], j1[..., None]
+    a = t[i, jj, c] * (1 - fx) + t[i, jj1, c] * fx
+    b = t[i + 1, jj, c] * (1 - fx) + t[i + 1, jj1, c] * fx
+    return (a * (1 - fy) + b * fy) * np.exp(-dec * np.maximum(d - sm, 0.0))

@@ -41,8 +41,9 @@ def _twin(mod, name):
 def _compare(mod, name, spec, inputs, labels=None):
     with warnings.catch_warnings():      # twins warn where they clamp by design (e.g. black absorption)
         warnings.simplefilter("ignore", UserWarning)
-        twin = np.asarray(_twin(mod, name)(**inputs), np.float64)
-    gpu = np.asarray(glsl.evaluate(name, defines=spec.get("defines"), **inputs), np.float64)
+        textures = spec["textures"]() if "textures" in spec else {}
+        twin = np.asarray(_twin(mod, name)(**inputs, **textures), np.float64)
+    gpu = np.asarray(glsl.evaluate(name, defines=spec.get("defines"), textures=textures, **inputs), np.float64)
     assert gpu.shape == twin.shape, f"{name}: GLSL shape {gpu.shape} != twin shape {twin.shape}"
     atol, rtol = spec["atol"], spec.get("rtol", 0.0)
     rows = gpu.reshape(len(gpu), -1) if gpu.ndim else gpu.reshape(1, 1)

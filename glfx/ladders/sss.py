@@ -16,7 +16,9 @@ dipole model computed exactly, not a light-transport ground truth: on flat slabs
 few per cent (tests/test_sss.py). Rungs, cheapest first: ``wrap`` (no thickness),
 ``frostbite`` (a static local thickness), ``depth-map`` with Green's ``exp(-sigma_t s)`` and with
 the dipole's tail as its lookup, the slab law through the body's thickness along the inward normal
-(``sss_path="normal"``) or the shorter of that and the traced chord (``"shorter"``), and the dipole summed over
+(``sss_path="normal"``) or the shorter of that and the traced chord (``"shorter"``), the same paths with the
+slab's transmitted radiance by thickness and exit cosine tabulated by the float64 random walk
+(``sss_attenuation="walk"``: forward-peaked exit, no diffusion), and the dipole summed over
 light-space maps of 8, 16 and 32
 texels per side (the cost grows with the square of the map size).
 """
@@ -41,10 +43,12 @@ RUNGS = [("wrap", {"sss": "wrap"}), ("wrap, the slide's", {"sss": "wrap", "sss_w
          ("traced path, dipole tail", {"sss": "depth-map", "sss_attenuation": "dipole", "sss_path": "traced"}),
          ("traced path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "traced"}),
          ("normal thickness, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "normal"}),
-         ("shorter path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "shorter"})] + \
+         ("shorter path, slab", {"sss": "depth-map", "sss_attenuation": "slab", "sss_path": "shorter"}),
+         ("normal thickness, walk table", {"sss": "depth-map", "sss_attenuation": "walk", "sss_path": "normal"}),
+         ("shorter path, walk table", {"sss": "depth-map", "sss_attenuation": "walk", "sss_path": "shorter"})] + \
     [(f"dipole map {m}", {"sss": "dipole", "sss_map_size": m}) for m in (8, 16, 32)]
 QUICK = ("wrap", "frostbite", "depth-map exp(-sigma_t s)", "traced path, slab", "normal thickness, slab",
-         "shorter path, slab", "dipole map 8")
+         "shorter path, slab", "normal thickness, walk table", "dipole map 8")
 RUNGS += [("traced 2 paths", {"sss": "traced", "sss_samples": 2})]
 REFERENCE_SAMPLES = 32
 QUICK_SAMPLES = 4

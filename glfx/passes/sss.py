@@ -37,9 +37,10 @@ from .surface import bind_textures, object_uniforms
 
 SSS = Option("sss", "depth-map", ("wrap", "frostbite", "depth-map", "dipole", "traced"),
              doc="how light scattered below a Translucent surface is approximated")
-SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole", "slab"),
-                         doc="sss='depth-map': Green's exp(-sigma_t s), the dipole's reflectance beyond s, or "
-                             "the diffuse transmittance of a slab s thick")
+SSS_ATTENUATION = Option("sss_attenuation", "extinction", ("extinction", "dipole", "slab", "walk"),
+                         doc="sss='depth-map': Green's exp(-sigma_t s), the dipole's reflectance beyond s, the "
+                             "diffuse transmittance of a slab s thick (diffusion theory), or that slab's transmitted "
+                             "radiance by thickness and exit cosine, tabulated by the float64 random walk")
 SSS_PATH = Option("sss_path", "light-map", ("light-map", "traced", "normal", "shorter"),
                   doc="sss='depth-map': the path inside from Green's light-space depth map, by one ray through the "
                       "scene's BVH toward the light (no air gaps between parts), the body's thickness along the "
@@ -65,6 +66,15 @@ GROW_TEXELS = 0.5
 _EXTENT_MARGIN = 1.02
 TRACED_MAX_EVENTS = 1024
 """Most collisions of one ``sss="traced"`` path (the walk's loop bound; Russian roulette ends most before)."""
+SLAB_TABLE_ROWS = 32
+"""Thicknesses of ``sss_attenuation="walk"``'s table (row i at ``s_max (i / 31)^2``: fine where thin parts are)."""
+SLAB_TABLE_BANDS = 6
+"""Exit-cosine bands of the table, of equal Lambertian flux (edges ``sqrt(j / 6)``)."""
+SLAB_TABLE_PATHS = 4000
+"""Walk photons per channel and thickness (about 2 % noise on a band of a mid row)."""
+SLAB_TABLE_OPTICAL_DEPTH = 5.0
+"""The table ends at ``5 / sigma_tr`` per channel (the diffusion's e-fold; T has fallen ~150-fold), at most
+``20 / sigma_t'`` (20 transport mean free paths, where nothing is absorbed); beyond it the last row decays."""
 DIPOLE_MAX_MAP = 128
 """Largest ``sss_map_size`` of ``sss="dipole"``: it sums every texel of the map per pixel and light
 (128^2 = 16384 profile evaluations); 1024^2 would run for seconds a frame on a GPU and trip its
@@ -165,6 +175,8 @@ class SssEffect(Effect):
             d.update({"TRACE_BVH_STACK": BVH_STACK, "SSS_MAX_EVENTS": TRACED_MAX_EVENTS})
         if mode == "depth-map":
             d[f"SSS_ATTENUATION_{opts['sss_attenuation'].upper()}"] = True
+            if opts["sss_attenuation"] == "walk":
+                d.update({"SSS_SLAB_ROWS": SLAB_TABLE_ROWS, "SSS_SLAB_BANDS": SLAB_TABLE_BANDS})
         if mode == "wrap":
             d[f"SSS_WRAP_{opts['sss_wrap'].upper()}"] = True
         return d
@@ -189,6 +201,10 @@ class SssEffect(Effect):
         if _uses_bvh(opts):
             from .multiple_refraction_traced import EPSILON, scene_size
             u["u_sss_epsilon"] = EPSILON * scene_size(scene)
+        if mode == "depth-map" and opts["sss_attenuation"] == "walk":
+            s_max, decay = slab_table_extent(m)
+            u.update({"u_slab_s_max": s_max, "u_slab_decay": decay,
+                      "textures": {**u.get("textures", {}), "u_slab_table": f"slab-table[{index}]"}})
         if _uses_map(opts):
             size = opts["sss_map_size"]
             frames = _frames(scene, obj, _grow(obj, mode, size))
@@ -196,10 +212,26 @@ class SssEffect(Effect):
                       "u_light_up": _stack(frames, "up"), "u_light_extent": frames[0]["extent"],
                       "u_texel_area": (2.0 * frames[0]["extent"] / size) ** 2,
                       "u_near_radius": NEAR_TEXELS * 2.0 * frames[0]["extent"] / size,
-                      "textures": {"u_light_map": f"{MAP_MODES[mode]}[{index}]"}})
+                      "textures": {**u.get("textures", {}), "u_light_map": f"{MAP_MODES[mode]}[{index}]"}})
         return u
 
     def object_passes(self, scene, index, obj, opts):
+        table = []
+        if opts["sss"] == "depth-map" and opts["sss_attenuation"] == "walk":
+            m = obj.material
+            s_max = slab_table_extent(m)[0]
+            table = [Pass(f"slab-table[{index}]", "slab-table",
+                          f"the float64 random walk through slabs of object {index}'s medium (sigma_a {m.sigma_a}, "
+                          f"sigma_s {m.sigma_s}, g {m.g}, ior {m.ior}): transmitted radiance in {SLAB_TABLE_ROWS} "
+                          f"thicknesses up to {tuple(round(float(x), 3) for x in s_max)} x {SLAB_TABLE_BANDS} exit "
+                          f"cosines ({SLAB_TABLE_PATHS} photons each; cached on disk), because diffusion's slab law "
+                          "misses thin parts' forward-peaked exit and low reduced albedo", object=index,
+                          params={"sigma_a": m.sigma_a, "sigma_s": m.sigma_s, "g": m.g, "ior": m.ior,
+                                  "s_max": tuple(float(x) for x in s_max)},
+                          writes=(f"slab-table[{index}]",))]
+        return table + self._object_passes(scene, index, obj, opts)
+
+    def _object_passes(self, scene, index, obj, opts):
         mode = opts["sss"]
         if _uses_bvh(opts):
             n = sum(len(o.mesh.faces) for o in scene.objects)
@@ -227,6 +259,77 @@ class SssEffect(Effect):
                                                "ior": obj.material.ior},
                          writes=(name,))]
         return []
+
+
+def slab_table_extent(material):
+    """``(s_max, decay)`` (3,) float64 of the walk's slab table for ``material`` (:data:`SLAB_TABLE_OPTICAL_DEPTH`).
+
+    ``decay`` is the diffusion's sigma_tr, at least ``1 / s_max`` (where nothing is absorbed T falls like 1/s,
+    whose log-slope at s_max that is).
+    """
+    tr = np.asarray(material.dipole_coefficients()["sigma_tr"], np.float64)
+    stp = np.asarray(material.sigma_a, np.float64) + np.asarray(material.sigma_s_prime, np.float64)
+    s_max = np.minimum(SLAB_TABLE_OPTICAL_DEPTH / np.maximum(tr, 1e-300), 20.0 / stp)
+    return s_max, np.maximum(tr, 1.0 / s_max)
+
+
+_SLAB_TABLES: dict = {}
+
+
+def slab_table(sigma_a, sigma_s, g, ior, s_max) -> np.ndarray:
+    """:func:`glfx.reference.sss.slab_walk_table` for a medium, (rows, bands, 3) float64; kept in memory and on disk.
+
+    On disk under ``$GLFX_CACHE`` (or ``~/.cache/glfx``), folder ``sss-slab-table``, keyed by the medium, the
+    table's size, photons and seed and the walk's source text (a changed walk is re-run). About 5 s to build.
+    """
+    import inspect
+    import os
+    from pathlib import Path
+
+    from ..reference import sss as ref
+    args = (tuple(map(float, sigma_a)), tuple(map(float, sigma_s)), float(g), float(ior), tuple(map(float, s_max)),
+            SLAB_TABLE_ROWS, SLAB_TABLE_BANDS, SLAB_TABLE_PATHS, 0)
+    key = hashlib.sha1((repr(args) + inspect.getsource(ref.slab_walk_table) + inspect.getsource(ref._scatter))
+                       .encode()).hexdigest()
+    if key in _SLAB_TABLES:
+        return _SLAB_TABLES[key]
+    shape = (SLAB_TABLE_ROWS, SLAB_TABLE_BANDS, 3)
+    path = Path(os.environ.get("GLFX_CACHE") or Path.home() / ".cache" / "glfx") / "sss-slab-table" / f"{key}.npy"
+    table = None
+    if path.is_file():
+        try:
+            t = np.load(path, allow_pickle=False)
+            if t.shape == shape and t.dtype == np.float64 and np.isfinite(t).all():
+                table = t
+        except (OSError, ValueError):
+            pass
+    if table is None:
+        table = ref.slab_walk_table(*args[:5], rows=SLAB_TABLE_ROWS, bands=SLAB_TABLE_BANDS,
+                                    n_paths=SLAB_TABLE_PATHS, seed=0)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
+            np.save(tmp, table)
+            os.replace(tmp, path)
+        except OSError:
+            pass                               # a read-only home: walk every time
+    _SLAB_TABLES[key] = table
+    return table
+
+
+@executor("slab-table")
+def run_slab_table(frame, p):
+    """Upload object ``p.object``'s walk table (:func:`slab_table`) as an RGB32F texture, bands wide, rows high."""
+    name = p.writes[0]
+    key = ("slab-table", name, p.params["sigma_a"], p.params["sigma_s"], p.params["g"], p.params["ior"],
+           p.params["s_max"])
+
+    def build():
+        t = slab_table(p.params["sigma_a"], p.params["sigma_s"], p.params["g"], p.params["ior"], p.params["s_max"])
+        tex = frame.ctx.texture((t.shape[1], t.shape[0]), 3, np.ascontiguousarray(t, np.float32).tobytes(), dtype="f4")
+        tex.filter = (frame.ctx.NEAREST, frame.ctx.NEAREST)
+        return tex
+    frame.res[name] = frame.cache.get(key, build)
 
 
 TRACED_PATHS = ("traced", "normal", "shorter")

@@ -23,7 +23,7 @@ from .. import optics, sss
 __all__ = ["random_walk_slab", "sphere_dipole_exitance", "dipole_sphere_image", "sphere_pixels",
            "wrap_sphere_image", "frostbite_sphere_image", "local_thickness_raycast", "cosine_directions",
            "SPHERE_LOCAL_THICKNESS", "chandrasekhar_h", "half_space_radiance", "slab_radiance",
-           "sphere_light_connection", "sphere_single_scatter_image"]
+           "sphere_light_connection", "sphere_single_scatter_image", "slab_walk_table"]
 
 SPHERE_LOCAL_THICKNESS = 4.0 / 3.0
 """Cosine-weighted mean inward chord of a sphere, in radii: E[2R cos theta] = 4R/3 everywhere."""
@@ -582,3 +582,84 @@ def sphere_single_scatter_image(camera, width, height, material, light, radius=1
     img = np.zeros((height, width, 3))
     img[mask] = out * (weight * 1.0)[:, None] * np.asarray(light.color, np.float64)
     return img.astype(np.float32)
+
+
+# ----------------------------------------------------------------------------- the walk's slab table
+
+def slab_walk_table(sigma_a, sigma_s, g, eta, s_max, rows=32, bands=6, n_paths=4000, seed=0):
+    """Diffuse transmittance of slabs by the float64 random walk, tabulated by thickness and exit cosine.
+
+    The walk of :func:`slab_radiance` (normal incidence, Fresnel in and out, Henyey-Greenstein, roulette),
+    run for every channel and every thickness of the grid ``s_i = s_max (i / (rows - 1))^2`` at once
+    (one batch of photons, each with its own channel and thickness: deterministic for a seed). Photons
+    that leave the far face after at least one scattering event are tallied by their outside cosine ``mu``
+    in ``bands`` bands of equal Lambertian flux, edges ``sqrt(j / bands)``: entry ``[i, j, c]`` is
+    ``pi L / E``, the radiance leaving along band j per unit incident irradiance, times pi (a Lambertian
+    exit gives every band the slab's transmittance T). Unscattered light (a collimated beam, seen by no
+    camera off the light's axis) is left out, so row 0 (s = 0) is 0.
+
+    Parameters
+    ----------
+    sigma_a, sigma_s : (3,) float, 1 / length, per channel (as :class:`glfx.Translucent`).
+    g : float, Henyey-Greenstein mean cosine in (-1, 1).
+    eta : float, index of the slab relative to the outside, in [1, 3].
+    s_max : (3,) float, the thickest slab of each channel's column, length, > 0.
+    rows, bands : int, thicknesses (>= 2) and cosine bands (>= 1).
+    n_paths : int, photons per channel and thickness, >= 100.
+    seed : int.
+
+    Returns
+    -------
+    ndarray (rows, bands, 3) float64 >= 0.
+    """
+    sa, ss, sm = (np.broadcast_to(np.asarray(v, np.float64), (3,)) for v in (sigma_a, sigma_s, s_max))
+    for c in range(3):
+        _check_coefficients(float(sa[c]), float(ss[c]), float(g), float(eta))
+    if not (np.all(np.isfinite(sm)) and np.all(sm > 0)):
+        raise ValueError(f"slab_walk_table s_max must be finite and > 0 per channel; got {tuple(sm)}")
+    rows, bands, n_paths = int(rows), int(bands), int(n_paths)
+    if rows < 2 or bands < 1 or n_paths < 100:
+        raise ValueError(f"slab_walk_table needs rows >= 2, bands >= 1, n_paths >= 100; got {rows}, {bands}, {n_paths}")
+    grid = (np.arange(1, rows) / (rows - 1.0)) ** 2                   # row 0 (s = 0) passes no scattered light
+    cell = np.repeat(np.arange(3 * (rows - 1)), n_paths)              # channel-major: cell = c (rows - 1) + (i - 1)
+    chan = cell // (rows - 1)
+    thick = (sm[:, None] * grid[None, :]).reshape(-1)[cell]
+    sigma_t = (sa + ss)[chan]
+    albedo = (ss / (sa + ss))[chan]
+    rng = np.random.default_rng(seed)
+    n = len(cell)
+    z = np.zeros(n)
+    dx, dy, dz = np.zeros(n), np.zeros(n), np.ones(n)
+    w = np.full(n, 1.0 - float(optics.fresnel_r0(1.0, eta)))
+    scattered = np.zeros(n, bool)
+    tally = np.zeros((3 * (rows - 1), bands))
+    idx = np.arange(n)
+    while len(w):
+        step = -np.log1p(-rng.random(len(w))) / sigma_t
+        z_new = z + dz * step
+        top, bottom = z_new < 0.0, z_new > thick
+        out = top | bottom
+        z = np.where(top, 0.0, np.where(bottom, thick, z_new))
+        if out.any():
+            ci = np.abs(dz[out])
+            R = optics.fresnel_exact(ci, eta, 1.0)
+            co = np.sqrt(np.maximum(1.0 - eta * eta * (1.0 - ci * ci), 0.0))
+            m = bottom[out] & scattered[out]
+            band = np.minimum((co[m] ** 2 * bands).astype(np.int64), bands - 1)
+            np.add.at(tally, (cell[idx[out][m]], band), (w[out] * (1.0 - R))[m])
+            w[out] *= R
+            dz[out] = -dz[out]
+        inside = ~out
+        if inside.any():
+            dx[inside], dy[inside], dz[inside] = _scatter(dx[inside], dy[inside], dz[inside], g, rng)
+            w[inside] *= albedo[inside]
+            scattered[inside] = True
+        low = w < 1e-3
+        if low.any():
+            w[low] = np.where(rng.random(int(low.sum())) < 0.1, w[low] * 10.0, 0.0)
+        keep = w > 0.0
+        z, dx, dy, dz, w, scattered, idx, thick, sigma_t, albedo = (
+            a[keep] for a in (z, dx, dy, dz, w, scattered, idx, thick, sigma_t, albedo))
+    table = np.zeros((rows, bands, 3))
+    table[1:] = (tally.reshape(3, rows - 1, bands) / n_paths * bands).transpose(1, 2, 0)   # pi L / E = flux / (1 / bands)
+    return table

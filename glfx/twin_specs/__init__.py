@@ -12,6 +12,8 @@ twins. Each module ``glfx.twin_specs.<stem>`` names its twin module in ``TWINS``
         "atol", "rtol": |glsl - twin| <= atol + rtol |twin| is required (the GLSL runs in float32),
         "chunk": the chunk that defines ``name`` (None for a GLSL built-in),
         "defines": optional compile-time defines the chunk needs,
+        "textures": optional textures() -> {sampler uniform: (H, W, C) array}, bound for the GLSL
+                    and passed to the twin as keyword arguments of the same names,
     }
 
 tests/test_twins.py walks :func:`registry` through :func:`glfx.glsl.evaluate`. Every input is
@@ -65,11 +67,13 @@ def table(rows, names):
     return labels, hard
 
 
-def spec(sample, hard, labels, atol, chunk, rtol=0.0, defines=None) -> dict:
+def spec(sample, hard, labels, atol, chunk, rtol=0.0, defines=None, textures=None) -> dict:
     """One ``TWIN_SPECS`` entry (see the module docstring)."""
     s = {"sample": sample, "hard": hard, "hard_labels": labels, "atol": atol, "rtol": rtol, "chunk": chunk}
     if defines:
         s["defines"] = defines
+    if textures:
+        s["textures"] = textures
     return s
 
 

@@ -270,3 +270,44 @@ def _thin_sample(rng, n):
 TWIN_SPECS.update({
     "thin_part_path": spec(_thin_sample, _thin_hard, _THIN_LABELS, 0.0, "sss/thin_path.glsl"),
 })
+
+_TABLE_ROWS, _TABLE_BANDS = 9, 4
+_S_MAX = (2.0, 1.0, 0.5)
+
+
+def _slab_table():
+    """A fixed positive table (rows, bands, 3): the lookup is tested, not the walk that fills it."""
+    t = np.random.default_rng(16).uniform(0.0, 0.4, (_TABLE_ROWS, _TABLE_BANDS, 3))
+    t[0] = 0.0                                         # as the walk's: no scattered light through s = 0
+    return {"u_slab_table": t.astype(np.float32).astype(np.float64)}
+
+
+_TABLE_LOOKUP_ROWS = [
+    ("zero thickness", 0.0, 0.7, _S_MAX, (1.0, 2.0, 4.0)),
+    ("negative thickness (clamped to 0)", -0.3, 0.7, _S_MAX, (1.0, 2.0, 4.0)),
+    ("on a row and a band centre", 0.125, 0.5 ** 0.5, (2.0, 0.5, 0.125), (1.0, 2.0, 4.0)),
+    ("exactly s_max", 0.5, 0.9, (0.5, 0.5, 0.5), (1.0, 2.0, 4.0)),
+    ("beyond the table (decays)", 3.0, 0.9, _S_MAX, (1.0, 2.0, 4.0)),
+    ("far beyond the table (0)", 1e4, 0.9, _S_MAX, (1.0, 2.0, 4.0)),
+    ("beyond with no decay (no absorption: last row)", 5.0, 0.4, _S_MAX, (0.0, 0.0, 0.0)),
+    ("black absorption (decay 1e6 beyond)", 0.6, 0.4, _S_MAX, (1e6, 1e6, 1e6)),
+    ("grazing exit mu = 0 (first band)", 0.4, 0.0, _S_MAX, (1.0, 2.0, 4.0)),
+    ("along the normal mu = 1 (last band)", 0.4, 1.0, _S_MAX, (1.0, 2.0, 4.0)),
+    ("mu > 1 (clamped)", 0.4, 1.5, _S_MAX, (1.0, 2.0, 4.0)),
+    ("mu < 0 (clamped)", 0.4, -0.5, _S_MAX, (1.0, 2.0, 4.0)),
+]
+_TABLE_LOOKUP_LABELS, _table_lookup_hard = table(_TABLE_LOOKUP_ROWS, ("s", "mu", "s_max", "decay"))
+
+
+def _table_lookup_sample(rng, n):
+    return f32_grid({"s": rng.uniform(-0.1, 3.0, n), "mu": rng.uniform(-0.1, 1.1, n),
+                     "s_max": rng.uniform(0.2, 2.5, (n, 3)), "decay": rng.uniform(0.0, 5.0, (n, 3))})
+
+
+TWIN_SPECS.update({
+    # float32 sqrt, floor at row and band edges (the bilinear weight is continuous there) and exp
+    "slab_table_transmittance": spec(_table_lookup_sample, _table_lookup_hard, _TABLE_LOOKUP_LABELS, 2e-6,
+                                     "sss/slab_table.glsl", rtol=1e-4,
+                                     defines={"SSS_SLAB_ROWS": _TABLE_ROWS, "SSS_SLAB_BANDS": _TABLE_BANDS},
+                                     textures=_slab_table),
+})

@@ -10,6 +10,8 @@
 // indexed by distance", made from Jensen's profile; SSS_ATTENUATION_DIPOLE). Both equal the albedo at s = 0.
 // SSS_ATTENUATION_SLAB: T(s) = (1 - R0)^2 slab_transmittance(s), the light diffusing THROUGH a slab of thickness s
 // (what a thin part passes on), not the half space's reflectance beyond distance s.
+// SSS_ATTENUATION_WALK: T(s, N.V) = pi L / E of the float64 random walk through that slab, tabulated by thickness
+// and exit cosine (sss/slab_table.glsl): its exit radiance is forward-peaked, and diffusion fails at low alpha'.
 // Exact chord only for convex objects with the light map (SSS_PATH_LIGHT_MAP: Green's); SSS_PATH_TRACED measures
 // it with one ray, so parts in front of P along the light and the air between them are not counted.
 // SSS_PATH_NORMAL: s is the body's thickness at P along its inward normal (one ray through the BVH), the slab
@@ -22,6 +24,11 @@
 #include "optics/wrap_diffuse.glsl"
 #include "sss/slab_transmittance.glsl"
 #include "sss/thin_path.glsl"
+#ifdef SSS_ATTENUATION_WALK
+#include "sss/slab_table.glsl"
+uniform vec3 u_slab_s_max;
+uniform vec3 u_slab_decay;
+#endif
 uniform float u_wrap;
 uniform vec3 u_sigma_t;
 uniform vec3 u_dipole_sigma_tr;
@@ -105,8 +112,11 @@ vec3 sss_light(int j, vec3 P, vec3 V, vec3 N, vec3 L) {
 #elif defined(SSS_ATTENUATION_SLAB)
     vec3 T = (1.0 - u_r0) * (1.0 - u_r0) * slab_transmittance(s, u_dipole_sigma_tr, u_dipole_z_r, u_dipole_z_v,
                                                                u_dipole_alpha);
+#elif defined(SSS_ATTENUATION_WALK)
+    // the walk's slab (Fresnel in and out included), radiance toward the viewer: pi L / E at mu = N.V
+    vec3 T = slab_table_transmittance(s, dot(N, V), u_slab_s_max, u_slab_decay);
 #else
-#error "no SSS_ATTENUATION_* defined (EXTINCTION, DIPOLE or SLAB)"
+#error "no SSS_ATTENUATION_* defined (EXTINCTION, DIPOLE, SLAB or WALK)"
 #endif
     float c = dot(N, L);
     return INV_PI * (u_albedo * wrap_diffuse_normalised(c, u_wrap) + T * max(-c, 0.0));
