@@ -196,11 +196,11 @@ SLIDES = (
           chunks=("optics/wrap_diffuse.glsl", "optics/dipole.glsl", "sss/scatter_band.glsl", "sss/wrap_lighting.glsl",
                   "sss/frostbite.glsl", "sss/frostbite_lighting.glsl", "sss/local_thickness_vertex.glsl",
                   "sss/light_space.glsl", "sss/depth_map_lighting.glsl", "sss/dipole_profile.glsl",
-                  "sss/dipole_lighting.glsl", "sss/slab_transmittance.glsl", "sss/thin_path.glsl", "sss/random_walk.glsl", "sss/traced.glsl", "surface/translucent.glsl", "programs/light_map.vert",
+                  "sss/dipole_lighting.glsl", "sss/slab_transmittance.glsl", "sss/thin_path.glsl", "sss/slab_table.glsl", "sss/random_walk.glsl", "sss/traced.glsl", "surface/translucent.glsl", "programs/light_map.vert",
                   "programs/light_map.frag", "programs/local_thickness.comp", "programs/sss_path_probe.frag"),
           twins=("glfx.sss",), passes=("glfx.passes.sss", "glfx.passes.sss_draws"), effects=("SssEffect",),
           options=("sss", "sss_attenuation", "sss_path", "sss_wrap", "sss_map_size", "sss_samples", "sss_seed"), reference=("glfx.reference.sss",), ladders=("sss", "sss-torus"),
-          figures=("glfx.figures.sss",), tests=("tests/test_sss.py", "tests/test_sss_traced.py", "tests/test_sss_thin.py"),
+          figures=("glfx.figures.sss",), tests=("tests/test_sss.py", "tests/test_sss_traced.py", "tests/test_sss_thin.py", "tests/test_sss_walk_table.py"),
           note="the material is glfx.Translucent; the assignment is named subsurface"),
 )
 """The slides, in lecture order."""

@@ -70,11 +70,13 @@ SLAB_TABLE_ROWS = 32
 """Thicknesses of ``sss_attenuation="walk"``'s table (row i at ``s_max (i / 31)^2``: fine where thin parts are)."""
 SLAB_TABLE_BANDS = 6
 """Exit-cosine bands of the table, of equal Lambertian flux (edges ``sqrt(j / 6)``)."""
-SLAB_TABLE_PATHS = 4000
-"""Walk photons per channel and thickness (about 2 % noise on a band of a mid row)."""
-SLAB_TABLE_OPTICAL_DEPTH = 5.0
-"""The table ends at ``5 / sigma_tr`` per channel (the diffusion's e-fold; T has fallen ~150-fold), at most
-``20 / sigma_t'`` (20 transport mean free paths, where nothing is absorbed); beyond it the last row decays."""
+SLAB_TABLE_PATHS = 3000
+"""Walk photons per channel and thickness (about 6 % noise on a band of a mid row, 2-3 % on its mean)."""
+SLAB_TABLE_OPTICAL_DEPTH = 4.0
+"""The table ends at ``4 / sigma_tr`` per channel (T has fallen ~50-fold from its peak), at most
+``12 / sigma_t'`` (12 transport mean free paths: diffusion's asymptotic decay holds there, and the walk's cost
+grows with the depth); beyond it the last row decays as ``e^(-sigma_tr (s - s_max))``."""
+SLAB_TABLE_MAX_TRANSPORT_PATHS = 12.0
 DIPOLE_MAX_MAP = 128
 """Largest ``sss_map_size`` of ``sss="dipole"``: it sums every texel of the map per pixel and light
 (128^2 = 16384 profile evaluations); 1024^2 would run for seconds a frame on a GPU and trip its
@@ -224,7 +226,7 @@ class SssEffect(Effect):
                           f"the float64 random walk through slabs of object {index}'s medium (sigma_a {m.sigma_a}, "
                           f"sigma_s {m.sigma_s}, g {m.g}, ior {m.ior}): transmitted radiance in {SLAB_TABLE_ROWS} "
                           f"thicknesses up to {tuple(round(float(x), 3) for x in s_max)} x {SLAB_TABLE_BANDS} exit "
-                          f"cosines ({SLAB_TABLE_PATHS} photons each; cached on disk), because diffusion's slab law "
+                          f"cosines ({SLAB_TABLE_PATHS} photons each, fitted a + b mu per thickness; cached on disk), because diffusion's slab law "
                           "misses thin parts' forward-peaked exit and low reduced albedo", object=index,
                           params={"sigma_a": m.sigma_a, "sigma_s": m.sigma_s, "g": m.g, "ior": m.ior,
                                   "s_max": tuple(float(x) for x in s_max)},
@@ -269,7 +271,7 @@ def slab_table_extent(material):
     """
     tr = np.asarray(material.dipole_coefficients()["sigma_tr"], np.float64)
     stp = np.asarray(material.sigma_a, np.float64) + np.asarray(material.sigma_s_prime, np.float64)
-    s_max = np.minimum(SLAB_TABLE_OPTICAL_DEPTH / np.maximum(tr, 1e-300), 20.0 / stp)
+    s_max = np.minimum(SLAB_TABLE_OPTICAL_DEPTH / np.maximum(tr, 1e-300), SLAB_TABLE_MAX_TRANSPORT_PATHS / stp)
     return s_max, np.maximum(tr, 1.0 / s_max)
 
 
@@ -280,7 +282,8 @@ def slab_table(sigma_a, sigma_s, g, ior, s_max) -> np.ndarray:
     """:func:`glfx.reference.sss.slab_walk_table` for a medium, (rows, bands, 3) float64; kept in memory and on disk.
 
     On disk under ``$GLFX_CACHE`` (or ``~/.cache/glfx``), folder ``sss-slab-table``, keyed by the medium, the
-    table's size, photons and seed and the walk's source text (a changed walk is re-run). About 5 s to build.
+    table's size, photons and seed and the walk's source text (a changed walk is re-run). 2-5 s to build
+    (2 CPU cores; the torus's g = 0.5 medium is the slower), 5 ms to read back.
     """
     import inspect
     import os
@@ -317,6 +320,26 @@ def slab_table(sigma_a, sigma_s, g, ior, s_max) -> np.ndarray:
     return table
 
 
+def smooth_exit_cosine(table) -> np.ndarray:
+    """Each row and channel of a walk table replaced by its least-squares fit ``a + b mu`` over the bands.
+
+    A band of a few thousand photons is ~6 % noisy, and a linear read between noisy bands draws rings of constant
+    N.V on a body of constant thickness (the sphere); diffuse light leaving a slab is close to ``a + b mu``
+    (Eddington's form, through the Fresnel boundary), so the fit keeps the forward peak and drops the noise. Each
+    band's regressor is its mean ``mu`` in the Lambertian measure, ``2/3 (mu_2^3 - mu_1^3) / (mu_2^2 - mu_1^2)``.
+    """
+    t = np.asarray(table, np.float64)
+    bands = t.shape[1]
+    e = np.sqrt(np.arange(bands + 1) / bands)
+    x = 2.0 / 3.0 * (e[1:] ** 3 - e[:-1] ** 3) / (e[1:] ** 2 - e[:-1] ** 2)
+    if bands < 2:
+        return t.copy()
+    A = np.stack([np.ones(bands), x], axis=1)                                 # (bands, 2)
+    coef = np.linalg.lstsq(A, t.transpose(1, 0, 2).reshape(bands, -1), rcond=None)[0]
+    fit = (A @ coef).reshape(bands, t.shape[0], 3).transpose(1, 0, 2)
+    return np.maximum(fit, 0.0)
+
+
 @executor("slab-table")
 def run_slab_table(frame, p):
     """Upload object ``p.object``'s walk table (:func:`slab_table`) as an RGB32F texture, bands wide, rows high."""
@@ -325,7 +348,8 @@ def run_slab_table(frame, p):
            p.params["s_max"])
 
     def build():
-        t = slab_table(p.params["sigma_a"], p.params["sigma_s"], p.params["g"], p.params["ior"], p.params["s_max"])
+        t = smooth_exit_cosine(slab_table(p.params["sigma_a"], p.params["sigma_s"], p.params["g"], p.params["ior"],
+                                          p.params["s_max"]))
         tex = frame.ctx.texture((t.shape[1], t.shape[0]), 3, np.ascontiguousarray(t, np.float32).tobytes(), dtype="f4")
         tex.filter = (frame.ctx.NEAREST, frame.ctx.NEAREST)
         return tex
