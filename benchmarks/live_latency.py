@@ -4,8 +4,11 @@ For a 512x512 glass sphere at the single-interface rung and at the traced rung:
 
 * knob latency: a key press on the ior slider (focused) to the first new frame drawn on the
   page's canvas (``performance.now()`` in the page at the keydown and at the draw), N presses;
-* frame rate while dragging the ior slider and while orbiting the view (mouse moves every
-  16 ms for 3 s): frames drawn per second, and the sizes they were rendered at.
+* frame rate while dragging the ior slider and while orbiting the view (pointer moves every
+  16 ms for 3 s, dispatched in the page as a real mouse sends them; ``--playwright-mouse``
+  drives playwright's mouse instead, whose moves each wait for the browser's round trip, so
+  input arrives at only 15-30 moves a second): frames drawn per second, and their sizes;
+  also the moves the page received.
 
     python benchmarks/live_latency.py [--presses 15] [--out benchmarks/live.md]
 
@@ -73,15 +76,24 @@ def knob_latency(b, vid, presses):
     return out
 
 
+IN_PAGE = True      # --playwright-mouse: playwright's own mouse moves (each waits for a round trip)
+
+
 def drag_rate(b, vid, find, dx, dy, seconds=3.0, start=None):
     settle(b, vid)
     element = find()         # after settling: the view may have been re-created meanwhile
-    steps = int(seconds * 1000 / 16)
     n = len(b.frames(vid))
-    t0, t1 = b.drag(element, dx, dy, steps=steps, interval_ms=16, start=start)
+    b.page.evaluate("() => { if (window.__glfx_mv === undefined) window.addEventListener('pointermove', "
+                    "() => window.__glfx_mv++, true); window.__glfx_mv = 0; }")
+    if IN_PAGE:
+        t0, t1 = b.drag_in_page(element, dx, dy, duration_ms=seconds * 1000, interval_ms=16, start=start)
+    else:
+        t0, t1 = b.drag(element, dx, dy, steps=int(seconds * 1000 / 16), interval_ms=16, start=start)
     frames = [f for f in b.frames(vid)[n:] if t0 <= f["t"] <= t1]
     gaps = [b_["t"] - a_["t"] for a_, b_ in zip(frames, frames[1:])]
+    moves = b.page.evaluate("() => window.__glfx_mv")
     return {"fps": 1e3 * len(frames) / (t1 - t0), "frames": len(frames), "ms": t1 - t0,
+            "moves_per_s": 1e3 * moves / (t1 - t0),
             "sizes": sorted({f["w"] for f in frames}), "max_gap_ms": max(gaps) if gaps else None}
 
 
@@ -89,7 +101,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--presses", type=int, default=15)
     ap.add_argument("--out", default=str(HERE / "live.md"))
+    ap.add_argument("--playwright-mouse", action="store_true",
+                    help="drag with playwright's mouse (every move waits for the browser: 15-30 moves a second "
+                         "here) instead of pointer events the page sends every 16 ms, as a real mouse does")
+    ap.add_argument("--budget-ms", type=float, default=None,
+                    help="the views' budget_ms (default: glfx.live's)")
     a = ap.parse_args(argv)
+    global IN_PAGE
+    IN_PAGE = not a.playwright_mouse
     miss = bh.missing()
     if miss:
         print("missing: " + ", ".join(miss), file=sys.stderr)
@@ -99,7 +118,9 @@ def main(argv=None):
     rows = {}
     with tempfile.TemporaryDirectory() as tmp:
         nb = nbformat.v4.new_notebook()
-        nb.cells = [nbformat.v4.new_code_cell(c) for c in CELLS]
+        budget = "" if a.budget_ms is None else f", budget_ms={a.budget_ms!r}"
+        nb.cells = [nbformat.v4.new_code_cell(c.replace("controls=['ior']", "controls=['ior']" + budget))
+                    for c in CELLS]
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         nbformat.write(nb, Path(tmp) / "live_bench.ipynb")
         with bh.Lab(tmp) as lab, bh.Browser() as b:
@@ -121,7 +142,8 @@ def main(argv=None):
              "",
              f"`python benchmarks/live_latency.py` on {os.cpu_count()} CPU cores, llvmpipe, 512x512, JupyterLab + "
              f"headless Chromium; load average {load0[0]:.1f} before, {load1[0]:.1f} after (other jobs share the "
-             "CPU).", "",
+             "CPU). Drags: " + ("pointer events sent by the page every 16 ms" if IN_PAGE else "playwright's mouse")
+             + " (moves/s: what the page received).", "",
              "| rung | knob to first frame, median (p90) | while dragging the slider | while orbiting | "
              "settled frame (kernel) |", "|---|---:|---:|---:|---:|"]
     for name, r in rows.items():
@@ -129,7 +151,8 @@ def main(argv=None):
         k, o = r["knob_drag"], r["orbit_drag"]
         lines.append(f"| {name} | {statistics.median(lat):.0f} ms ({_pct(lat, 0.9):.0f} ms) at "
                      f"{'/'.join(map(str, r['latency_sizes']))} px | {k['fps']:.1f} fps at "
-                     f"{'/'.join(map(str, k['sizes']))} px | {o['fps']:.1f} fps at {'/'.join(map(str, o['sizes']))} px "
+                     f"{'/'.join(map(str, k['sizes']))} px ({k['moves_per_s']:.0f} moves/s) | {o['fps']:.1f} fps at "
+                     f"{'/'.join(map(str, o['sizes']))} px ({o['moves_per_s']:.0f} moves/s) "
                      f"| {r['settled_render_ms']} ms |")
     text = "\n".join(lines) + "\n"
     Path(a.out).write_text(text)

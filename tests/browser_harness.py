@@ -263,5 +263,41 @@ class Browser:
         p.mouse.up(button=button)
         return t0, t1
 
+    def drag_in_page(self, element, dx, dy=0.0, duration_ms=3000.0, interval_ms=16.0, start=None):
+        """Drag like a real mouse: pointer events dispatched by the page itself every
+        ``interval_ms`` (a mouse sends 60-125 a second), pressed on ``element`` (its centre, or
+        ``start`` = (fx, fy) fractions), moved by ``(dx, dy)`` over ``duration_ms``, released.
+        :meth:`drag` goes through playwright, whose every move waits for the browser's round
+        trip (about 33 ms a move on an idle page here, 60 ms on a busy one), so its input
+        arrives at 15-30 moves a second whatever the page could draw. Returns the times
+        (performance.now()) at press and release."""
+        element.scroll_into_view_if_needed()
+        self.page.wait_for_timeout(100)
+        box = element.bounding_box()
+        fx, fy = start or (0.5, 0.5)
+        x0, y0 = box["x"] + fx * box["width"], box["y"] + fy * box["height"]
+        return self.page.evaluate("""([el, x0, y0, dx, dy, T, dt]) => new Promise(done => {
+            const opts = (x, y, b) => ({bubbles: true, cancelable: true, composed: true, clientX: x, clientY: y,
+                                        pointerId: 1, pointerType: 'mouse', isPrimary: true, button: 0, buttons: b});
+            const target = document.elementFromPoint(x0, y0) || el;
+            const t0 = performance.now();
+            target.dispatchEvent(new PointerEvent('pointerdown', opts(x0, y0, 1)));
+            target.dispatchEvent(new MouseEvent('mousedown', opts(x0, y0, 1)));
+            const id = setInterval(() => {
+                const f = Math.min(1, (performance.now() - t0) / T);
+                const x = x0 + dx * f, y = y0 + dy * f;
+                const on = document.elementFromPoint(x, y) || target;
+                on.dispatchEvent(new PointerEvent('pointermove', opts(x, y, 1)));
+                on.dispatchEvent(new MouseEvent('mousemove', opts(x, y, 1)));
+                if (f >= 1) {
+                    clearInterval(id);
+                    const t1 = performance.now();
+                    on.dispatchEvent(new PointerEvent('pointerup', opts(x, y, 0)));
+                    on.dispatchEvent(new MouseEvent('mouseup', opts(x, y, 0)));
+                    done([t0, t1]);
+                }
+            }, dt);
+        })""", [element, x0, y0, dx, dy, duration_ms, interval_ms])
+
     def frames(self, vid=None):
         return self.page.evaluate("id => (window.__glfx_live || []).filter(f => !id || f.id === id)", vid)

@@ -352,9 +352,10 @@ def test_input_on_a_running_event_loop_is_coalesced_into_one_frame():
     assert np.array_equal(v.session.last.image, glfx.render(scene, v.session.last.width, v.session.last.height))
 
 
-def test_the_kernel_keeps_at_most_two_frames_ahead_of_the_front_end():
-    """Once a front end reports the frames it has drawn, a render waits while two sent frames
-    are not drawn yet, and goes on when a "drawn" report arrives (or after a while)."""
+def test_the_kernel_keeps_at_most_three_frames_ahead_of_the_front_end():
+    """Once a front end reports the frames it has drawn, a render waits while three sent frames
+    are not drawn yet, and goes on when a "drawn" report arrives (or after a while); the report
+    may ride on a camera message, and the kernel asks for one on every other frame."""
     import asyncio
     from glfx.live import widget as LW
     v = glfx.live(scenes.glass_sphere(), width=32, height=32)
@@ -365,7 +366,9 @@ def test_the_kernel_keeps_at_most_two_frames_ahead_of_the_front_end():
         await asyncio.sleep(0.01)
         v._on_control("material:0:ior", 1.35)
         await asyncio.sleep(0.01)
-        sent = v.session.seq                                 # two frames out, none drawn
+        v._on_control("material:0:ior", 1.37)
+        await asyncio.sleep(0.01)
+        sent = v.session.seq                                 # three frames out, none drawn
         v._on_control("material:0:ior", 1.4)
         await asyncio.sleep(0.05)
         held = v.session.seq
@@ -374,4 +377,12 @@ def test_the_kernel_keeps_at_most_two_frames_ahead_of_the_front_end():
         return sent, held, v.session.seq
     sent, held, after = asyncio.run(run())
     assert held == sent and after == sent + 1
-    assert LW.MAX_IN_FLIGHT == 2
+    assert LW.MAX_IN_FLIGHT == 3
+    import json
+    v._on_msg(v._canvas, {"type": "camera", "orbit": [3, 0], "pan": [0, 0], "wheel": 0, "drawn": after}, [])
+    assert v._drawn_seq == after                                              # carried by the camera message
+    acks = []
+    for ior in (1.41, 1.42, 1.43, 1.44):
+        v.set("material:0:ior", ior)
+        acks.append(json.loads(v._canvas.state)["ack"])
+    assert sum(acks) >= 2                                                     # every other frame at least

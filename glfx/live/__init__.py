@@ -19,7 +19,7 @@ from .session import LiveFrame, LiveSession
 __all__ = ["live", "LiveSession", "LiveFrame"]
 
 
-def live(scene, *, width=512, height=512, compare=None, reference=None, split="divider", budget_ms=40.0,
+def live(scene, *, width=512, height=512, compare=None, reference=None, split="divider", budget_ms=20.0,
          exposure=0.0, controls=None, transport="auto", **options):
     """An interactive view of ``scene`` for a notebook (CONVENTIONS.md, "The public surface").
 
@@ -37,9 +37,11 @@ def live(scene, *, width=512, height=512, compare=None, reference=None, split="d
         default: ``compare``.
     split : {"divider", "side"}, default "divider"
         A draggable divider over one image, or the two panes side by side.
-    budget_ms : float, default 40
+    budget_ms : float, default 20
         While a knob or the camera moves, frames render at the resolution whose measured cost
-        fits this budget; full resolution follows when the motion stops.
+        fits this budget; full resolution follows when the motion stops. 20 ms leaves room in a
+        50 ms frame (20 frames a second) for the browser's round trip, about 25 ms here (a
+        slider sends its next value only once the kernel is idle again).
     exposure : float, default 0
         Stops before the tone map (display only).
     controls : iterable of str, optional

@@ -1,10 +1,10 @@
 // glfx.live front end (an anywidget module): shows the frames the kernel renders and sends
 // the mouse back. Flow control: at most one camera message is in flight; motion that happens
 // meanwhile is accumulated and sent with the next one once the kernel has acknowledged the
-// message before (it does so on receipt, then renders: the next motion travels while the frame
-// renders, and the kernel coalesces what arrives into one frame, so nothing queues up however
-// slow the rung). Each frame drawn is reported ("drawn"): the kernel keeps at most two frames
-// in flight. The split view's divider moves here, without
+// message before (it does so as the frame for it starts to render: the next motion travels
+// while the frame renders, and the kernel coalesces what arrives into one frame, so nothing
+// queues up however slow the rung). The frames drawn are reported (those the kernel asks about, alone or on the
+// next camera message): the kernel keeps at most three frames in flight. The split view's divider moves here, without
 // the kernel. Each frame drawn is logged in window.__glfx_live (seq, time, size) for the tests
 // and the latency benchmark.
 
@@ -127,7 +127,10 @@ function render({ model, el }) {
     root.dataset.viewId = model.get("view_id");
     root.dataset.seq = String(seq);
     if (initial !== true) log.push({ id: model.get("view_id"), seq, t, w: a.width, h: a.height, inst });
-    model.send({ type: "drawn", seq });   // the kernel sends at most two frames ahead of what is drawn
+    if (st.ack) {                 // the kernel keeps a few frames ahead of what is drawn: say where we are,
+      const a = S.acc;            // on the camera message release() sends now if motion waits, else alone
+      if (!(a.ox || a.oy || a.px || a.py || a.wheel)) model.send({ type: "drawn", seq });
+    }
     release();
   }
 
@@ -149,7 +152,7 @@ function render({ model, el }) {
     S.timer = setTimeout(release, 1000);   // a lost frame must not freeze the view
     const t = performance.now();
     (window.__glfx_sent = window.__glfx_sent || []).push([vid, t]);
-    model.send({ type: "camera", orbit: [a.ox, a.oy], pan: [a.px, a.py], wheel: a.wheel, t });
+    model.send({ type: "camera", orbit: [a.ox, a.oy], pan: [a.px, a.py], wheel: a.wheel, t, drawn: S.drawnSeq });
   }
 
   function nearDivider(ev) {

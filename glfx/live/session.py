@@ -76,14 +76,14 @@ class LiveSession:
         Options that differ for the second pane of the split view (``{"refraction": "traced"}``).
     reference : dict, optional
         Options of the rung the error readout compares against (default: ``compare``).
-    budget_ms : float, default 40
+    budget_ms : float, default 20
         Interactive frames aim to render within this (both panes together).
     renderer : glfx.renderer.Renderer, optional
     **options
         Render options of the main rung.
     """
 
-    def __init__(self, source, *, width=512, height=512, compare=None, reference=None, budget_ms=40.0,
+    def __init__(self, source, *, width=512, height=512, compare=None, reference=None, budget_ms=20.0,
                  renderer=None, **options):
         self.source = source_for(source)
         for n, v in (("width", width), ("height", height)):

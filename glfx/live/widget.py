@@ -10,9 +10,10 @@ new value only when the kernel has finished with the previous one.
 
 Flow (what makes it fast and keeps it from queueing): a handler only applies the input and
 returns; the frame renders on the kernel's event loop right after (:meth:`LiveView._request`),
-so the kernel reports idle (and acknowledges a camera message) at once and the next value
-travels while this frame renders. Input that arrives during a render is merged into the next
-frame, never queued. The front end reports each frame it has drawn; the kernel keeps at most
+so the kernel reports idle at once (and acknowledges a camera message as its frame starts to
+render) and the next value travels while this frame renders. Input that arrives during a render is merged into the next
+frame, never queued. The front end reports the frames it has drawn (every
+:data:`ACK_EVERY`-th, on its next camera message when one is due); the kernel keeps at most
 :data:`MAX_IN_FLIGHT` frames ahead of it (as jupyter_rfb's ``max_buffered_frames``), so a slow
 browser gets fewer frames instead of a backlog. While moving, the readout below the view is
 refreshed a few times a second, not on every frame (its HTML costs the browser a layout).
@@ -48,8 +49,10 @@ REFINE_S = 0.12      # still this long after the last change: render at full qua
 DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
 SLOW_REFINE_S = 0.6  # ... when the next refinement step is predicted to take over 150 ms
 SNAPSHOT_S = 20.0    # still this long after a settled frame: refresh the saved snapshot (it re-creates the view)
-MAX_IN_FLIGHT = 2    # frames sent but not yet drawn by the front end before the kernel waits (as jupyter_rfb's
+MAX_IN_FLIGHT = 3    # frames sent but not yet drawn by the front end before the kernel waits (as jupyter_rfb's
                      # max_buffered_frames): transport and decoding overlap the next render, nothing queues
+ACK_EVERY = 2        # the front end reports drawing every ACK_EVERY-th frame (and every settled one), alone or on
+                     # its next camera message: each message it sends costs the page a kernel busy/idle round
 IN_FLIGHT_WAIT_S = 0.5  # ... and how long it waits for a "drawn" before sending anyway (a closed or hidden view)
 READOUT_S = 0.25     # while moving, the readout (HTML under the view) is refreshed at most this often
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
@@ -144,7 +147,7 @@ class LiveView(W.VBox):
     """
 
     def __init__(self, source, *, width=512, height=512, compare=None, reference=None, split="divider",
-                 budget_ms=40.0, exposure=0.0, controls=None, transport="auto", **options):
+                 budget_ms=20.0, exposure=0.0, controls=None, transport="auto", **options):
         if split not in ("divider", "side"):
             raise ValueError(f"glfx.live split must be 'divider' or 'side'; got {split!r}")
         if transport not in ("auto", "anywidget", "image"):
@@ -158,6 +161,7 @@ class LiveView(W.VBox):
         self._refine = None
         self._refine_steps = []
         self._wanted = None                 # (quality, refine_after) of input not rendered yet
+        self._ack_due = False               # a camera message waits for its acknowledgement
         self._render_soon = None            # the event-loop callback that renders it
         self._sent_seq = -1                 # the last frame sent to the front end ...
         self._drawn_seq = None              # ... and the last it reported drawn (None: no front end reports)
@@ -435,22 +439,21 @@ class LiveView(W.VBox):
     def _on_msg(self, widget, content, buffers):
         t = content.get("type") if isinstance(content, dict) else None
         s = self.session
+        if "drawn" in content:                # the front end's report rides on its other messages too
+            self._on_drawn(content["drawn"])
         if t == "camera":
             ox, oy = content.get("orbit", (0, 0))
             px, py = content.get("pan", (0, 0))
             s.orbit(float(ox), float(oy))
             s.pan(float(px), float(py))
             s.zoom(float(content.get("wheel", 0)))
-            # received: the front end may send the motion that follows while this frame renders
-            self._canvas.send({"type": "ack"})
+            # acknowledged when its frame starts to render (_render_wanted): the motion that follows
+            # then travels while this frame renders, one message at a time
+            self._ack_due = True
             # the button is still down: refine on "end" (or after a longer pause, should it be lost)
             self._request("interactive", refine_after=DRAG_REFINE_S)
         elif t == "drawn":
-            self._drawn_seq = max(int(content.get("seq", -1)), self._drawn_seq if self._drawn_seq is not None else -1)
-            self._drawn_t = _now()
-            if self._wanted is not None:     # a frame waits for this report: render it now
-                self._cancel("_render_soon")
-                self._render_soon = _soon(self._render_wanted)
+            self._on_drawn(content.get("seq", -1))
         elif t == "end":
             if self._wanted is not None:     # the last motion is not drawn yet: refine after it
                 self._wanted = (self._wanted[0], 0.0)
@@ -459,6 +462,18 @@ class LiveView(W.VBox):
         elif t == "reset":
             s.reset_camera()
             self._update("full")
+
+    def _on_drawn(self, seq):
+        """The front end has drawn frame ``seq``: a frame held back by the window may go."""
+        try:
+            seq = int(seq)
+        except (TypeError, ValueError):
+            return
+        self._drawn_seq = max(seq, self._drawn_seq if self._drawn_seq is not None else -1)
+        self._drawn_t = _now()
+        if self._wanted is not None:     # a frame held back (or about to be) for this report: render it now
+            self._cancel("_render_soon")
+            self._render_soon = _soon(self._render_wanted)
 
     def _request(self, quality, refine_after=None):
         """Input from the front end: render its frame as soon as the kernel is free. The handler
@@ -488,6 +503,9 @@ class LiveView(W.VBox):
                 return
         quality, refine_after = self._wanted
         self._wanted = None
+        if self._ack_due:
+            self._ack_due = False
+            self._canvas.send({"type": "ack"})
         self._update(quality, refine_after=refine_after)
 
     def _update(self, quality, ack=False, scale=None, step=False, refine_after=None):
@@ -527,6 +545,7 @@ class LiveView(W.VBox):
         state = json.dumps({"options": _jsonable(self.session.options), "compare": _jsonable(self.session.compare),
                             "quality": f.quality, "size": [f.width, f.height], "seq": f.seq,
                             "ms": round(f.ms, 2), "ms_b": None if f.ms_b is None else round(f.ms_b, 2),
+                            "ack": f.quality == "full" or f.seq % ACK_EVERY == 0,
                             **self.session.source.state()})
         if isinstance(cv, ImageFrame):
             cv.format = "png" if exact else "jpeg"
