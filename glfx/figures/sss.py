@@ -90,8 +90,10 @@ TRUTH_SAMPLES = 8
 
 @figure(LESSON, "ladder", title="The subsurface ladder against the truth",
         caption="A wax sphere lit from behind and to the side: wrap (energy-normalised), Frostbite, Green's depth map "
-                "(with the dipole's tail as its lookup) and the dipole summed over a 16 x 16 light map, against "
-                "sss='traced', the volumetric random walk (8 paths per pixel). Titles give each rung's energy over the "
+                "(with the dipole's tail as its lookup), the dipole summed over a 16 x 16 light map, and the depth "
+                "map's transmission through the body's thickness along the normal read from a slab table the float64 "
+                "walk tabulates (the rung within 25 % of the truth per channel on this sphere and the back-lit torus), "
+                "against sss='traced', the volumetric random walk (8 paths per pixel). Titles give each rung's energy over the "
                 "truth's (r/g/b) and its relative RMSE.", order=30)
 def ladder():
     import matplotlib.pyplot as plt
@@ -99,13 +101,14 @@ def ladder():
     ref = traced_reference(scene, TRUTH_SIZE, TRUTH_SIZE, False, samples=TRUTH_SAMPLES)
     rungs = [("wrap", {"sss": "wrap"}), ("frostbite", {"sss": "frostbite"}),
              ("depth map", {"sss": "depth-map", "sss_attenuation": "dipole"}),
-             ("dipole 16", {"sss": "dipole", "sss_map_size": 16})]
-    fig, axes = plt.subplots(1, 5, figsize=(9.6, 2.4))
+             ("dipole 16", {"sss": "dipole", "sss_map_size": 16}),
+             ("walk table, normal path", {"sss": "depth-map", "sss_attenuation": "walk", "sss_path": "normal"})]
+    fig, axes = plt.subplots(1, 6, figsize=(11.6, 2.5))
     for ax, (name, opts) in zip(axes, rungs):
         img = render(scene, TRUTH_SIZE, TRUTH_SIZE, **opts)
         e = metrics.energy_ratio(img, ref)
         _show(ax, img, f"{name}\nenergy {e[0]:.2f}/{e[1]:.2f}/{e[2]:.2f}, err {metrics.relative_rmse(img, ref):.2f}")
-    _show(axes[-1], ref, "truth: sss='traced'")
+    _show(axes[-1], ref, f"truth: sss='traced'\n{TRUTH_SAMPLES} paths a pixel (noisy)")
     fig.tight_layout()
     return fig
 
