@@ -50,7 +50,7 @@ def build(width, height, quick, scene=None):
                    {**base, "refraction": "two-interface", "march_steps": n}, note=note) for n in steps]
     rungs += [Rung(f"Davis & Wyman, k = {k}", scene,
                    {**base, "refraction": "davis-wyman", "tir_bounces": k}, note=note) for k in bounces]
-    layered = ((8, 2.0, 8),) if quick else ((4, 4.0, 4), (4, 4.0, 8), (8, 2.0, 8), (8, 1.0, 8))
+    layered = ((8, 2.0, 8),) if quick else ((2, 8.0, 2), (4, 8.0, 4), (4, 4.0, 4), (4, 4.0, 8), (8, 2.0, 8), (8, 1.0, 8))
     rungs += [Rung(f"layered (Umenhoffer et al.), {k} layers, {px:g} px steps"
                    + (f", {d} interfaces" if d != 8 else ""), scene,
                    {**base, "refraction": "layered", "layered_layers": k, "layered_pixels": px, "layered_depth": d},
