@@ -242,15 +242,20 @@ class Browser:
                 tabs[idx].click()
                 self.page.wait_for_timeout(200)
 
-    def drag(self, element, dx, dy=0.0, steps=20, interval_ms=16, button="left", start=None):
-        """Press on ``element`` (its centre, or ``start`` = (fx, fy) fractions), move by
-        ``(dx, dy)`` in ``steps`` moves ``interval_ms`` apart, release. Returns the times
-        (performance.now()) at press and release."""
+    def _press_point(self, element, start):
+        """Where a drag presses: ``element`` scrolled into view, at its centre or at ``start`` =
+        (fx, fy), fractions of its box; page coordinates."""
         element.scroll_into_view_if_needed()
         self.page.wait_for_timeout(100)
         box = element.bounding_box()
         fx, fy = start or (0.5, 0.5)
-        x0, y0 = box["x"] + fx * box["width"], box["y"] + fy * box["height"]
+        return box["x"] + fx * box["width"], box["y"] + fy * box["height"]
+
+    def drag(self, element, dx, dy=0.0, steps=20, interval_ms=16, button="left", start=None):
+        """Press on ``element`` (its centre, or ``start`` = (fx, fy) fractions), move by
+        ``(dx, dy)`` in ``steps`` moves ``interval_ms`` apart, release. Returns the times
+        (performance.now()) at press and release."""
+        x0, y0 = self._press_point(element, start)
         p = self.page
         p.mouse.move(x0, y0)
         t0 = p.evaluate("() => performance.now()")
@@ -271,11 +276,7 @@ class Browser:
         trip (about 33 ms a move on an idle page here, 60 ms on a busy one), so its input
         arrives at 15-30 moves a second whatever the page could draw. Returns the times
         (performance.now()) at press and release."""
-        element.scroll_into_view_if_needed()
-        self.page.wait_for_timeout(100)
-        box = element.bounding_box()
-        fx, fy = start or (0.5, 0.5)
-        x0, y0 = box["x"] + fx * box["width"], box["y"] + fy * box["height"]
+        x0, y0 = self._press_point(element, start)
         return self.page.evaluate("""([el, x0, y0, dx, dy, T, dt]) => new Promise(done => {
             const opts = (x, y, b) => ({bubbles: true, cancelable: true, composed: true, clientX: x, clientY: y,
                                         pointerId: 1, pointerType: 'mouse', isPrimary: true, button: 0, buttons: b});
