@@ -51,8 +51,8 @@ def reference_signature(assignment, function: str):
 
 def cache_root() -> Path:
     """``$GLFX_CACHE`` or ``$XDG_CACHE_HOME/glfx`` (default ``~/.cache/glfx``), ``/grading``."""
-    base = os.environ.get("GLFX_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "glfx"
-    return Path(base) / "grading"
+    from ..diskcache import root
+    return root() / "grading"
 
 
 def shipped_root() -> Path:

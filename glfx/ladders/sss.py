@@ -103,27 +103,10 @@ def traced_reference(scene, width, height, quick, samples=None):
     The image is deterministic, so it is kept on disk (``$GLFX_CACHE`` or ``~/.cache/glfx``, folder
     ``sss-truth``) under :func:`truth_key`: the first bench run traces it, later ones read it.
     """
-    import os
-    from pathlib import Path
+    from ..diskcache import cached_array
     n = samples or (QUICK_SAMPLES if quick else REFERENCE_SAMPLES)
-    root = Path(os.environ.get("GLFX_CACHE") or Path.home() / ".cache" / "glfx") / "sss-truth"
-    path = root / f"{truth_key(scene, width, height, n)}.npy"
-    if path.is_file():
-        try:
-            img = np.load(path, allow_pickle=False)
-            if img.shape == (height, width, 3) and img.dtype == np.float32 and np.isfinite(img).all():
-                return img
-        except (OSError, ValueError):
-            pass
-    img = render(scene, width, height, sss="traced", sss_samples=n)
-    try:
-        root.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
-        np.save(tmp, img)
-        os.replace(tmp, path)
-    except OSError:
-        pass                                  # a read-only home: trace every time
-    return img
+    return cached_array("sss-truth", truth_key(scene, width, height, n), (height, width, 3), np.float32,
+                        lambda: render(scene, width, height, sss="traced", sss_samples=n))
 
 
 @ladder("sss", title="Subsurface scattering (wax sphere lit from behind and the side) vs sss='traced'", order=60)

@@ -286,9 +286,8 @@ def slab_table(sigma_a, sigma_s, g, ior, s_max) -> np.ndarray:
     (2 CPU cores; the torus's g = 0.5 medium is the slower), 5 ms to read back.
     """
     import inspect
-    import os
-    from pathlib import Path
 
+    from ..diskcache import cached_array
     from ..reference import sss as ref
     args = (tuple(map(float, sigma_a)), tuple(map(float, sigma_s)), float(g), float(ior), tuple(map(float, s_max)),
             SLAB_TABLE_ROWS, SLAB_TABLE_BANDS, SLAB_TABLE_PATHS, 0)
@@ -296,26 +295,9 @@ def slab_table(sigma_a, sigma_s, g, ior, s_max) -> np.ndarray:
                        .encode()).hexdigest()
     if key in _SLAB_TABLES:
         return _SLAB_TABLES[key]
-    shape = (SLAB_TABLE_ROWS, SLAB_TABLE_BANDS, 3)
-    path = Path(os.environ.get("GLFX_CACHE") or Path.home() / ".cache" / "glfx") / "sss-slab-table" / f"{key}.npy"
-    table = None
-    if path.is_file():
-        try:
-            t = np.load(path, allow_pickle=False)
-            if t.shape == shape and t.dtype == np.float64 and np.isfinite(t).all():
-                table = t
-        except (OSError, ValueError):
-            pass
-    if table is None:
-        table = ref.slab_walk_table(*args[:5], rows=SLAB_TABLE_ROWS, bands=SLAB_TABLE_BANDS,
-                                    n_paths=SLAB_TABLE_PATHS, seed=0)
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
-            np.save(tmp, table)
-            os.replace(tmp, path)
-        except OSError:
-            pass                               # a read-only home: walk every time
+    table = cached_array("sss-slab-table", key, (SLAB_TABLE_ROWS, SLAB_TABLE_BANDS, 3), np.float64,
+                         lambda: ref.slab_walk_table(*args[:5], rows=SLAB_TABLE_ROWS, bands=SLAB_TABLE_BANDS,
+                                                     n_paths=SLAB_TABLE_PATHS, seed=0))
     _SLAB_TABLES[key] = table
     return table
 

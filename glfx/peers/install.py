@@ -44,9 +44,8 @@ def default_cache_dir() -> Path:
 
 def cache_dir() -> Path:
     """glfx's cache folder (written to): ``$GLFX_CACHE``, else :func:`default_cache_dir`."""
-    if os.environ.get("GLFX_CACHE"):
-        return Path(os.environ["GLFX_CACHE"]).expanduser()
-    return default_cache_dir()
+    from ..diskcache import root
+    return root()
 
 
 def cache_dirs() -> list:
