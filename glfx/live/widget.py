@@ -165,7 +165,6 @@ class LiveView(W.VBox):
         self._render_soon = None            # the event-loop callback that renders it
         self._sent_seq = -1                 # the last frame sent to the front end ...
         self._drawn_seq = None              # ... and the last it reported drawn (None: no front end reports)
-        self._drawn_t = 0.0
         self._readout_t = 0.0
         self._snap = None
         self._snap_seq = 0
@@ -470,7 +469,6 @@ class LiveView(W.VBox):
         except (TypeError, ValueError):
             return
         self._drawn_seq = max(seq, self._drawn_seq if self._drawn_seq is not None else -1)
-        self._drawn_t = _now()
         if self._wanted is not None:     # a frame held back (or about to be) for this report: render it now
             self._cancel("_render_soon")
             self._render_soon = _soon(self._render_wanted)
@@ -508,7 +506,7 @@ class LiveView(W.VBox):
             self._canvas.send({"type": "ack"})
         self._update(quality, refine_after=refine_after)
 
-    def _update(self, quality, ack=False, scale=None, step=False, refine_after=None):
+    def _update(self, quality, scale=None, step=False, refine_after=None):
         """Render and show one frame. An interactive frame (from input) schedules the
         refinement; a refinement step schedules the next step; a full frame, the snapshot."""
         if not step:
@@ -520,8 +518,6 @@ class LiveView(W.VBox):
             f = self.session.frame(quality, scale=scale)
         except Exception as e:  # noqa: BLE001 - shown in the readout; the last good frame stays
             self._error(e)
-            if ack and hasattr(self._canvas, "send"):
-                self._canvas.send({"type": "ack"})
             return None
         self._show(f)
         if f.scale == 1.0 and quality == "full":
