@@ -4,7 +4,8 @@ For a 512x512 glass sphere at the single-interface rung and at the traced rung:
 
 * knob latency: a key press on the ior slider (focused) to the first new frame drawn on the
   page's canvas (``performance.now()`` in the page at the keydown and at the draw), N presses;
-* frame rate while dragging the ior slider and while orbiting the view (pointer moves every
+* frame rate while dragging the ior slider (there and back over most of the room its thumb has,
+  never pinned at an end) and while orbiting the view (pointer moves every
   16 ms for 3 s, dispatched in the page as a real mouse sends them; ``--playwright-mouse``
   drives playwright's mouse instead, whose moves each wait for the browser's round trip, so
   input arrives at only 15-30 moves a second): frames drawn per second, and their sizes;
@@ -79,14 +80,30 @@ def knob_latency(b, vid, presses):
 IN_PAGE = True      # --playwright-mouse: playwright's own mouse moves (each waits for a round trip)
 
 
-def drag_rate(b, vid, find, dx, dy, seconds=3.0, start=None):
+def knob_room(b, handle):
+    """How far the knob's thumb can move (px, signed: towards the longer side of its track),
+    so that a drag there and back never pins it at an end, where moving changes nothing."""
+    return handle.evaluate("""t => { const r = t.parentElement.querySelector('.glfx-knob-rail')
+        || t.parentElement; const a = r.getBoundingClientRect(), b = t.getBoundingClientRect();
+        const x = b.left + b.width / 2, left = x - a.left, right = a.right - x;
+        return right >= left ? right : -left; }""")
+
+
+def drag_rate(b, vid, find, dx, dy, seconds=3.0, start=None, back=False):
     settle(b, vid)
     element = find()         # after settling: the view may have been re-created meanwhile
+    if callable(dx):
+        dx = dx(element)
     n = len(b.frames(vid))
     b.page.evaluate("() => { if (window.__glfx_mv === undefined) window.addEventListener('pointermove', "
                     "() => window.__glfx_mv++, true); window.__glfx_mv = 0; }")
     if IN_PAGE:
-        t0, t1 = b.drag_in_page(element, dx, dy, duration_ms=seconds * 1000, interval_ms=16, start=start)
+        t0, t1 = b.drag_in_page(element, dx, dy, duration_ms=seconds * 1000, interval_ms=16, start=start,
+                                back=back)
+    elif back:
+        n = int(seconds * 1000 / 32)
+        b.drag(element, dx, dy, steps=n, interval_ms=16, start=start)   # two drags: a pause between
+        t0, t1 = b.drag(element, -dx, -dy, steps=n, interval_ms=16, start=start)
     else:
         t0, t1 = b.drag(element, dx, dy, steps=int(seconds * 1000 / 16), interval_ms=16, start=start)
     frames = [f for f in b.frames(vid)[n:] if t0 <= f["t"] <= t1]
@@ -130,7 +147,8 @@ def main(argv=None):
             for name, vid in zip(("single interface", "traced (depth 4)"), vids):
                 settle(b, vid)
                 lat = knob_latency(b, vid, a.presses if name.startswith("single") else max(5, a.presses // 3))
-                knob = drag_rate(b, vid, lambda: b.control(vid, "ior"), 160, 0)
+                # there and back over 0.8 of the room the thumb has: never pinned at the end
+                knob = drag_rate(b, vid, lambda: b.control(vid, "ior"), lambda h: 0.8 * knob_room(b, h), 0, back=True)
                 orbit = drag_rate(b, vid, lambda: b.canvas(vid), 300, 60, start=(0.2, 0.4))
                 kernel = b.info(vid)["state"].get("ms")
                 rows[name] = {"latency_ms": [round(x, 1) for x, _ in lat], "latency_sizes": sorted({w for _, w in lat}),

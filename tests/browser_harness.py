@@ -220,8 +220,15 @@ class Browser:
         return self.view(vid).query_selector("canvas")
 
     def control(self, vid, label):
-        """The slider labelled ``label`` in live view ``vid``'s controls (its tab shown first)."""
+        """The slider labelled ``label`` in live view ``vid``'s controls (its tab shown first):
+        the thumb of a glfx knob, or an ipywidgets slider's handle."""
         root = self.view(vid).evaluate_handle("v => v.closest('.glfx-live')")
+        for s in root.query_selector_all(".glfx-knob"):
+            lab = s.query_selector(".glfx-knob-label")
+            if lab is not None and lab.inner_text().strip() == label:
+                if not s.is_visible():
+                    self._show_tab_of(root, s)
+                return s.query_selector(".glfx-knob-thumb")
         for s in root.query_selector_all(".widget-slider, .jupyter-widget-slider, .widget-hslider"):
             lab = s.query_selector(".widget-label")
             if lab is not None and lab.inner_text().strip() == label:
@@ -268,16 +275,18 @@ class Browser:
         p.mouse.up(button=button)
         return t0, t1
 
-    def drag_in_page(self, element, dx, dy=0.0, duration_ms=3000.0, interval_ms=16.0, start=None):
+    def drag_in_page(self, element, dx, dy=0.0, duration_ms=3000.0, interval_ms=16.0, start=None, back=False):
         """Drag like a real mouse: pointer events dispatched by the page itself every
         ``interval_ms`` (a mouse sends 60-125 a second), pressed on ``element`` (its centre, or
         ``start`` = (fx, fy) fractions), moved by ``(dx, dy)`` over ``duration_ms``, released.
         :meth:`drag` goes through playwright, whose every move waits for the browser's round
         trip (about 33 ms a move on an idle page here, 60 ms on a busy one), so its input
-        arrives at 15-30 moves a second whatever the page could draw. Returns the times
-        (performance.now()) at press and release."""
+        arrives at 15-30 moves a second whatever the page could draw. ``back``: move by
+        ``(dx, dy)`` in the first half and back in the second (a slider that must not reach its
+        end, where moving on changes nothing). Returns the times (performance.now()) at press
+        and release."""
         x0, y0 = self._press_point(element, start)
-        return self.page.evaluate("""([el, x0, y0, dx, dy, T, dt]) => new Promise(done => {
+        return self.page.evaluate("""([el, x0, y0, dx, dy, T, dt, back]) => new Promise(done => {
             const opts = (x, y, b) => ({bubbles: true, cancelable: true, composed: true, clientX: x, clientY: y,
                                         pointerId: 1, pointerType: 'mouse', isPrimary: true, button: 0, buttons: b});
             const target = document.elementFromPoint(x0, y0) || el;
@@ -286,7 +295,8 @@ class Browser:
             target.dispatchEvent(new MouseEvent('mousedown', opts(x0, y0, 1)));
             const id = setInterval(() => {
                 const f = Math.min(1, (performance.now() - t0) / T);
-                const x = x0 + dx * f, y = y0 + dy * f;
+                const g = back ? 1 - Math.abs(2 * f - 1) : f;
+                const x = x0 + dx * g, y = y0 + dy * g;
                 const on = document.elementFromPoint(x, y) || target;
                 on.dispatchEvent(new PointerEvent('pointermove', opts(x, y, 1)));
                 on.dispatchEvent(new MouseEvent('mousemove', opts(x, y, 1)));
@@ -298,7 +308,7 @@ class Browser:
                     done([t0, t1]);
                 }
             }, dt);
-        })""", [element, x0, y0, dx, dy, duration_ms, interval_ms])
+        })""", [element, x0, y0, dx, dy, duration_ms, interval_ms, bool(back)])
 
     def frames(self, vid=None):
         return self.page.evaluate("id => (window.__glfx_live || []).filter(f => !id || f.id === id)", vid)

@@ -11,7 +11,7 @@ import pytest
 import glfx
 from glfx import metrics, scenes
 from glfx.live import controls as C
-from glfx.live import encode, orbit
+from glfx.live import encode, orbit, widget
 from glfx.live.session import LiveSession, _fit_predict
 
 pytestmark = pytest.mark.gl
@@ -277,9 +277,35 @@ def test_widget_controls_are_generated_and_disabled_with_reasons():
     w, reason, c = v._widgets["option:refraction"]
     assert not w.disabled and isinstance(w, W.Dropdown)
     assert isinstance(v._widgets["material:0:absorption_color"][0], W.ColorPicker)
-    assert isinstance(v._widgets["material:0:absorption_depth"][0], W.FloatLogSlider)
+    depth = v._widgets["material:0:absorption_depth"][0]
+    assert isinstance(depth, widget.Knob) and depth.log           # a knob on a log scale (anywidget transport)
     v._widgets["option:refraction"][0].value = "two-interface"  # the control re-renders the view
     assert "backfaces[0]" in v.session.last.passes
+
+
+def test_knob_values_are_acknowledged_once_each_and_validated():
+    """A knob's value message is applied and acknowledged (one ack a message, also when nothing
+    renders); a value that is no number is refused with a clear error, the scene unchanged."""
+    v = glfx.live(scenes.glass_sphere(), width=32, height=32, controls=["ior", "peel_layers"])
+    knob = v._widgets["material:0:ior"][0]
+    acks = []
+    knob.send = lambda m: acks.append(m)
+    seq = v.session.seq
+    v._on_knob(knob, {"type": "value", "value": 1.7}, [])
+    assert v.scene.objects[0].material.ior == pytest.approx(1.7) and v.session.seq > seq
+    assert acks == [{"type": "ack"}]
+    seq = v.session.seq
+    v._on_knob(knob, {"type": "value", "value": 1.7}, [])      # the same value: nothing renders, still acked
+    assert v.session.seq == seq and len(acks) == 2
+    v._on_knob(knob, {"type": "value", "value": "1.9"}, [])    # not a number
+    assert len(acks) == 3 and "finite number" in v._readout.value
+    assert v.scene.objects[0].material.ior == pytest.approx(1.7)
+    knob.value = 99.0                                            # clamped to the knob's range
+    assert knob.value == knob.max
+    steps = v._widgets["option:peel_layers"][0]
+    assert steps.integer and steps.value == 4
+    with pytest.raises(Exception, match="finite number"):
+        steps.value = float("nan")
 
 
 def test_snapshot_is_in_the_display_bundle():
@@ -352,23 +378,21 @@ def test_input_on_a_running_event_loop_is_coalesced_into_one_frame():
     assert np.array_equal(v.session.last.image, glfx.render(scene, v.session.last.width, v.session.last.height))
 
 
-def test_the_kernel_keeps_at_most_three_frames_ahead_of_the_front_end():
-    """Once a front end reports the frames it has drawn, a render waits while three sent frames
-    are not drawn yet, and goes on when a "drawn" report arrives (or after a while); the report
-    may ride on a camera message, and the kernel asks for one on every other frame."""
+def test_the_kernel_keeps_a_bounded_number_of_frames_ahead_of_the_front_end():
+    """Once a front end reports the frames it has drawn, a render waits while MAX_IN_FLIGHT sent
+    frames are not drawn yet, and goes on when a "drawn" report arrives (or after a while); the
+    report may ride on a camera message, and the kernel asks for one on every other frame."""
     import asyncio
     from glfx.live import widget as LW
     v = glfx.live(scenes.glass_sphere(), width=32, height=32)
+    assert 2 <= LW.MAX_IN_FLIGHT <= 8
 
     async def run():
         v._on_msg(v._canvas, {"type": "drawn", "seq": v.session.seq}, [])     # a front end is there
-        v._on_control("material:0:ior", 1.3)
-        await asyncio.sleep(0.01)
-        v._on_control("material:0:ior", 1.35)
-        await asyncio.sleep(0.01)
-        v._on_control("material:0:ior", 1.37)
-        await asyncio.sleep(0.01)
-        sent = v.session.seq                                 # three frames out, none drawn
+        for i in range(LW.MAX_IN_FLIGHT):
+            v._on_control("material:0:ior", 1.3 + 0.01 * i)
+            await asyncio.sleep(0.01)
+        sent = v.session.seq                                 # MAX_IN_FLIGHT frames out, none drawn
         v._on_control("material:0:ior", 1.4)
         await asyncio.sleep(0.05)
         held = v.session.seq
@@ -377,7 +401,6 @@ def test_the_kernel_keeps_at_most_three_frames_ahead_of_the_front_end():
         return sent, held, v.session.seq
     sent, held, after = asyncio.run(run())
     assert held == sent and after == sent + 1
-    assert LW.MAX_IN_FLIGHT == 3
     import json
     v._on_msg(v._canvas, {"type": "camera", "orbit": [3, 0], "pan": [0, 0], "wheel": 0, "drawn": after}, [])
     assert v._drawn_seq == after                                              # carried by the camera message

@@ -119,6 +119,31 @@ def test_slider_changes_frame_and_matches(lab):
     assert s > 0.97, f"after the slider: SSIM {s:.4f} against glfx.render (ior {after['state']['materials'][0]['ior']})"
 
 
+def test_knob_keys_flow_control_and_readout(lab):
+    """The ior knob answers the keyboard (End: its maximum), the kernel's value comes back to its
+    readout, and while it is dragged at most two values are unacknowledged at any time."""
+    server, browser, vid, root = lab
+    before = _wait(browser, vid, lambda s: True)
+    thumb = browser.control(vid, "ior")
+    thumb.focus()
+    browser.page.keyboard.press("End")
+    top = float(thumb.evaluate("t => t.closest('.glfx-knob').dataset.max"))
+    after = _wait(browser, vid, lambda s: s["materials"][0]["ior"] > before["state"]["materials"][0]["ior"] + 0.1)
+    ior = after["state"]["materials"][0]["ior"]
+    shown = thumb.evaluate("t => t.closest('.glfx-knob').querySelector('.glfx-knob-readout').textContent")
+    assert float(shown) == pytest.approx(ior, abs=6e-4), f"knob reads {shown}, the kernel holds ior {ior}"
+    assert ior == pytest.approx(top)
+    p = browser.page
+    p.evaluate("() => { window.__glfx_knob_sent = []; window.__glfx_knob_acks = []; }")
+    browser.drag_in_page(browser.control(vid, "ior"), -120, 0, duration_ms=1500, back=True)
+    time.sleep(1.5)                               # the last acknowledgements come back
+    sent, acks = p.evaluate("() => [window.__glfx_knob_sent, window.__glfx_knob_acks]")
+    assert len(sent) >= 5, f"only {len(sent)} values sent in a 1.5 s drag"
+    worst = max(sum(1 for x in sent if x <= t) - sum(1 for a in acks if a <= t) for t in sent)  # an ack is logged before the send it frees
+    assert worst <= 2, f"{worst} knob values were in flight at once (at most 2)"
+    assert len(acks) == len(sent), f"{len(sent)} values sent, {len(acks)} acknowledged"
+
+
 def test_drag_orbits_and_matches(lab):
     server, browser, vid, root = lab
     before = _wait(browser, vid, lambda s: True)

@@ -4,7 +4,7 @@
 // message before (it does so as the frame for it starts to render: the next motion travels
 // while the frame renders, and the kernel coalesces what arrives into one frame, so nothing
 // queues up however slow the rung). The frames drawn are reported (those the kernel asks about, alone or on the
-// next camera message): the kernel keeps at most three frames in flight. The split view's divider moves here, without
+// next camera message): the kernel keeps at most five frames in flight. The split view's divider moves here, without
 // the kernel. Each frame drawn is logged in window.__glfx_live (seq, time, size) for the tests
 // and the latency benchmark.
 

@@ -29,11 +29,14 @@ import asyncio
 import base64
 import html
 import json
+import math
+import time
 import uuid
 import weakref
 from pathlib import Path
 
 import ipywidgets as W
+import numpy as np
 import traitlets as T
 
 from . import controls as C
@@ -49,11 +52,12 @@ REFINE_S = 0.12      # still this long after the last change: render at full qua
 DRAG_REFINE_S = 1.5  # ... while the mouse button is still down on the view
 SLOW_REFINE_S = 0.6  # ... when the next refinement step is predicted to take over 150 ms
 SNAPSHOT_S = 20.0    # still this long after a settled frame: refresh the saved snapshot (it re-creates the view)
-MAX_IN_FLIGHT = 3    # frames sent but not yet drawn by the front end before the kernel waits (as jupyter_rfb's
+MAX_IN_FLIGHT = 5    # frames sent but not yet drawn by the front end before the kernel waits (as jupyter_rfb's
                      # max_buffered_frames): transport and decoding overlap the next render, nothing queues
 ACK_EVERY = 2        # the front end reports drawing every ACK_EVERY-th frame (and every settled one), alone or on
                      # its next camera message: each message it sends costs the page a kernel busy/idle round
 IN_FLIGHT_WAIT_S = 0.5  # ... and how long it waits for a "drawn" before sending anyway (a closed or hidden view)
+IO_YIELD_S = 0.001   # after an acknowledgement, the kernel's IO thread gets this long to send it before the render
 READOUT_S = 0.25     # while moving, the readout (HTML under the view) is refreshed at most this often
 _VIEWS: "weakref.WeakSet" = weakref.WeakSet()
 
@@ -80,8 +84,56 @@ if anywidget is not None:
         orbit = T.Bool(True).tag(sync=True)
         view_id = T.Unicode("").tag(sync=True)
         state = T.Unicode("{}").tag(sync=True)
+
+    class Knob(anywidget.AnyWidget):
+        """A slider for one control (see knob.js): its value travels to the kernel as a custom
+        message, one in flight, acknowledged as the frame for it starts to render (the camera's
+        flow control), instead of an ipywidgets sync, which waits for the kernel's idle after
+        each value. ``min``/``max``/``step`` are exponents when ``log`` (as ``FloatLogSlider``);
+        ``choices`` makes it a selection slider over ordered numbers."""
+        _esm = Path(__file__).with_name("knob.js").read_text()
+        _css = """
+        .glfx-knob { display: flex; align-items: center; width: 320px; height: 28px; gap: 4px;
+                     font-size: var(--jp-widgets-font-size, 13px); color: var(--jp-widgets-label-color, inherit); }
+        .glfx-knob-label { white-space: nowrap; }
+        .glfx-knob-track { position: relative; flex: 1 1 auto; height: 28px; margin: 0 8px; cursor: pointer;
+                           touch-action: none; user-select: none; }
+        .glfx-knob-rail { position: absolute; left: 0; right: 0; top: 12px; height: 4px; border-radius: 2px;
+                          background: var(--jp-layout-color3, #bbb); }
+        .glfx-knob-fill { height: 4px; border-radius: 2px; background: var(--jp-brand-color1, #2196f3); }
+        .glfx-knob-thumb { position: absolute; top: 7px; width: 14px; height: 14px; margin-left: -7px;
+                           border-radius: 50%; background: #fff; border: 1px solid var(--jp-brand-color1, #2196f3);
+                           box-sizing: border-box; outline: none; }
+        .glfx-knob-thumb:focus { box-shadow: 0 0 0 3px rgba(33,150,243,.35); }
+        .glfx-knob-readout { min-width: 52px; text-align: right; font-variant-numeric: tabular-nums; }
+        .glfx-knob-disabled { opacity: .5; }
+        .glfx-knob-disabled .glfx-knob-track { cursor: default; }
+        """
+        value = T.Any(0.0).tag(sync=True)
+        min = T.Float(0.0).tag(sync=True)
+        max = T.Float(1.0).tag(sync=True)
+        step = T.Float(0.01).tag(sync=True)
+        log = T.Bool(False).tag(sync=True)
+        integer = T.Bool(False).tag(sync=True)
+        choices = T.List().tag(sync=True)
+        description = T.Unicode("").tag(sync=True)
+        tooltip = T.Unicode("", allow_none=True).tag(sync=True)
+        readout_format = T.Unicode(".3f").tag(sync=True)
+        disabled = T.Bool(False).tag(sync=True)
+
+        @T.validate("value")
+        def _valid(self, proposal):
+            v = proposal["value"]
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
+                raise T.TraitError(f"the {self.description} knob takes a finite number; got {v!r}")
+            if self.choices:
+                return min(self.choices, key=lambda c: abs(c - v))
+            lo, hi = (10.0 ** self.min, 10.0 ** self.max) if self.log else (self.min, self.max)
+            v = min(hi, max(lo, float(v)))
+            return int(round(v)) if self.integer else v
 else:  # pragma: no cover
     FrameView = None
+    Knob = None
 
 
 class ImageFrame(W.Image):
@@ -162,6 +214,7 @@ class LiveView(W.VBox):
         self._refine_steps = []
         self._wanted = None                 # (quality, refine_after) of input not rendered yet
         self._ack_due = False               # a camera message waits for its acknowledgement
+        self._knob_acks = []                # ... and these knobs' value messages (one entry a message)
         self._render_soon = None            # the event-loop callback that renders it
         self._sent_seq = -1                 # the last frame sent to the front end ...
         self._drawn_seq = None              # ... and the last it reported drawn (None: no front end reports)
@@ -296,11 +349,14 @@ class LiveView(W.VBox):
             if tab == "scene":
                 children.append(W.HTML(f"<b>{html.escape(group)}</b>"))
             for c in items:
-                w = _make_widget(c)
+                w = _make_widget(c, knobs=isinstance(self._canvas, FrameView) if FrameView else False)
                 reason = W.HTML()
                 reason.add_class("glfx-live-reason")
                 self._widgets[c.key] = (w, reason, c)
                 _observe(w, lambda v, key=c.key: self._on_control(key, v))
+                for k in getattr(w, "_glfx_parts", None) or [w]:
+                    if Knob is not None and isinstance(k, Knob):
+                        k.on_msg(self._on_knob)
                 children += [w, reason]
         view = [self._exposure_w] + self._compare_w
         if not self._canvas.orbit and self.session.source.orbit:
@@ -462,6 +518,20 @@ class LiveView(W.VBox):
             s.reset_camera()
             self._update("full")
 
+    def _on_knob(self, knob, content, buffers):
+        """A knob's value (a custom message, see knob.js): set as if synced, acknowledged as the
+        frame for it starts to render (_render_wanted), at once when no frame follows."""
+        if not isinstance(content, dict) or content.get("type") != "value":
+            return
+        self._knob_acks.append(knob)
+        try:
+            knob.value = content.get("value")     # the observer applies it and requests the frame
+        except T.TraitError as e:
+            self._error(e)
+        if self._wanted is None and self._render_soon is None and knob in self._knob_acks:
+            self._knob_acks.remove(knob)          # nothing to render (an echo, a refused value)
+            knob.send({"type": "ack"})
+
     def _on_drawn(self, seq):
         """The front end has drawn frame ``seq``: a frame held back by the window may go."""
         try:
@@ -501,9 +571,17 @@ class LiveView(W.VBox):
                 return
         quality, refine_after = self._wanted
         self._wanted = None
+        acked = self._ack_due or bool(self._knob_acks)
         if self._ack_due:
             self._ack_due = False
             self._canvas.send({"type": "ack"})
+        while self._knob_acks:
+            self._knob_acks.pop().send({"type": "ack"})
+        if acked:
+            # the kernel's IO thread sends the acknowledgement, and the render below holds the GIL
+            # (moderngl's calls keep it): let that thread run first, or the acknowledgement leaves
+            # with the frame and the next input starts its journey only then
+            time.sleep(IO_YIELD_S)
         self._update(quality, refine_after=refine_after)
 
     def _update(self, quality, scale=None, step=False, refine_after=None):
@@ -734,7 +812,33 @@ def _style():
     return {"description_width": "initial"}
 
 
-def _make_widget(c: C.Control):
+def _make_knob(c: C.Control, kind, value, description=None):
+    """A :class:`Knob` for a numeric control (``kind``: the control's kind, or "log" for a part)."""
+    common = dict(description=description or c.label, tooltip=c.doc or None)
+    if kind == "steps":
+        opts = [float(o) if isinstance(o, float) else int(o) for o in c.choices]
+        return Knob(choices=opts, value=value if value in opts else opts[0], readout_format="", **common)
+    if kind == "int":
+        return Knob(min=int(c.low), max=int(c.high), step=1, integer=True, value=int(value), readout_format="",
+                    **common)
+    if kind == "float":
+        return Knob(min=c.low, max=c.high, step=c.step or (c.high - c.low) / 200.0, value=float(value),
+                    readout_format=".3f", **common)
+    lo, hi = C.log_range(c.low, c.high)
+    return Knob(min=lo, max=hi, step=(hi - lo) / 200, log=True, value=max(float(value), c.low),
+                readout_format=".3g", **common)
+
+
+def _make_widget(c: C.Control, knobs=False):
+    """The widget for control ``c``; ``knobs``: numeric controls as :class:`Knob` (the anywidget
+    transport), else ipywidgets sliders."""
+    if knobs and Knob is not None and c.kind in ("steps", "int", "float", "log"):
+        return _make_knob(c, c.kind, c.value)
+    if knobs and Knob is not None and c.kind == "vec3":
+        parts = [_make_knob(c, "log", v, f"{c.label} {ch}") for v, ch in zip(c.value, "rgb")]
+        box = W.VBox(parts)
+        box._glfx_parts = parts
+        return box
     common = dict(description=c.label, style=_style(), tooltip=c.doc or None, layout=W.Layout(width="320px"))
     if c.kind == "choice":
         opts = list(c.choices)
@@ -788,6 +892,18 @@ def _echo(w, old, new):
     if _same(old, new):
         return True
     step = getattr(w, "step", None)
+    if Knob is not None and isinstance(w, Knob):
+        if w.choices or w.integer:
+            return False
+        if w.log:
+            try:
+                return abs(math.log10(float(new)) - math.log10(float(old))) <= step / 2 + 1e-12
+            except (TypeError, ValueError):
+                return False
+        try:
+            return abs(float(new) - float(old)) <= step / 2 + 1e-12
+        except (TypeError, ValueError):
+            return False
     if isinstance(w, W.FloatLogSlider) and step:
         try:
             import math
