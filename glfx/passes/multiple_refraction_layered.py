@@ -76,6 +76,9 @@ STEPS = 128
 """Linear march steps per segment (a segment needs about its screen length / layered_pixels)."""
 REFINE = 6
 """Bisections after the linear march."""
+DEPTH_PREPASS = True
+"""Draw each glass object's depth alone before its surface pass, so that the march runs once per
+pixel (the nearest fragment) and not for every fragment that arrives before its occluder."""
 
 
 def packed_layers(k: int) -> int:
@@ -154,7 +157,7 @@ class LayeredEffect(Effect):
     def params(self, scene, index, obj, opts):
         return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),
                 "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index,
-                "u_layered_objects": object_table(scene)}
+                "u_layered_objects": object_table(scene), "depth_prepass": DEPTH_PREPASS}
 
     def object_passes(self, scene, index, obj, opts):
         k = opts["layered_layers"]
@@ -165,7 +168,8 @@ class LayeredEffect(Effect):
                      f"capture the {len(glass)} glass object(s) in one geometry pass and sort each pixel's {k} "
                      f"nearest surfaces into layers (normal, object, signed eye distance) for the layered "
                      f"march{unseen}",
-                     params={"layers": k, "objects": tuple(glass), "table": object_table(scene)},
+                     params={"layers": k, "objects": tuple(glass), "table": object_table(scene),
+                             "nested": nested(scene)},
                      writes=("glass-layers",))]
 
 
@@ -216,9 +220,11 @@ def run_glass_layers(frame, p):
     context.shader_barrier(ctx)
     table = p.params["table"]
     resolve = shaderlib.compute(ctx, "programs/layered_resolve.comp",
-                                defines={"LAYERED_LAYERS": k, "LAYERED_ROWS": len(table)})
+                                defines={"LAYERED_LAYERS": k, "LAYERED_ROWS": len(table),
+                                         "LAYERED_NESTED": p.params["nested"] or None})
     resolve["u_size"].value = (w, h)
-    resolve["u_layered_objects"].write(np.ascontiguousarray(table, np.float32).tobytes())
+    if "u_layered_objects" in resolve:         # only the media (LAYERED_NESTED) read it
+        resolve["u_layered_objects"].write(np.ascontiguousarray(table, np.float32).tobytes())
     b["layers"].bind_to_image(0, read=False, write=True)
     resolve.run((w + 7) // 8, (h + 7) // 8)
     context.shader_barrier(ctx)

@@ -77,7 +77,17 @@ def run_surface(frame, p):
     mirrored = np.linalg.det(frame.scene.objects[p.object].transform[:3, :3]) < 0
     ctx.front_face = "cw" if mirrored else "ccw"
     try:
+        if p.params.get("depth_prepass"):
+            depth = frame.program("programs/surface.vert", "programs/depth_only.frag")
+            frame.set_uniforms(depth, **object_uniforms(frame, p.object))
+            color["fbo"].color_mask = (False, False, False, False)
+            try:
+                gm.vao(ctx, depth).render(ctx.TRIANGLES)
+            finally:
+                color["fbo"].color_mask = (True, True, True, True)
+            ctx.depth_func = "<="
         gm.vao(ctx, prog).render(ctx.TRIANGLES)
     finally:
         ctx.front_face = "ccw"
+        ctx.depth_func = "<"
         ctx.disable(ctx.DEPTH_TEST)

@@ -233,8 +233,7 @@ vec3 layered_paths(vec3 X, vec3 D, int medium, vec3 w, inout float path, out vec
         }
         if (h.kind != LAYERED_CROSSED) {
             if (h.kind == LAYERED_LOST) g_refraction_coverage = 0.0;
-            D_out = D;
-            return color + w * layered_environment(D);
+            break;
         }
         vec3 X_hit = X + 0.5 * (h.s_before + h.s_after) * D;
         vec4 layer = layered_normal(X_hit, h, 3.0 * distance(X_hit, u_eye) * 2.0 * u_tan_half_fov / u_resolution.y);
@@ -246,18 +245,24 @@ vec3 layered_paths(vec3 X, vec3 D, int medium, vec3 w, inout float path, out vec
         bool total_internal_reflection = dot(t, t) == 0.0;
         float R = total_internal_reflection ? 1.0 : fresnel(clamp(-dot(N, D), 0.0, 1.0), n1, n2);
         vec3 r = reflect(D, N);
+        // the weaker branch goes to the environment: one lookup after the branch, not one in each
+        // (where neighbouring pixels take different branches, llvmpipe runs both sides)
+        vec3 weak_d, weak_w;
         if (R >= 0.5) {                                 // reflection stronger: stay on this side
-            if (!total_internal_reflection) color += w * (1.0 - R) * layered_environment(normalize(t));
+            weak_d = total_internal_reflection ? r : normalize(t);
+            weak_w = total_internal_reflection ? vec3(0.0) : w * (1.0 - R);
             X += h.s_before * D;
             D = r;
             w *= R;
         } else {                                        // transmission stronger: cross
-            color += w * R * layered_environment(r);
+            weak_d = r;
+            weak_w = w * R;
             X += h.s_after * D;
             D = normalize(t);
             w *= 1.0 - R;
             medium = h.medium;
         }
+        color += weak_w * layered_environment(weak_d);
     }
     D_out = D;
     return color + w * layered_environment(D);

@@ -7,7 +7,8 @@
 // m % 4 of layer K + ceil(K / 4) + m / 4 = the rank of the medium after the first m layers (m = 0:
 // around the eye), -1 for the scene's air. Walking the layers from the eye, a front face enters
 // its object's medium and a back face leaves it; an object whose first surface is a back face
-// holds the eye. The medium is the highest rank held (an object inside another wins).
+// holds the eye. The medium is the highest rank held (an object inside another wins). Only with
+// LAYERED_NESTED (the march reads the media only then: glfx/passes/multiple_refraction_layered.py).
 layout(local_size_x = 8, local_size_y = 8) in;
 #ifndef LAYERED_LAYERS
 #error "LAYERED_LAYERS must be defined"
@@ -59,12 +60,15 @@ void main() {
         data[j] = d;
         n = min(n + 1, LAYERED_LAYERS);
     }
-    for (int k = 0; k < LAYERED_LAYERS; ++k) imageStore(u_layers_image, ivec3(p, k), data[k]);
+    // layers past a pixel's n are never read (the march reads the normal of a layer it found in
+    // the distances), so they are not written
+    for (int k = 0; k < n; ++k) imageStore(u_layers_image, ivec3(p, k), data[k]);
     for (int j = 0; j < (LAYERED_LAYERS + 3) / 4; ++j) {
         vec4 quad = vec4(0.0);
         for (int i = 0; i < 4 && 4 * j + i < LAYERED_LAYERS; ++i) quad[i] = c[4 * j + i];
         imageStore(u_layers_image, ivec3(p, LAYERED_LAYERS + j), quad);
     }
+#ifdef LAYERED_NESTED
     uvec2 held = uvec2(0u), seen = uvec2(0u);
     for (int k = 0; k < n; ++k) {
         uvec2 bit = layered_rank_bit(int(u_layered_objects[2 * int(data[k].w + 0.5)].y));
@@ -86,4 +90,5 @@ void main() {
         for (int i = 0; i < 4 && 4 * j + i <= LAYERED_LAYERS; ++i) quad[i] = media[4 * j + i];
         imageStore(u_layers_image, ivec3(p, base + j), quad);
     }
+#endif
 }

@@ -9,6 +9,7 @@ uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 out vec3 v_world;
 out vec3 v_normal;
+invariant gl_Position;     // the same depth in the depth-only pre-pass (programs/depth_only.frag)
 #if defined(SHADING_VERTEX)
 #include "surface/vertex_shading.glsl"
 #endif
