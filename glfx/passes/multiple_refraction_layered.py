@@ -76,14 +76,50 @@ STEPS = 128
 """Linear march steps per segment (a segment needs about its screen length / layered_pixels)."""
 REFINE = 6
 """Bisections after the linear march."""
+CULL_BACK = True
+"""Cull the back faces of a glass object's surface pass where :func:`culled` allows."""
 DEPTH_PREPASS = True
-"""Draw each glass object's depth alone before its surface pass, so that the march runs once per
-pixel (the nearest fragment) and not for every fragment that arrives before its occluder."""
+"""Elsewhere draw the object's depth alone before its surface pass, so that the march runs once per
+pixel (the nearest fragment), not for every fragment that arrives before its occluder."""
+
+
+def culled(scene, index) -> bool:
+    """Whether object ``index``'s back faces may be culled in its surface pass: the march follows
+    every surface behind the nearest, so the pass shades only the nearest, which for a closed
+    (watertight) mesh with the eye outside its bounding box is never a back face."""
+    o = scene.objects[index]
+    lo, hi = world_box(o)
+    eye = np.asarray(scene.camera.eye, np.float64)
+    return bool(o.mesh.is_watertight) and not bool(np.all((eye >= lo) & (eye <= hi)))
+
+
+def _nearest_only(scene, index) -> dict:
+    """How the surface pass shades only each pixel's nearest fragment of the object (the march sees
+    the rest): back faces culled where :func:`culled` allows (measured faster than a pre-pass:
+    sphere_capsule 52 against 62 ms), else a depth-only pre-pass (knot, not culled: 161 against 174 ms)."""
+    cull = CULL_BACK and culled(scene, index)
+    return {"cull_back": cull, "depth_prepass": DEPTH_PREPASS and not cull}
 
 
 def packed_layers(k: int) -> int:
     """Texture-array layers holding the K signed distances, four per texel."""
     return (int(k) + 3) // 4
+
+
+_BOXES: dict = {}
+
+
+def world_box(obj) -> tuple:
+    """``obj.bounds()`` (the world box of its transformed vertices), remembered by the mesh's
+    content hash (trimesh's, which follows in-place edits) and the transform: the planner asks for
+    it several times a frame, and at 20-40 k triangles each costs about 1.5 ms."""
+    key = (hash(obj.mesh), np.asarray(obj.transform, np.float64).tobytes())
+    box = _BOXES.get(key)
+    if box is None:
+        if len(_BOXES) > 256:
+            _BOXES.clear()
+        box = _BOXES[key] = tuple(np.array(b, copy=True) for b in obj.bounds())
+    return box
 
 
 def glass_objects(scene) -> list:
@@ -113,7 +149,7 @@ def nested(scene) -> bool:
     glass = glass_objects(scene)
     if any(scene.container(i) is not None for i in glass):
         return True
-    boxes = [scene.objects[i].bounds() for i in glass]
+    boxes = [world_box(scene.objects[i]) for i in glass]
     return any(np.all(boxes[a][0] <= boxes[b][1]) and np.all(boxes[b][0] <= boxes[a][1])
                for a in range(len(boxes)) for b in range(a))
 
@@ -157,7 +193,7 @@ class LayeredEffect(Effect):
     def params(self, scene, index, obj, opts):
         return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),
                 "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index,
-                "u_layered_objects": object_table(scene), "depth_prepass": DEPTH_PREPASS}
+                "u_layered_objects": object_table(scene), **_nearest_only(scene, index)}
 
     def object_passes(self, scene, index, obj, opts):
         k = opts["layered_layers"]

@@ -76,6 +76,8 @@ def run_surface(frame, p):
     # a mirroring transform reverses the winding: keep gl_FrontFacing meaning "outside"
     mirrored = np.linalg.det(frame.scene.objects[p.object].transform[:3, :3]) < 0
     ctx.front_face = "cw" if mirrored else "ccw"
+    if p.params.get("cull_back"):
+        ctx.enable(ctx.CULL_FACE)
     try:
         if p.params.get("depth_prepass"):
             depth = frame.program("programs/surface.vert", "programs/depth_only.frag")
@@ -90,4 +92,4 @@ def run_surface(frame, p):
     finally:
         ctx.front_face = "ccw"
         ctx.depth_func = "<"
-        ctx.disable(ctx.DEPTH_TEST)
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)
