@@ -148,6 +148,11 @@ LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
     int below;
     float cb, ca;
     layered_bracket(px, r, below, cb, ca);
+    // the samples at lo and hi (texel, eye distance, bracket), kept for the crossing below
+    ivec2 p0 = px, p1 = px;
+    float r0 = r, r1 = r, cb0 = cb, ca0 = ca, cb1 = cb, ca1 = ca;
+    int b0 = below, b1 = below;
+    bool on1 = true;
     for (int k = 0; k < LAYERED_STEPS; ++k) {
         bool away = dot(D, X + s * D - u_eye) >= 0.0;
         float gap = away ? (ca != 0.0 ? abs(ca) - r : 1e30) : (below >= 0 ? r - abs(cb) : r);
@@ -157,31 +162,30 @@ LayeredHit layered_march(vec3 X, vec3 D, int medium, float s_max) {
         layered_bracket(px, r, below, cb, ca);
         if (layered_changed(px, below, cb, medium)) { hi = s; break; }
         lo = s;
+        p0 = px; r0 = r; b0 = below; cb0 = cb; ca0 = ca;
     }
     h.s_before = lo;
     if (hi < 0.0) return h;
+    p1 = px; r1 = r; b1 = below; cb1 = cb; ca1 = ca;
     for (int j = 0; j < LAYERED_REFINE; ++j) {
         float mid = 0.5 * (lo + hi);
-        bool same = layered_pixel(X + mid * D, px, r);
-        if (same) {
+        bool on = layered_pixel(X + mid * D, px, r), same = on;
+        if (on) {
             layered_bracket(px, r, below, cb, ca);
             same = !layered_changed(px, below, cb, medium);
         }
-        if (same) lo = mid; else hi = mid;
+        if (same) { lo = mid; p0 = px; r0 = r; b0 = below; cb0 = cb; ca0 = ca; }
+        else { hi = mid; on1 = on; p1 = px; r1 = r; b1 = below; cb1 = cb; ca1 = ca; }
     }
-    // the crossed surface: the layer nearest the ray's eye distance, at the two samples' texels
-    int l0, l1;
-    ivec2 p0, p1;
-    float r0, r1;
-    bool on0 = layered_pixel(X + lo * D, p0, r0), on1 = layered_pixel(X + hi * D, p1, r1);
-    float d0 = on0 ? layered_candidate(p0, r0, l0) : 1e30;
-    float d1 = on1 ? layered_candidate(p1, r1, l1) : 1e30;
+    // the crossed surface: the layer nearest the ray's eye distance among the pair about it at the
+    // two samples' texels (as layered_candidate, from the brackets the march already read)
+    float db0 = b0 >= 0 ? r0 - abs(cb0) : 1e30, da0 = ca0 != 0.0 ? abs(ca0) - r0 : 1e30;
+    float db1 = b1 >= 0 ? r1 - abs(cb1) : 1e30, da1 = ca1 != 0.0 ? abs(ca1) - r1 : 1e30;
+    float d0 = min(db0, da0), d1 = on1 ? min(db1, da1) : 1e30;
+    int l0 = db0 <= da0 ? b0 : b0 + 1, l1 = db1 <= da1 ? b1 : b1 + 1;
     if (min(d0, d1) >= 1e30) return h;
 #ifdef LAYERED_NESTED
-    if (on1) {
-        layered_bracket(p1, r1, below, cb, ca);
-        h.medium = layered_medium(p1, below);
-    }
+    if (on1) h.medium = layered_medium(p1, b1);
     if (h.medium == medium) return h;
 #else
     h.medium = medium >= 0 ? -1 : LAYERED_ENTER_HIT;     // leave into air, or enter the object hit
