@@ -9,25 +9,15 @@
 // is let go and nothing is in flight.
 
 function render({ model, el }) {
-  const root = document.createElement("div");
-  root.className = "glfx-knob";
-  const label = document.createElement("span");
-  label.className = "glfx-knob-label";
-  const track = document.createElement("div");
-  track.className = "glfx-knob-track";
-  const rail = document.createElement("div");
-  rail.className = "glfx-knob-rail";
-  const fill = document.createElement("div");
-  fill.className = "glfx-knob-fill";
-  const thumb = document.createElement("div");
-  thumb.className = "glfx-knob-thumb";
+  const make = (tag, cls) => { const e = document.createElement(tag); e.className = cls; return e; };
+  const root = make("div", "glfx-knob"), label = make("span", "glfx-knob-label");
+  const track = make("div", "glfx-knob-track"), rail = make("div", "glfx-knob-rail");
+  const fill = make("div", "glfx-knob-fill"), thumb = make("div", "glfx-knob-thumb");
+  const readout = make("span", "glfx-knob-readout");
   thumb.tabIndex = 0;
   thumb.setAttribute("role", "slider");
-  const readout = document.createElement("span");
-  readout.className = "glfx-knob-readout";
   rail.appendChild(fill);
-  track.appendChild(rail);
-  track.appendChild(thumb);
+  track.append(rail, thumb);
   root.append(label, track, readout);
   el.appendChild(root);
 
