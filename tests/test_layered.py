@@ -167,3 +167,44 @@ def test_nested_media_scenes_against_traced(gl, name):
     if name == "glass_of_wine":      # the wine's red comes through: red over green as traced, not clear glass
         red = lambda img: float(img[..., 0].sum() / img[..., 1].sum())       # noqa: E731
         assert abs(red(got) - red(ref)) < 0.25 * abs(red(ref) - red(single)), (red(got), red(ref), red(single))
+
+
+def test_nearest_fragment_only_keeps_the_image(gl, monkeypatch):
+    """The surface pass shades only each pixel's nearest fragment (back faces culled for a closed mesh
+    seen from outside, else a depth pre-pass): the image equals shading every fragment that arrives."""
+    from glfx.passes import multiple_refraction_layered as lm
+    scene = scenes.knot(triangles=4800)
+    plan = glfx.plan(scene, refraction="layered", **BASE)
+    surface = plan.find("surface")[0]
+    assert surface.params["cull_back"] and not surface.params["depth_prepass"]
+    culled = glfx.render(scene, 96, 72, refraction="layered", **BASE)
+    monkeypatch.setattr(lm, "CULL_BACK", False)
+    assert glfx.plan(scene, refraction="layered", **BASE).find("surface")[0].params["depth_prepass"]
+    prepass = glfx.render(scene, 96, 72, refraction="layered", **BASE)
+    monkeypatch.setattr(lm, "DEPTH_PREPASS", False)
+    every = glfx.render(scene, 96, 72, refraction="layered", **BASE)
+    assert every.std() > 0.01
+    for img in (culled, prepass):       # equal but where two fragments tie in depth
+        assert np.mean(np.abs(img - every) > 1e-4) < 0.002 and metrics.ssim(img, every) > 0.999
+
+
+def test_back_faces_kept_where_they_can_be_nearest(gl):
+    """A camera inside the object's box, or a mesh that is not closed, keeps its back faces."""
+    from glfx.passes.multiple_refraction_layered import culled
+    inside = sphere_scene(eye=(0.0, 0.0, 0.3), fov=90.0)
+    assert not culled(inside, 0) and culled(sphere_scene(), 0)
+    open_mesh = glfx.meshes.sphere(0.5, 2).copy()
+    open_mesh.update_faces(np.arange(len(open_mesh.faces)) > 3)     # a hole
+    scene = glfx.Scene(camera=glfx.Camera(eye=(0.0, 0.0, 3.0)), objects=[glfx.Object(open_mesh, glfx.Glass())])
+    assert not culled(scene, 0)
+
+
+def test_world_box_follows_edits():
+    """The remembered world boxes follow a new transform and an in-place edit of the mesh."""
+    from glfx.passes.multiple_refraction_layered import world_box
+    obj = glfx.Object(glfx.meshes.sphere(0.5, 2).copy(), glfx.Glass())     # a copy: edited below
+    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))
+    obj.transform = np.diag([2.0, 1.0, 1.0, 1.0]) @ obj.transform
+    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))
+    obj.mesh.vertices[0] += 3.0
+    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))

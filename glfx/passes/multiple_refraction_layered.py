@@ -53,7 +53,17 @@ layered 4 layers, 4 px steps, 4 interfaces SSIM 0.989 in 192 ms wall, 0.093 of t
 2067 ms (``trace_depth="auto"`` = 16 here; four runs: 0.065-0.101, benchmarks/bench_sphere_capsule.md);
 the default 8 layers, 2 px 0.989 in 294 ms; single interface 0.888 in 218 ms (its two cubes).
 
-On the knot that is 8.0x the single interface's wall time and 9.1x its CPU time (876 / 96 ms),
+Issue 13/15 (2026-12-24), without changing the image: the surface pass shades each pixel's nearest
+fragment only (back faces culled for a closed mesh seen from outside, else a depth pre-pass), the
+march looks the weaker branch's environment up once per interface (it was once in each side of a
+branch that neighbouring pixels take differently, and llvmpipe runs both), the crossing reuses the
+brackets it read, the resolve writes only the layers a pixel has (the media only for nested
+scenes), and the planner's world boxes are remembered. Interleaved against the tree before, 320x240
+(the exact command and figures: the commit messages): sphere_capsule 2 layers / 8 px / 2
+interfaces 0.073 -> 0.061 of the traced mode's time, 4 / 8 / 4 0.093 -> 0.070; knot 4 / 8 / 4
+6.1 -> 4.5 single-interface frames (SSIM 0.9815), the default 8 / 2 / 8 8.2 -> 6.3.
+
+Before that, on the knot that is 8.0x the single interface's wall time and 9.1x its CPU time (876 / 96 ms),
 1.2x Davis & Wyman's, and a tenth of traced depth 4 (0.995, 22.7 s): the goal of five single
 frames is not met on llvmpipe. ``layered_depth=4, layered_pixels=4`` keeps 0.981 at 700 ms CPU.
 """
