@@ -257,8 +257,18 @@ class Object:
         return v @ self.transform[:3, :3].T + self.transform[:3, 3]
 
     def bounds(self):
-        v = self.world_vertices()
-        return v.min(0), v.max(0)
+        """World box (lo, hi) of the transformed vertices; remembered by the mesh's content hash
+        (trimesh's, which follows in-place edits) and the transform: a frame asks for it several
+        times (planner, clip planes), and at 20-40 k triangles each costs about 1.5 ms."""
+        t = self.transform
+        key = (hash(self.mesh), t.tobytes()) if isinstance(t, np.ndarray) and t.dtype == np.float64 else None
+        box = self.__dict__.get("_bounds")
+        if key is None or box is None or box[0] != key:
+            v = self.world_vertices()
+            box = (key, v.min(0), v.max(0))
+            if key is not None:
+                self.__dict__["_bounds"] = box
+        return box[1].copy(), box[2].copy()
 
     def centre(self) -> np.ndarray:
         lo, hi = self.bounds()

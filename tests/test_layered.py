@@ -197,14 +197,3 @@ def test_back_faces_kept_where_they_can_be_nearest(gl):
     open_mesh.update_faces(np.arange(len(open_mesh.faces)) > 3)     # a hole
     scene = glfx.Scene(camera=glfx.Camera(eye=(0.0, 0.0, 3.0)), objects=[glfx.Object(open_mesh, glfx.Glass())])
     assert not culled(scene, 0)
-
-
-def test_world_box_follows_edits():
-    """The remembered world boxes follow a new transform and an in-place edit of the mesh."""
-    from glfx.passes.multiple_refraction_layered import world_box
-    obj = glfx.Object(glfx.meshes.sphere(0.5, 2).copy(), glfx.Glass())     # a copy: edited below
-    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))
-    obj.transform = np.diag([2.0, 1.0, 1.0, 1.0]) @ obj.transform
-    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))
-    obj.mesh.vertices[0] += 3.0
-    assert all(np.array_equal(a, b) for a, b in zip(world_box(obj), obj.bounds()))

@@ -39,3 +39,19 @@ def test_wine_mesh_fills_the_bowl_into_its_wall():
     assert hi[0] < g.bounds[1][0] and lo[1] > 0.0 and hi[1] < 1.0     # within the bowl, below the rim
     with pytest.raises(ValueError, match="fill"):
         meshes.wine(fill=1.0)
+
+
+def test_object_bounds_follow_edits():
+    """Object.bounds is remembered, and follows a new transform and an in-place edit of the mesh."""
+    def exact(o):
+        v = o.world_vertices()
+        return v.min(0), v.max(0)
+
+    obj = glfx.Object(glfx.meshes.sphere(0.5, 2).copy(), glfx.Glass())      # a copy: edited below
+    for edit in (lambda: None, lambda: setattr(obj, "transform", np.diag([2.0, 1.0, 1.0, 1.0]) @ obj.transform),
+                 lambda: obj.mesh.vertices.__setitem__(0, obj.mesh.vertices[0] + 3.0)):
+        edit()
+        got = obj.bounds()
+        assert all(np.array_equal(a, b) for a, b in zip(got, exact(obj)))
+        got[0][:] = 99.0                                   # a caller's copy: the remembered box is kept
+        assert all(np.array_equal(a, b) for a, b in zip(obj.bounds(), exact(obj)))

@@ -58,7 +58,7 @@ fragment only (back faces culled for a closed mesh seen from outside, else a dep
 march looks the weaker branch's environment up once per interface (it was once in each side of a
 branch that neighbouring pixels take differently, and llvmpipe runs both), the crossing reuses the
 brackets it read, the resolve writes only the layers a pixel has (the media only for nested
-scenes), and the planner's world boxes are remembered. Interleaved against the tree before, 320x240
+scenes), and an object's world box is remembered (:meth:`glfx.Object.bounds`). Interleaved against the tree before, 320x240
 (the exact command and figures: the commit messages): sphere_capsule 2 layers / 8 px / 2
 interfaces 0.073 -> 0.061 of the traced mode's time, 4 / 8 / 4 0.093 -> 0.070; knot 4 / 8 / 4
 6.1 -> 4.5 single-interface frames (SSIM 0.9815), the default 8 / 2 / 8 8.2 -> 6.3.
@@ -98,7 +98,7 @@ def culled(scene, index) -> bool:
     every surface behind the nearest, so the pass shades only the nearest, which for a closed
     (watertight) mesh with the eye outside its bounding box is never a back face."""
     o = scene.objects[index]
-    lo, hi = world_box(o)
+    lo, hi = o.bounds()
     eye = np.asarray(scene.camera.eye, np.float64)
     return bool(o.mesh.is_watertight) and not bool(np.all((eye >= lo) & (eye <= hi)))
 
@@ -114,22 +114,6 @@ def _nearest_only(scene, index) -> dict:
 def packed_layers(k: int) -> int:
     """Texture-array layers holding the K signed distances, four per texel."""
     return (int(k) + 3) // 4
-
-
-_BOXES: dict = {}
-
-
-def world_box(obj) -> tuple:
-    """``obj.bounds()`` (the world box of its transformed vertices), remembered by the mesh's
-    content hash (trimesh's, which follows in-place edits) and the transform: the planner asks for
-    it several times a frame, and at 20-40 k triangles each costs about 1.5 ms."""
-    key = (hash(obj.mesh), np.asarray(obj.transform, np.float64).tobytes())
-    box = _BOXES.get(key)
-    if box is None:
-        if len(_BOXES) > 256:
-            _BOXES.clear()
-        box = _BOXES[key] = tuple(np.array(b, copy=True) for b in obj.bounds())
-    return box
 
 
 def glass_objects(scene) -> list:
@@ -159,7 +143,7 @@ def nested(scene) -> bool:
     glass = glass_objects(scene)
     if any(scene.container(i) is not None for i in glass):
         return True
-    boxes = [world_box(scene.objects[i]) for i in glass]
+    boxes = [scene.objects[i].bounds() for i in glass]
     return any(np.all(boxes[a][0] <= boxes[b][1]) and np.all(boxes[b][0] <= boxes[a][1])
                for a in range(len(boxes)) for b in range(a))
 
