@@ -525,19 +525,35 @@ def _mtime(path: str) -> int:
 
 
 def compute(ctx, name: str, defines=None):
-    """Compile (or fetch from the cache) the compute shader in stage file ``name``."""
-    stage = expand(name, defines)
-    key = hashlib.sha1(b"compute\0" + stage.text.encode()).hexdigest()
+    """Compile (or fetch from the cache) the compute shader in stage file ``name``.
+
+    A repeated request skips the expansion too, as :func:`program` (about 1.4 ms a frame for the
+    layered mode's resolve pass)."""
+    try:
+        req = (id(ctx), str(SHADER_ROOT), "compute", name, tuple(sorted((defines or {}).items())),
+               tuple(sorted((k, hash(v)) for k, v in _overrides.items())))
+        hash(req)
+    except TypeError:  # an unhashable define value: no shortcut
+        req = None
     with context.use(ctx):
+        hit = _requests.get(req) if req is not None else None
+        if hit is not None and all(_mtime(f) == t for f, t in hit[0]):
+            prog = _lookup(ctx, hit[2])
+            if prog is hit[1]:
+                return prog
+        stage = expand(name, defines)
+        key = hashlib.sha1(b"compute\0" + stage.text.encode()).hexdigest()
         prog = _lookup(ctx, key)
-        if prog is not None:
-            return prog
-        try:
-            prog = ctx.compute_shader(stage.text)
-        except Exception as e:  # noqa: BLE001
-            raise _shader_error("compute_shader\n" + str(e), {"compute": stage}) from None
-        stats["compiled"] += 1
-        _store(ctx, key, prog)
+        if prog is None:
+            try:
+                prog = ctx.compute_shader(stage.text)
+            except Exception as e:  # noqa: BLE001
+                raise _shader_error("compute_shader\n" + str(e), {"compute": stage}) from None
+            stats["compiled"] += 1
+            _store(ctx, key, prog)
+        if req is not None:
+            files = {str(SHADER_ROOT / c) for c in stage.chunks if c not in _overrides}
+            _requests[req] = (tuple((f, _mtime(f)) for f in sorted(files) if os.path.isfile(f)), prog, key)
         return prog
 
 

@@ -202,3 +202,22 @@ def test_every_shipped_stage_expands():
     for n in stages:
         e = shaderlib.expand(n)
         assert re.match(r"\s*#\s*version", e.text)
+
+
+def test_compute_request_is_remembered_until_a_chunk_changes(chunks, gl, monkeypatch):
+    """A repeated compute() request returns the same program without expanding again, and a chunk
+    edited on disk (a new mtime) gives the new program."""
+    import os
+    comp = "programs/test.comp"
+    body = ("#version 430 core\nlayout(local_size_x = 1) in;\n#include \"k.glsl\"\n"
+            "layout(std430, binding = 0) buffer B { float b[]; };\nvoid main() { b[0] = K; }\n")
+    root = chunks({"k.glsl": "const float K = 1.0;\n", comp: body})
+    a = shaderlib.compute(gl, comp, defines={"X": 1})
+    calls = []
+    real = shaderlib.expand
+    monkeypatch.setattr(shaderlib, "expand", lambda *x, **k: calls.append(x) or real(*x, **k))
+    assert shaderlib.compute(gl, comp, defines={"X": 1}) is a and not calls
+    (root / "k.glsl").write_text("const float K = 2.0;\n")
+    st = os.stat(root / "k.glsl")
+    os.utime(root / "k.glsl", ns=(st.st_atime_ns, st.st_mtime_ns + 10 ** 9))
+    assert shaderlib.compute(gl, comp, defines={"X": 1}) is not a and calls
