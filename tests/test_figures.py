@@ -289,3 +289,23 @@ def test_exact_and_schlick_differ_in_a_ring_not_at_the_centre(gl):
     assert diff[centre].max() < 1e-3                              # measured 2e-4
     assert np.median(diff[ring]) > 5e-3 and np.percentile(diff[ring], 95) > 0.02    # 0.008, > 0.03
     assert diff[disc <= 0].max() == 0.0                           # the background is the same
+
+
+def test_convex_assumption_is_projector_sized_and_shows_its_claim(gl):
+    """Issue 12: every panel of convex_assumption is drawn at >= 300 px a side (the staircase of the
+    two-pass map reads), the PNG is >= 512 px on its long side, nothing overlaps, and the claim
+    holds: the two-pass map is far thicker than the exact one somewhere in the cup."""
+    from glfx.figures.thickness import convex_assumption
+    fig = convex_assumption()
+    assert figure_layout.problems(fig) == []
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    panels = [ax for ax in fig.axes if ax.images]
+    assert len(panels) == 4
+    for ax in panels:
+        bb = ax.get_window_extent(r)
+        assert min(bb.width, bb.height) * 100 / fig.dpi >= 300, (ax.get_title(), bb)
+    assert max(fig.get_size_inches()) * 100 >= 512
+    two, exact = (np.asarray(ax.images[0].get_array(), float) for ax in panels[:2])
+    assert (two - exact).max() > 0.5 * two.max()
+    plt.close(fig)

@@ -13,6 +13,8 @@ from ..passes.thickness import thickness_map
 from ..tour import figure
 
 LESSON = "05_transmittance"
+#: Pixels per side of each convex_assumption panel (drawn at that size: legible on a projector).
+CONVEX_SIZE = 320
 
 
 def _imshow(ax, img, title, cmap="magma", vmax=None):
@@ -72,17 +74,21 @@ def peeled_layers():
                 "layers or the k-buffer) matches the ray-cast thickness to 2e-5.", order=40)
 def convex_assumption():
     import matplotlib.pyplot as plt
+    from .common import DPI
+    n = CONVEX_SIZE
     scene = ladder_scene()
-    two = thickness_map(scene, 0, 96, 96, "two-pass", with_layers=False).thickness
-    exact = thickness_map(scene, 0, 96, 96, "additive", with_layers=False).thickness
+    two = thickness_map(scene, 0, n, n, "two-pass", with_layers=False).thickness
+    exact = thickness_map(scene, 0, n, n, "additive", with_layers=False).thickness
     vmax = float(two.max())
-    fig, axes = plt.subplots(2, 2, figsize=(6.8, 6.6), layout="constrained")
-    _imshow(axes[0, 0], two, "two-pass thickness", vmax=vmax)
+    side = n / DPI                      # each panel at its own resolution: the staircase reads
+    fig, axes = plt.subplots(2, 2, figsize=(2 * side + 1.3, 2 * side + 0.9), layout="constrained")
+    fig.suptitle("The wine glass from above: two passes count the air in the cup as glass", fontsize=10)
+    _imshow(axes[0, 0], two, "two-pass thickness (back - front)", vmax=vmax)
     im = _imshow(axes[0, 1], exact, "additive thickness (exact)", vmax=vmax)
-    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.85, label="d (world units)")
+    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.85, label="thickness d (world units)")
     for ax, mode in zip(axes[1], ("two-pass", "additive")):
-        img = render(scene, 96, 96, thickness=mode, samples=2)
-        ax.imshow(np.clip(img, 0.0, 1.0) ** (1 / 2.2))
+        img = render(scene, n, n, thickness=mode, samples=2)
+        ax.imshow(np.clip(img, 0.0, 1.0) ** (1 / 2.2), interpolation="antialiased")
         ax.set_title(f"rendered, thickness={mode!r}", fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])
