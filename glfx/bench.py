@@ -300,15 +300,22 @@ def pareto_front(rows) -> list:
 
 def _place_labels(ax, points, names, fontsize=7):
     """Label each point where its text box overlaps no other label and stays inside the axes: the
-    first free place among offsets around it, at growing distance (a leader line when far)."""
+    first free place among offsets around it, at growing distance (a leader line when far).
+
+    Returns ``(ok, texts)``: ``ok`` is False when some label found no free place (it is drawn at
+    its point anyway, so it may overlap); ``texts`` are the annotations drawn."""
+    from matplotlib.transforms import Bbox
     fig = ax.figure
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     inside = ax.get_window_extent(renderer)
     leg = ax.get_legend()
     placed = [leg.get_window_extent(renderer)] if leg is not None else []
+    r = 0.5 * 6.0 * fig.dpi / 72.0 + 1.0         # the markers (6 pt) are obstacles too: no label hides one
+    placed += [Bbox([[px - r, py - r], [px + r, py + r]]) for px, py in ax.transData.transform(np.asarray(points, float))]
     dirs = [(1, 1), (1, -1), (-1, 1), (-1, -1), (1, 0), (-1, 0), (0, 1), (0, -1),
             (1, 2), (1, -2), (-1, 2), (-1, -2), (0.3, 2), (0.3, -2)]
+    ok, texts = True, []
     for (x, y), name in sorted(zip(points, names), key=lambda t: t[0][0]):
         chosen = None
         for dist in (4, 10, 18, 28, 40, 55, 75, 100, 130, 165):
@@ -327,9 +334,32 @@ def _place_labels(ax, points, names, fontsize=7):
             if chosen is not None:
                 break
         if chosen is None:      # no free place: the nearest one, drawn anyway
+            ok = False
             t = ax.annotate(name, (x, y), xytext=(4, 4), textcoords="offset points", fontsize=fontsize)
             chosen = t.get_window_extent(renderer)
+        texts.append(t)
         placed.append(chosen)
+    return ok, texts
+
+
+#: Characters per line of a panel's numbered key (7 pt text under a 6 inch panel, from its left edge).
+KEY_WIDTH = 84
+
+
+def panel_labels(rs, numbered):
+    """``(names, key)`` of one ladder's points: each rung's own name, or (``numbered``, a crowded
+    panel) a number for each rung in order of time, with ``key`` the line(s) under the panel saying
+    which rung each number is and which numbers are the Pareto front ("" when not numbered)."""
+    names = [r["rung"] for r in rs]
+    if not numbered:
+        return names, ""
+    pts = [{"ms": r["ms"], "rel_rmse": max(r["rel_rmse"], 1e-7)} for r in rs]
+    order = sorted(range(len(rs)), key=lambda i: (pts[i]["ms"], i))
+    number = {i: k for k, i in enumerate(order, 1)}
+    front = sorted(number[i] for i in pareto_front(pts))
+    key = "; ".join(f"{number[i]}: {rs[i]['rung']}" for i in order)
+    key += f". Pareto front: {', '.join(map(str, front))}."
+    return [str(number[i]) for i in range(len(rs))], textwrap.fill(key, KEY_WIDTH)
 
 
 def plot(rows, path, regs=None):
@@ -376,8 +406,59 @@ def plot_figure(rows, regs=None):
         ax.legend(fontsize=7, loc="best")
     for ax in axes.ravel()[len(ladders):]:
         ax.axis("off")
-    fig.tight_layout()
-    for ax, lad in zip(axes.ravel(), ladders):
-        rs = [r for r in rows if r["ladder"] == lad]
-        _place_labels(ax, [(r["ms"], max(r["rel_rmse"], 1e-7)) for r in rs], [r["rung"] for r in rs])
+    # Every rung by name where the names find free places; in a crowded panel the Pareto front by
+    # name and the dominated rungs by number, with a key under the panel (issue 12).
+    numbered, height = set(), fig.get_figheight()
+    for attempt in range(2):
+        drawn = []
+        for ax, lad in zip(axes.ravel(), ladders):
+            if lad in numbered:
+                key = panel_labels([r for r in rows if r["ladder"] == lad], True)[1]
+                drawn.append(ax.annotate(key, xy=(0.0, 0.0), xycoords=("axes fraction", ax.xaxis.label),
+                                         xytext=(0, -3), textcoords="offset points", fontsize=7,
+                                         ha="left", va="top", color="0.25"))
+        fig.tight_layout()
+        failed = []
+        for ax, lad in zip(axes.ravel(), ladders):
+            rs = [r for r in rows if r["ladder"] == lad]
+            names = panel_labels(rs, lad in numbered)[0]
+            ok, texts = _place_labels(ax, [(r["ms"], max(r["rel_rmse"], 1e-7)) for r in rs], names)
+            drawn += texts
+            if not ok and lad not in numbered:
+                failed.append(lad)
+        if not failed or attempt == 1:
+            break
+        for t in drawn:
+            t.remove()
+        numbered.update(failed)
+        rows_with_key = {i // cols for i, lad in enumerate(ladders) if lad in numbered}
+        fig.set_figheight(height + 0.7 * len(rows_with_key))
     return fig
+
+
+def read_csv(path) -> list:
+    """The rows of a ``bench.csv`` that :func:`write_reports` wrote, numbers as floats (an empty
+    cell as NaN), so a run can be re-plotted without measuring again."""
+    import csv
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            missing = {"ladder", "rung", "ms", "rel_rmse"} - set(r)
+            if missing:
+                raise ValueError(f"{path} is not a glfx bench CSV: no column {', '.join(sorted(missing))}")
+            out = dict(r)
+            for k in ("ms", "gpu_ms", "ratio", "rmse", "rel_rmse", "max_abs", "ssim", "ssim_mitsuba"):
+                if k in out:
+                    out[k] = float(out[k]) if str(out[k]).strip() else float("nan")
+            out["reference"] = str(out.get("reference", "")).strip() == "True"
+            rows.append(out)
+    return rows
+
+
+def replot(csv_path, png_path=None):
+    """Draw the plot of a committed ``bench.csv`` again (``glfx bench --replot``): to ``png_path``,
+    default ``bench.png`` beside the CSV; returns the path written."""
+    csv_path = Path(csv_path)
+    png_path = Path(png_path) if png_path else csv_path.with_name("bench.png")
+    plot(read_csv(csv_path), png_path, load_ladders())
+    return png_path

@@ -165,6 +165,15 @@ def cmd_plan(a):
 
 def cmd_bench(a):
     from . import bench
+    if a.replot:
+        if a.ladders or a.scene or a.peers or a.scaling:
+            raise UsageError("--replot draws a bench.csv again: give no ladders, --scene, --peers or --scaling with it")
+        try:
+            png = bench.replot(a.replot, Path(a.out) / "bench.png" if a.out != "glfx-bench" else None)
+        except (OSError, ValueError) as e:
+            raise UsageError(f"--replot {a.replot}: {e}") from None
+        print(f"wrote {png}")
+        return 0
     if a.scaling:
         from . import bench_scaling
         if a.ladders or a.scene or a.peers:
@@ -434,6 +443,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="instead of the ladders: how each rung's frame time grows with pixels (128^2-1024^2), "
                         "triangles (1k-1M) and objects (1-50), and which choices are superlinear "
                         "(AXES: a comma-separated subset; default all; --quick: smaller sizes)")
+    p.add_argument("--replot", metavar="CSV",
+                   help="measure nothing: draw the plot of a bench.csv again (to bench.png beside it, or in --out)")
     p.set_defaults(fn=cmd_bench)
 
     p = sub.add_parser("peers", help="Mitsuba 3 as a peer renderer: setup (fetch libLLVM >= 16), status, render")

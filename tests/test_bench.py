@@ -127,3 +127,38 @@ def test_quick_titles_name_only_what_ran(result):
         assert not stray, f"{lad}: the title {title!r} names {stray}, which this quick run did not run"
         rates = [w for w in re.findall(r"per (vertex|fragment)", title) if f"per {w}" not in ran]
         assert not rates, f"{lad}: the title {title!r} names shading per {rates}, which this quick run did not run"
+
+
+def test_replot_of_the_committed_csv_has_no_overlapping_text(tmp_path):
+    """Issue 12: benchmarks/bench.csv re-plots without measuring (glfx bench --replot); in the
+    crowded multiple-refraction panel the rungs are numbered (a key under the panel names each
+    and the Pareto front), and no text of the plot overlaps another (figure_layout.overlaps: the
+    rung names drawn anyway where no free place was left ran into each other there)."""
+    from pathlib import Path
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from glfx import figure_layout
+    csv_path = Path(__file__).resolve().parent.parent / "benchmarks" / "bench.csv"
+    rows = [r for r in bench.read_csv(csv_path) if r["ladder"] in ("refraction", "sss")]
+    refr = [r for r in rows if r["ladder"] == "refraction"]
+    assert len(refr) > 15 and all(math.isfinite(r["ms"]) and r["ms"] > 0 for r in refr)
+    fig = bench.plot_figure(rows, bench.load_ladders())
+    assert figure_layout.overlaps(fig) == []
+    texts = [t.get_text() for w, t in figure_layout.texts(fig) if w.startswith("axes 0") and "text" in w]
+    assert sorted(int(t) for t in texts if t.isdigit()) == list(range(1, len(refr) + 1))
+    key = next(t for t in texts if "Pareto front" in t)
+    assert all(r["rung"] in key.replace("\n", " ") for r in refr)
+    plt.close(fig)
+    out = tmp_path / "bench.csv"
+    out.write_text(csv_path.read_text())
+    assert bench.replot(out) == tmp_path / "bench.png" and (tmp_path / "bench.png").stat().st_size > 10_000
+
+
+def test_replot_of_a_file_that_is_no_bench_csv_is_a_clear_error(tmp_path):
+    bad = tmp_path / "x.csv"
+    bad.write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="not a glfx bench CSV"):
+        bench.replot(bad)
