@@ -389,3 +389,83 @@ def test_bad_render_and_surface_input():
                        (lambda: C.WaterSurface.tiled(1.0, [(0, 0)], [0.01]), "not a wave")):
         with pytest.raises(ValueError, match=match):
             bad()
+
+
+def _grout_brute(x, w, half, n=200_001):
+    """Coverage of [x - w/2, x + w/2] by the lines |t - k| < half: the midpoint rule over n points."""
+    t = x + w * ((np.arange(n) + 0.5) / n - 0.5)
+    return float((np.abs(t - np.round(t)) < half).mean())
+
+
+def test_grout_coverage_is_the_box_filtered_line_pattern(rng):
+    """glfx.caustics.pool.grout_coverage (the analytic "filtered grid") against the midpoint rule
+    over 200001 points of each footprint: random x and widths from 1e-3 to 50 tiles, and the hard
+    cases: footprint 0 (a point sample), footprint >> a tile (the lines' average 2 half), a point
+    exactly on a line's edge or centre, far from the origin and negative. Tolerance 2e-5 (the
+    midpoint rule's error: two edges per tile crossed, 1/n each, relative to the width)."""
+    from glfx.caustics.pool import GROUT_HALF_WIDTH as half, grout_coverage
+    x = rng.uniform(-20, 20, 200)
+    w = 10 ** rng.uniform(-3, 1.7, 200)
+    got = grout_coverage(x, w)
+    want = np.array([_grout_brute(a, b, half) for a, b in zip(x, w)])
+    tol = 2e-5 + 4.0 / 200_001 * (1 + w)
+    assert np.all(np.abs(got - want) <= tol), np.abs(got - want).max()
+    # footprint 0: the point sample (a point on a line's edge is tile, its centre grout)
+    assert list(grout_coverage(np.array([0.0, half, -half, half - 1e-9, 0.5, 3.0, -7.0 + half]), 0.0)) == \
+        [1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0]
+    # footprint >> a tile: the average of the lines, whatever x (1000 whole tiles: exact)
+    assert np.allclose(grout_coverage(rng.uniform(-5, 5, 50), 1000.0), 2 * half, rtol=0, atol=1e-12)
+    assert np.allclose(grout_coverage(rng.uniform(-5, 5, 50), 1e6 + 0.37), 2 * half, atol=1e-6)
+    # a footprint one line wide, centred on a line, sees only grout; centred on its edge, half
+    assert grout_coverage(0.0, 2 * half) == pytest.approx(1.0, abs=1e-12)
+    assert grout_coverage(half, 2 * half) == pytest.approx(0.5, abs=1e-12)
+    assert grout_coverage(1e6 + half, 2 * half) == pytest.approx(0.5, abs=1e-9)
+    c = grout_coverage(x, 10 ** rng.uniform(-12, 3, 200))
+    assert np.all(np.isfinite(c)) and c.min() >= 0 and c.max() <= 1
+
+
+def test_pool_tiles_point_sampled_are_the_old_tiles_and_far_ones_their_average(rng):
+    from glfx.caustics.pool import GROUT_ALBEDO, TILE_ALBEDO, pool_tiles
+    u, v = rng.random(5000), rng.random(5000)
+    fu, fv = np.mod(u * 8, 1.0), np.mod(v * 8, 1.0)
+    grout = (np.minimum(fu, 1 - fu) < 0.03) | (np.minimum(fv, 1 - fv) < 0.03)
+    assert np.allclose(pool_tiles(u, v), np.where(grout[..., None], GROUT_ALBEDO, TILE_ALBEDO), atol=1e-15)
+    g = 1 - (1 - 0.06) ** 2                          # lines along u and v: their union's share
+    far = pool_tiles(u, v, footprint=np.full((5000, 2), 100.0))
+    assert np.allclose(far, np.asarray(TILE_ALBEDO) + g * (np.asarray(GROUT_ALBEDO) - TILE_ALBEDO), atol=1e-12)
+
+
+def test_patch_mipmapped_is_bilinear_up_close_and_the_mean_far_away(rng):
+    from glfx.caustics.pool import patch_bilinear, patch_mipmapped
+    img = rng.random((16, 16, 3))
+    u, v = rng.random(300), rng.random(300)
+    du, dv = np.zeros((300, 2)), np.zeros((300, 2))
+    du[:, 0], dv[:, 1] = 0.5 / 16, 0.5 / 16         # half a texel along x and y: level 0, one tap
+    assert np.allclose(patch_mipmapped(img, u, v, du, dv), patch_bilinear(img, u, v), atol=1e-12)
+    assert np.allclose(patch_mipmapped(img, u, v, 40 * du, 40 * dv), img.mean(axis=(0, 1)), atol=1e-12)
+    # a footprint 8 texels long and 1 wide: 8 taps along it, level 0, so the mean of 8 bilinear taps
+    du[:, 0], dv[:, 1] = 8 / 16, 1 / 16
+    taps = np.mean([patch_bilinear(img, u + ((i + 0.5) / 8 - 0.5) * 0.5, v) for i in range(8)], axis=0)
+    assert np.allclose(patch_mipmapped(img, u, v, du, dv), taps, atol=1e-12)
+
+
+def test_pool_floor_at_the_horizon_does_not_alias(gl):
+    """Issue 12: floor_image's far rows (the top quarter, where a pixel covers many tiles) against
+    a 16 x 16 point-sampled reference: mean |error| / mean below 0.12 with 2 x 2 samples and below
+    0.15 with one sample per pixel, filtered over each sample's footprint (grout box filtered,
+    caustic map mipmapped, anisotropic). The point-sampled 2 x 2 image (the old floor_image) is
+    off by about 0.4 there: the tiles and caustics shimmered. Measured: filtered 2x2 0.067,
+    1x1 0.095, old 2x2 0.386 (point-sampled 1x1 0.49); near rows 0.006 (old 0.026)."""
+    wc = C.WaterCaustics(POOL, 1.0, grid=128)
+    w, h = 160, 100
+    ref = wc.floor_image(w, h, samples=16, filtered=False)
+    far = slice(0, 24)
+
+    def err(img):
+        return float(np.abs(img[far] - ref[far]).mean() / ref[far].mean())
+
+    old = err(wc.floor_image(w, h, samples=2, filtered=False))
+    two, one = err(wc.floor_image(w, h)), err(wc.floor_image(w, h, samples=1))
+    assert two < 0.12 and one < 0.15 and old > 3 * two, (two, one, old)
+    near = slice(60, 100)                            # up close the filters change little
+    assert np.abs(wc.floor_image(w, h)[near] - ref[near]).mean() / ref[near].mean() < 0.03

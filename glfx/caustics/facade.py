@@ -8,7 +8,7 @@ import numpy as np
 
 from ..numerics import f64 as _f64
 from .pool import (Pool, Water, floor_albedo, count_in, positive_number, sigma_rgb, box_filter, check_light,
-                   patch_bilinear, pool_objects, pool_tiles)
+                   patch_bilinear, patch_mipmapped, pool_objects, pool_tiles)
 from .waves import (AREAS, HALO_RADIUS_DEG, METHODS, N_WATER, SUN_RADIUS_DEG, WATER_SIGMA, WaterSurface,
                     caustic_weight, etendue_limit, water_normal_from_gradient, wave_state)
 
@@ -226,11 +226,12 @@ class WaterCaustics:
         w = caustic_weight(np.asarray(self.light.direction), water_normal_from_gradient(gx, gz), self.ior, 0.0, 0.0)
         return w.mean(axis=(0, 1)) * np.asarray(self.light.color) * L * L
 
-    def floor_image(self, width, height, camera=None, time=0.0, albedo=None, ambient=0.15, map_size=128, box=1):
+    def floor_image(self, width, height, camera=None, time=0.0, albedo=None, ambient=0.15, map_size=128, box=1,
+                    samples=2, filtered=True):
         """The floor as a camera under water sees it: a tiled (or given) albedo lit by the
         caustics and an ambient term, attenuated by the water between floor and camera.
 
-        ``L = albedo / pi (E + ambient E0) exp(-sigma d)`` (2 x 2 samples per pixel), with E
+        ``L = albedo / pi (E + ambient E0) exp(-sigma d)`` (``samples`` x ``samples`` per pixel), with E
         the caustic map (:meth:`render` at ``map_size``, sampled bilinearly, wrapped when
         periodic) and d the distance along the view ray. The view ray is not refracted (the camera is under water);
         rays that miss the floor patch see the water's ambient colour.
@@ -249,6 +250,15 @@ class WaterCaustics:
             Pixels per side of the caustic map.
         box : int, default 1, odd
             Box filter of the caustic map.
+        samples : int, default 2, [1, 16]
+            Samples per pixel side.
+        filtered : bool, default True
+            Filter over each sample's footprint on the floor (from the screen-space derivatives
+            of the floor coordinates, like GLSL's fwidth): the default tiles' grout lines box
+            filtered (:func:`glfx.caustics.pool.grout_coverage`), the caustic map trilinear
+            (:func:`glfx.caustics.pool.patch_mipmapped`, anisotropic); toward the horizon, where a pixel covers
+            many tiles, both fade to their average instead of shimmering. False point samples
+            them (the reference of ``tests/test_caustics.py``, at 12 x 12 samples).
 
         Returns
         -------
@@ -267,18 +277,34 @@ class WaterCaustics:
             raise ValueError(f"floor_image ambient must be a finite number >= 0; got {ambient!r}")
         E = _f64(self.render(count_in("map_size", map_size, 2, 2048, "pixels"), map_size, time, box))
         w, h = count_in("width", width, 1, 4096, "pixels"), count_in("height", height, 1, 4096, "pixels")
-        d = cam.rays(2 * w, 2 * h)      # 2 x 2 samples per pixel against the tiles' aliasing
+        n = count_in("samples", samples, 1, 16, "samples per pixel side")
+        d = cam.rays(n * w, n * h)
         eye = np.asarray(cam.eye)
-        t = np.where(d[..., 1] < 0, (-self.depth - eye[1]) / np.minimum(d[..., 1], -1e-12), np.inf)
+        t_plane = (-self.depth - eye[1]) / np.minimum(d[..., 1], -1e-12)    # finite: far past the horizon
+        t = np.where(d[..., 1] < 0, t_plane, np.inf)
         p = eye + np.where(np.isfinite(t), t, 0.0)[..., None] * d
         u, v = (p[..., 0] - x0) / L, (p[..., 2] - z0) / L
         hit = np.isfinite(t) & (self.periodic | ((u >= 0) & (u < 1) & (v >= 0) & (v < 1)))
-        light = patch_bilinear(E, u, v) + ambient * np.asarray(self.light.color)
-        base = patch_bilinear(floor_albedo(albedo), u, v) if albedo is not None else pool_tiles(u, v)
+        footprint = 0.0
+        if filtered:          # |d/dx| + |d/dy| per sample (fwidth), from the plane through every ray
+            q = eye + t_plane[..., None] * d
+            qu, qv = (q[..., 0] - x0) / L, (q[..., 2] - z0) / L
+            # (d/dx, d/dy) per sample, in units of the samples' spacing (dFdx, dFdy)
+            du = np.stack([np.gradient(qu, axis=1), np.gradient(qu, axis=0)], -1)
+            dv = np.stack([np.gradient(qv, axis=1), np.gradient(qv, axis=0)], -1)
+            footprint = np.stack([np.abs(du).sum(-1), np.abs(dv).sum(-1)], -1)        # fwidth
+            E_at = patch_mipmapped(E, u, v, du, dv)          # the caustic map, mipmapped and anisotropic
+        else:
+            E_at = patch_bilinear(E, u, v)
+        light = E_at + ambient * np.asarray(self.light.color)
+        if albedo is not None:
+            base = patch_bilinear(floor_albedo(albedo), u, v)
+        else:
+            base = pool_tiles(u, v, footprint=footprint)
         radiance = base / np.pi * light * np.exp(-np.minimum(self.sigma * np.where(hit, t, 0.0)[..., None], 80.0))
         water = ambient * np.asarray(self.light.color) * np.array([0.05, 0.16, 0.2]) / np.pi
         img = np.where(hit[..., None], radiance, water)
-        return img.reshape(h, 2, w, 2, 3).mean(axis=(1, 3)).astype(np.float32)
+        return img.reshape(h, n, w, n, 3).mean(axis=(1, 3)).astype(np.float32)
 
 
 FLOOR_MAP = "caustics[1]"

@@ -268,6 +268,56 @@ def patch_bilinear(img, u, v):
     return top * (1 - fy) + bottom * fy
 
 
+def mip_levels(img):
+    """Box-filtered levels of an (h, w, 3) image: itself, then 2 x 2 means while both sides are
+    even, ending with its mean (1 x 1)."""
+    levels = [_f64(img)]
+    while levels[-1].shape[0] % 2 == 0 and levels[-1].shape[1] % 2 == 0 and min(levels[-1].shape[:2]) > 1:
+        a = levels[-1]
+        levels.append(a.reshape(a.shape[0] // 2, 2, a.shape[1] // 2, 2, a.shape[2]).mean(axis=(1, 3)))
+    if levels[-1].shape[:2] != (1, 1):
+        levels.append(levels[0].mean(axis=(0, 1), keepdims=True))
+    return levels
+
+
+#: Most taps of :func:`patch_mipmapped` along a footprint's long axis (GL's max anisotropy).
+MAX_ANISOTROPY = 8
+
+
+def patch_mipmapped(img, u, v, du, dv, max_anisotropy=MAX_ANISOTROPY):
+    """Anisotropic trilinear, wrapped sample of an (h, w, 3) image at patch coordinates (u, v),
+    like a GL mipmapped texture with anisotropic filtering (the GL spec's approximation).
+
+    ``du``, ``dv``: (..., 2) the screen-space derivatives of (u, v) along the pixel's x and y
+    (``dFdx``, ``dFdy``). With P the footprint's axes in texels, ``N = min(ceil(Pmax / Pmin),
+    max_anisotropy)`` taps spread along the longer axis, each trilinear at level of detail
+    ``log2(Pmax / N)`` over :func:`mip_levels` (the last level the image's mean). A footprint of
+    at most one texel is :func:`patch_bilinear` itself."""
+    levels = mip_levels(img)
+    h, w = img.shape[:2]
+    du, dv = _f64(du), _f64(dv)
+    jx = np.stack([du[..., 0] * w, dv[..., 0] * h], -1)          # texels per pixel along x
+    jy = np.stack([du[..., 1] * w, dv[..., 1] * h], -1)
+    px, py = np.linalg.norm(jx, axis=-1), np.linalg.norm(jy, axis=-1)
+    major = np.where((px >= py)[..., None], jx, jy)
+    pmax, pmin = np.maximum(px, py), np.minimum(px, py)
+    n = np.clip(np.ceil(pmax / np.maximum(pmin, 1e-12)), 1, max_anisotropy)
+    lod = np.clip(np.log2(np.maximum(pmax / n, 1.0)), 0.0, len(levels) - 1.0)
+    out = np.zeros(np.shape(u) + (img.shape[2],))
+    for i in range(int(n.max()) if n.size else 0):
+        m = n > i
+        off = ((i + 0.5) / n[m] - 0.5)[:, None] * major[m] / np.array([w, h])
+        ut, vt = u[m] + off[:, 0], v[m] + off[:, 1]
+        tap = np.zeros((int(m.sum()), img.shape[2]))
+        for k, lev in enumerate(levels):
+            wk = np.maximum(0.0, 1.0 - np.abs(lod[m] - k))
+            mk = wk > 0
+            if mk.any():
+                tap[mk] += wk[mk][:, None] * patch_bilinear(lev, ut[mk], vt[mk])
+        out[m] += tap / n[m][:, None]
+    return out
+
+
 def floor_albedo(a):
     a = _f64(a)
     if a.ndim != 3 or a.shape[2] != 3 or min(a.shape[:2]) < 1:
@@ -277,14 +327,63 @@ def floor_albedo(a):
     return a
 
 
-def pool_tiles(u, v, tiles=8):
+#: Half the width of a grout line, in tiles (lines 6 % of a tile wide), and the two albedos.
+GROUT_HALF_WIDTH = 0.03
+TILE_ALBEDO = (0.55, 0.78, 0.82)
+GROUT_ALBEDO = (0.22, 0.25, 0.25)
+
+
+def _grout_integral(s, half):
+    """Length of grout in [-half, s - half] along one axis (lines are [k - half, k + half])."""
+    k = np.floor(s)
+    return k * (2.0 * half) + np.minimum(s - k, 2.0 * half)
+
+
+def grout_coverage(x, width, half=GROUT_HALF_WIDTH):
+    """Fraction of the box footprint ``[x - width/2, x + width/2]`` (one axis, in tiles) that the
+    grout lines ``|x - k| < half`` (every integer k) cover: the analytic box filter of the line
+    pattern (a "filtered grid", after Inigo Quilez), so a footprint far larger than a tile gives
+    the lines' average ``2 half`` instead of aliasing. ``width == 0`` is a point sample (1 on a
+    line, 0 between; a point exactly at ``|x - k| == half`` is tile).
+
+    Parameters
+    ----------
+    x : array, tiles
+    width : array, tiles, >= 0 (broadcast with ``x``)
+    half : float in (0, 0.5)
+
+    Returns
+    -------
+    ndarray float64 in [0, 1].
+    """
+    x, w = np.broadcast_arrays(_f64(x), np.abs(_f64(width)))
+    if not 0.0 < half < 0.5:
+        raise ValueError(f"grout_coverage half must be in (0, 0.5) tiles; got {half!r}")
+    point = (np.abs(x - np.round(x)) < half).astype(np.float64)
+    lo, hi = x - 0.5 * w + half, x + 0.5 * w + half
+    # whole periods first (exact for a footprint of many tiles), then the remainder
+    box = (_grout_integral(hi, half) - _grout_integral(lo, half)) / np.where(w > 0, w, 1.0)
+    return np.clip(np.where(w > 1e-9, box, point), 0.0, 1.0)
+
+
+def pool_tiles(u, v, tiles=8, footprint=0.0):
     """Linear albedo of pool tiles over patch coordinates (u, v): ``tiles`` per side, light
     turquoise with dark grout lines 6% of a tile wide.
+
+    ``footprint``: the width of each sample's box footprint along u and v (patch units; a scalar,
+    or an array broadcast with ``(..., 2)`` as (du, dv)), e.g. ``|du/dx| + |du/dy|`` of the pixel
+    grid. The grout is box filtered over it (:func:`grout_coverage` along each axis, lines along u
+    and v combined as ``1 - (1 - cu)(1 - cv)``), so tiles far away fade to their average colour
+    instead of shimmering; 0 (default) point samples them.
 
     Returns
     -------
     ndarray (..., 3), float64 in [0, 1].
     """
-    fu, fv = np.mod(_f64(u) * tiles, 1.0), np.mod(_f64(v) * tiles, 1.0)
-    grout = (np.minimum(fu, 1 - fu) < 0.03) | (np.minimum(fv, 1 - fv) < 0.03)
-    return np.where(grout[..., None], np.array([0.22, 0.25, 0.25]), np.array([0.55, 0.78, 0.82]))
+    u, v = _f64(u), _f64(v)
+    fp = np.broadcast_to(np.abs(_f64(footprint)), np.broadcast_shapes(np.shape(footprint), (2,))
+                         if np.ndim(footprint) else (2,))
+    cu = grout_coverage(u * tiles, fp[..., 0] * tiles)
+    cv = grout_coverage(v * tiles, fp[..., 1] * tiles)
+    grout = 1.0 - (1.0 - cu) * (1.0 - cv)
+    return np.asarray(TILE_ALBEDO) + grout[..., None] * (np.asarray(GROUT_ALBEDO) - np.asarray(TILE_ALBEDO))
