@@ -309,3 +309,19 @@ def test_convex_assumption_is_projector_sized_and_shows_its_claim(gl):
     two, exact = (np.asarray(ax.images[0].get_array(), float) for ax in panels[:2])
     assert (two - exact).max() > 0.5 * two.max()
     plt.close(fig)
+
+
+def test_pool_scene_fills_its_frame_and_shows_the_caustic_map(gl):
+    """Issue 12: pool_scene's render is framed on the pool (at least 70 % of it is water, the old
+    side view left a third background) and the caustic map beside it shows its lines (bright
+    lines over a darker floor), nothing overlapping."""
+    from glfx.figures.caustics import pool_scene
+    fig = pool_scene()
+    assert figure_layout.problems(fig) == []
+    shown, cmap = (np.asarray(ax.images[0].get_array(), float) for ax in fig.axes[:2])
+    corner = shown[2, 2]
+    water = np.abs(shown - corner).max(-1) > 0.02
+    assert water.mean() > 0.7, water.mean()
+    lum = cmap.mean(-1)
+    assert np.percentile(lum, 98) > 1.6 * np.percentile(lum, 20)      # shown: 1.0 against 0.34
+    plt.close(fig)

@@ -166,15 +166,38 @@ def pool_floor():
     return fig
 
 
+#: The pool_scene figure's camera: above the pool's near edge, looking down into it, so the water
+#: fills the frame and the floor is seen through the surface (the scene's own camera showed the
+#: box from the side, a third of it background).
+POOL_CAMERA = dict(eye=(0.0, 1.6, 0.9), target=(0.0, -0.6, 0.0), fov_y=30.0)
+
+
 @figure(LESSON, "pool_scene", title="The pool through the planner",
-        caption="glfx.render of the built-in 'pool' scene: the floor inside the water reads its caustic "
-                "map (caustics='mesh') in its surface pass, and the water sees the lit floor through its "
-                "dynamic cube map. `glfx plan pool` lists the passes.", order=60)
+        caption="glfx.render of the built-in 'pool' scene (left, seen from above its near edge): the floor "
+                "inside the water reads its caustic map (caustics='mesh', right: the map itself, seen from "
+                "above) in its surface pass, and the water sees the lit floor through its dynamic cube map, "
+                "taken from the water's centre: the refracted floor comes out blurred, the caustic lines "
+                "smeared into broad streaks. `glfx plan pool` lists the passes.", order=60)
 def pool_scene():
+    import matplotlib.pyplot as plt
     from ..renderer import render
+    from ..scene import Camera
     from ..scenes import builtin
-    from .common import hero
-    fig, _ = hero(render(builtin("pool"), 512, 384), "The built-in 'pool' scene through glfx.render",
-                  "the floor reads its caustic map (caustics='mesh'); the water sees the lit floor "
-                  "through its dynamic cube map")
+    from .common import DPI
+    scene = builtin("pool")
+    scene.camera = Camera(**POOL_CAMERA)
+    img = render(scene, 512, 384)
+    wc = WaterCaustics(surface(), DEPTH, light=scene.lights[0])
+    cmap_img = wc.render(384, 384, box=3)
+    fig, (a, b) = plt.subplots(1, 2, figsize=((512 + 384) / DPI + 1.4, 384 / DPI + 0.9),
+                               gridspec_kw={"width_ratios": (512, 384)}, layout="constrained")
+    fig.suptitle("The built-in 'pool' scene through glfx.render, and the caustic map its floor reads", fontsize=10)
+    a.imshow(metrics.tonemap(img, -1.5), interpolation="antialiased")
+    a.set_title("glfx.render(builtin('pool')), 512x384, exposure -1.5", fontsize=9)
+    a.set_xticks([])
+    a.set_yticks([])
+    b.imshow(metrics.tonemap(cmap_img, -2.5), interpolation="antialiased", extent=(-0.5, 0.5, 0.5, -0.5))
+    b.set_title("the floor's caustic map (mesh), from above, exposure -2.5", fontsize=9)
+    b.set_xlabel("x (m)")
+    b.set_ylabel("z (m)")
     return fig
