@@ -460,5 +460,9 @@ def replot(csv_path, png_path=None):
     default ``bench.png`` beside the CSV; returns the path written."""
     csv_path = Path(csv_path)
     png_path = Path(png_path) if png_path else csv_path.with_name("bench.png")
-    plot(read_csv(csv_path), png_path, load_ladders())
+    rows = read_csv(csv_path)
+    if not rows:
+        raise ValueError(f"{csv_path} holds no rungs")
+    png_path.parent.mkdir(parents=True, exist_ok=True)
+    plot(rows, png_path, load_ladders())
     return png_path

@@ -169,11 +169,12 @@ def cmd_bench(a):
         if a.ladders or a.scene or a.peers or a.scaling:
             raise UsageError("--replot draws a bench.csv again: give no ladders, --scene, --peers or --scaling with it")
         try:
-            png = bench.replot(a.replot, Path(a.out) / "bench.png" if a.out != "glfx-bench" else None)
+            png = bench.replot(a.replot, Path(a.out) / "bench.png" if a.out else None)
         except (OSError, ValueError) as e:
             raise UsageError(f"--replot {a.replot}: {e}") from None
         print(f"wrote {png}")
         return 0
+    a.out = a.out or "glfx-bench"
     if a.scaling:
         from . import bench_scaling
         if a.ladders or a.scene or a.peers:
@@ -423,7 +424,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--interleave", action="store_true",
                    help="time every rung once per round, --frames rounds, so all medians and ratios are "
                         "measured under the same load (a shared machine)")
-    p.add_argument("--out", default="glfx-bench", help="output folder (default glfx-bench)")
+    p.add_argument("--out", default=None, help="output folder (default glfx-bench)")
     p.add_argument("--scene", help="measure the ladders on this scene (a built-in name such as knot, or a .toml "
                                    "file) instead of their own; ladders that take one: refraction")
     p.add_argument("--peers", action="store_true",

@@ -166,3 +166,23 @@ def test_installed_entry_point_runs(gl, tmp_path):
                        env={**os.environ, "PYTHONPATH": ""})
     assert r.returncode == 0, r.stdout + r.stderr
     assert "all capabilities present" in r.stdout
+
+
+def test_bench_replot_draws_a_csv_again(capsys, tmp_path):
+    """glfx bench --replot CSV measures nothing: it draws the CSV's plot (into --out when given);
+    a missing file or one that is no bench CSV is a usage error (exit 2) that names the file."""
+    import imageio.v3 as iio
+    src = Path(__file__).resolve().parent.parent / "benchmarks" / "bench.csv"
+    lines = src.read_text().splitlines()
+    small = tmp_path / "bench.csv"
+    small.write_text("\n".join([lines[0]] + [ln for ln in lines[1:] if ln.startswith("thickness,")]) + "\n")
+    rc, text, _ = run(capsys, "bench", "--replot", str(small), "--out", str(tmp_path / "plots"))
+    assert rc == 0 and str(tmp_path / "plots" / "bench.png") in text
+    assert iio.imread(tmp_path / "plots" / "bench.png").shape[1] >= 512
+    rc, _, err = run(capsys, "bench", "--replot", str(tmp_path / "nope.csv"))
+    assert rc == 2 and "nope.csv" in err
+    (tmp_path / "x.csv").write_text("a,b\n1,2\n")
+    rc, _, err = run(capsys, "bench", "--replot", str(tmp_path / "x.csv"))
+    assert rc == 2 and "not a glfx bench CSV" in err
+    rc, _, err = run(capsys, "bench", "--replot", str(small), "thickness")
+    assert rc == 2 and "--replot" in err
