@@ -155,7 +155,9 @@ def folds():
 
 @figure(LESSON, "pool_floor", title="A pool floor lit by caustics",
         caption="The floor tiles as a diver sees them: albedo / pi x (caustic irradiance + 15% sky "
-                "light), absorbed by pure water along the view ray (red fades first).", order=50,
+                "light), absorbed by pure water along the view ray (red fades first). The grout lines "
+                "are box filtered and the caustic map mipmapped over each sample's footprint, so toward "
+                "the horizon both fade to their average instead of shimmering.", order=50,
         exposure=1.0)
 def pool_floor():
     from .common import hero
