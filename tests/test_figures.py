@@ -289,3 +289,39 @@ def test_exact_and_schlick_differ_in_a_ring_not_at_the_centre(gl):
     assert diff[centre].max() < 1e-3                              # measured 2e-4
     assert np.median(diff[ring]) > 5e-3 and np.percentile(diff[ring], 95) > 0.02    # 0.008, > 0.03
     assert diff[disc <= 0].max() == 0.0                           # the background is the same
+
+
+def test_convex_assumption_is_projector_sized_and_shows_its_claim(gl):
+    """Issue 12: every panel of convex_assumption is drawn at >= 300 px a side (the staircase of the
+    two-pass map reads), the PNG is >= 512 px on its long side, nothing overlaps, and the claim
+    holds: the two-pass map is far thicker than the exact one somewhere in the cup."""
+    from glfx.figures.thickness import convex_assumption
+    fig = convex_assumption()
+    assert figure_layout.problems(fig) == []
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    panels = [ax for ax in fig.axes if ax.images]
+    assert len(panels) == 4
+    for ax in panels:
+        bb = ax.get_window_extent(r)
+        assert min(bb.width, bb.height) * 100 / fig.dpi >= 300, (ax.get_title(), bb)
+    assert max(fig.get_size_inches()) * 100 >= 512
+    two, exact = (np.asarray(ax.images[0].get_array(), float) for ax in panels[:2])
+    assert (two - exact).max() > 0.5 * two.max()
+    plt.close(fig)
+
+
+def test_pool_scene_fills_its_frame_and_shows_the_caustic_map(gl):
+    """Issue 12: pool_scene's render is framed on the pool (at least 70 % of it is water, the old
+    side view left a third background) and the caustic map beside it shows its lines (bright
+    lines over a darker floor), nothing overlapping."""
+    from glfx.figures.caustics import pool_scene
+    fig = pool_scene()
+    assert figure_layout.problems(fig) == []
+    shown, cmap = (np.asarray(ax.images[0].get_array(), float) for ax in fig.axes[:2])
+    corner = shown[2, 2]
+    water = np.abs(shown - corner).max(-1) > 0.02
+    assert water.mean() > 0.7, water.mean()
+    lum = cmap.mean(-1)
+    assert np.percentile(lum, 98) > 1.6 * np.percentile(lum, 20)      # shown: 1.0 against 0.34
+    plt.close(fig)
