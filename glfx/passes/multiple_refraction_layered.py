@@ -50,18 +50,23 @@ Since then (issue 13) a glass object's dynamic cube no longer draws the other gl
 a scene of glass alone needs no cube: ``glfx bench refraction --scene sphere_capsule --width 320
 --height 240 --frames 5 --interleave`` (every rung timed once per round, load average 3.9-5.5):
 layered 4 layers, 4 px steps, 4 interfaces SSIM 0.989 in 192 ms wall, 0.093 of the traced mode's
-2067 ms (``trace_depth="auto"`` = 16 here; four runs: 0.065-0.101, benchmarks/bench_sphere_capsule.md);
+2067 ms (``trace_depth="auto"`` = 16 here; four runs then: 0.065-0.101);
 the default 8 layers, 2 px 0.989 in 294 ms; single interface 0.888 in 218 ms (its two cubes).
 
-Issue 13/15 (2026-12-24), without changing the image: the surface pass shades each pixel's nearest
+Issue 13/15 (2026-12-24), keeping the image (every rung's SSIM equal to 4 digits; culling changes
+the odd pixel where two fragments tie in depth): the surface pass shades each pixel's nearest
 fragment only (back faces culled for a closed mesh seen from outside, else a depth pre-pass), the
 march looks the weaker branch's environment up once per interface (it was once in each side of a
 branch that neighbouring pixels take differently, and llvmpipe runs both), the crossing reuses the
 brackets it read, the resolve writes only the layers a pixel has (the media only for nested
-scenes), and an object's world box is remembered (:meth:`glfx.Object.bounds`). Interleaved against the tree before, 320x240
-(the exact command and figures: the commit messages): sphere_capsule 2 layers / 8 px / 2
-interfaces 0.073 -> 0.061 of the traced mode's time, 4 / 8 / 4 0.093 -> 0.070; knot 4 / 8 / 4
-6.1 -> 4.5 single-interface frames (SSIM 0.9815), the default 8 / 2 / 8 8.2 -> 6.3.
+scenes); beside it :meth:`glfx.Object.bounds` and :func:`glfx.shaderlib.compute` remember their
+results (which speeds the other modes up too). ``glfx bench refraction --scene sphere_capsule
+--width 320 --height 240 --frames 5 --interleave`` (load 0.4-1.0, benchmarks/bench_sphere_capsule.md):
+2 layers / 8 px / 2 interfaces SSIM 0.965 in 42.8 ms = 0.053 of traced's 807.9 ms, 4 / 8 / 4 0.989
+in 56.2 ms = 0.070. The tree before against after, interleaved in one run (load 1.0-1.5, each
+ratio to its own tree's single or traced frame): sphere_capsule 2 / 8 / 2 0.081 -> 0.065, 4 / 8 / 4
+0.099 -> 0.078; knot 4 / 8 / 4 (SSIM 0.9815) 6.2 -> 4.7 single-interface frames, the default
+8 / 2 / 8 8.3 -> 7.1; knot_absorbing 4 / 8 / 4 (0.983) 3.0 -> 2.9 (its single frame sped up as much).
 
 Before that, on the knot that is 8.0x the single interface's wall time and 9.1x its CPU time (876 / 96 ms),
 1.2x Davis & Wyman's, and a tenth of traced depth 4 (0.995, 22.7 s): the goal of five single
