@@ -297,13 +297,21 @@ def plan(scene, **options) -> Plan:
     for eff in EFFECTS:
         if eff.applies_to_scene(scene, opts):
             passes += eff.scene_passes(scene, opts)
+    from . import visibility
+    hidden = []
     for i in range(len(scene.objects)):
+        if len(scene.objects) > 1 and not visibility.camera_sees(scene, i):
+            hidden.append(i)        # its surface would be drawn behind the box: it costs nothing here
+            continue
         pre, surface = plan_object(scene, i, opts)
         passes += pre + [surface]
     passes = _dedupe(passes)
     unused = [k for k in options if k not in opts.read]
     notes = [f"option {k}={_plain(options[k])!r} changes nothing here: {_unused_reason(k, scene, opts)}"
              for k in unused]
+    notes += [f"{visibility.label(scene, i)} is not drawn: the camera cannot see it "
+              f"({visibility.label(scene, visibility.hidden_by(scene, 'camera', i))}, an opaque box, hides it)"
+              for i in hidden]
     for eff in EFFECTS:      # an effect may explain what an option costs (samples=N)
         notes += getattr(eff, "plan_notes", lambda scene, opts: [])(scene, opts)
     return Plan(passes, dict(opts), scene, notes)

@@ -139,6 +139,12 @@ def hidden_by(scene, i, j):
     return table(scene)[(i, j)]
 
 
+def camera_sees(scene, i) -> bool:
+    """Whether the camera may see object ``i`` directly (no opaque solid box hides it); an object
+    it cannot see is drawn only where another object's cube map or the tracer finds it."""
+    return table(scene)[("camera", i)] is None
+
+
 def seen_from(scene, i) -> dict:
     """``{j: None or occluder}`` for every other object ``j``: None where ``j`` may be seen from
     object ``i`` (by rays leaving ``i``, refracted or reflected), else the object that hides it."""

@@ -108,8 +108,33 @@ def test_a_hidden_object_costs_nothing_and_the_plan_says_why():
     # a glass wall hides nothing; "on" draws everything
     assert set(_cubes(glfx.plan(_wall_scene(glfx.Glass(1.5))))) == {0, 1, 2}
     on = _cubes(glfx.plan(s, dynamic_cube="on"))
-    assert set(on) == {0, 2} and "surface[2]@cube" in on[0]   # the wall is diffuse: no cube of its own
+    assert set(on) == {0} and "surface[2]@cube" in on[0]      # the wall is diffuse, the hidden ball not drawn
     assert not any(_drops(n) for n in glfx.plan(s, dynamic_cube="on").notes)
+
+
+def test_a_hidden_object_is_not_drawn_nor_layered(gl):
+    """An object the camera cannot see gets no pass of its own (its surface would be drawn behind
+    the wall), nor a place in refraction="layered"'s layers (the march, which does not see the
+    wall, would find it through it): the image equals the scene's without it, and the plan says
+    why."""
+    s = _wall_scene()
+    for mode in ("single", "layered"):
+        plan = glfx.plan(s, refraction=mode, cube_size=32)
+        names = [p.name for p in plan.passes]
+        assert "surface[0]" in names and "surface[1]" in names and "surface[2]" not in names
+        assert not any(n.endswith("[2]") for n in names), names
+        assert "object 2 (hidden ball) is not drawn: the camera cannot see it (object 1 (wall)" in plan.explain()
+        if mode == "layered":
+            assert plan.find("glass-layers")[0].params["objects"] == (0,)
+        without = glfx.Scene(camera=s.camera, objects=s.objects[:2])
+        a = glfx.render(s, W, H, refraction=mode, cube_size=32)
+        b = glfx.render(without, W, H, refraction=mode, cube_size=32)
+        assert np.abs(a - glfx.render(glfx.Scene(camera=s.camera), W, H)).max() > 0.05    # something is drawn
+        assert np.array_equal(a, b), f"{mode}: the hidden ball changed the image"
+    # moved out from behind the wall, it is drawn and layered again
+    seen = _wall_scene(wall_x=3.5)
+    assert "surface[2]" in [p.name for p in glfx.plan(seen).passes]
+    assert glfx.plan(seen, refraction="layered").find("glass-layers")[0].params["objects"] == (0, 2)
 
 
 def test_a_single_object_never_pays():

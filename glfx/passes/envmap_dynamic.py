@@ -79,7 +79,8 @@ def cube_decision(scene, index, opts):
            for j in others if seen[j] is not None]
     drawn = [j for j in others if seen[j] is None]
     if isinstance(scene.objects[index].material, Glass) and opts["refraction"] == "layered":
-        layered = [j for j in drawn if isinstance(scene.objects[j].material, Glass)]
+        layered = [j for j in drawn if isinstance(scene.objects[j].material, Glass)
+                   and visibility.camera_sees(scene, j)]     # the glass captured into the layers
         drawn = [j for j in drawn if j not in layered]
         if layered:     # the march crosses their own layers: a cube would show them a second time
             why.append(", ".join(visibility.label(scene, j) for j in layered)

@@ -122,8 +122,12 @@ def packed_layers(k: int) -> int:
 
 
 def glass_objects(scene) -> list:
-    """Indices of the scene's glass objects (the ones peeled)."""
-    return [i for i, o in enumerate(scene.objects) if isinstance(o.material, Glass)]
+    """Indices of the scene's glass objects the camera may see (the ones peeled): glass that an
+    opaque box hides from the camera is not captured, since the march, which does not see opaque
+    objects, would find it through the box (a glass object that sees it gets it in its cube map)."""
+    from .. import visibility
+    return [i for i, o in enumerate(scene.objects) if isinstance(o.material, Glass)
+            and (len(scene.objects) == 1 or visibility.camera_sees(scene, i))]
 
 
 def glass_bound(scene) -> tuple:
