@@ -208,7 +208,7 @@ SLIDES = (
 
 SHARED = {
     "chunks": ("common/camera.glsl", "common/constants.glsl", "programs/surface.vert", "programs/surface.frag",
-               "programs/fullscreen.vert", "programs/gbuffer.frag"),
+               "programs/fullscreen.vert", "programs/gbuffer.frag", "programs/depth_only.frag"),
     "passes": ("glfx.passes.surface", "glfx.passes.gbuffer", "glfx.passes.antialias"),
     "effects": ("MaterialEffect", "AntiAliasing"),
     "options": ("samples",),          # anti-aliasing serves every slide
