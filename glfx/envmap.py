@@ -525,3 +525,27 @@ def evaluate(env, dirs, view=None):
         v = np.eye(3) if view is None else np.asarray(view, np.float64)[:3, :3]
         return sphere_sample_bilinear(env.data, dirs @ v.T)
     raise ValueError(f"unknown environment kind {env.kind!r}")
+
+
+def cube_local_hit(P, d, r0, r1, r2, lo, hi):
+    """Twin of GLSL ``cube_local_hit`` (``envmap/cube_local.glsl``): the ray parameter of the
+    nearest hit in front of ``P`` of the ray ``(P, d)`` with the box ``[lo, hi]`` given in its own
+    frame (``r0``..``r2``: the rows of the world-to-box matrix, translation in ``w``); the exit
+    where ``P`` is inside; -1 where the ray misses. (..., 3)/(..., 4) arrays, float64."""
+    P, d = np.asarray(P, np.float64), np.asarray(d, np.float64)
+    rows = [np.asarray(r, np.float64) for r in (r0, r1, r2)]
+    o = np.stack([np.sum(r[..., :3] * P, -1) + r[..., 3] for r in rows], -1)
+    v = np.stack([np.sum(r[..., :3] * d, -1) for r in rows], -1)
+    safe = np.where(np.abs(v) < 1e-20, np.where(v >= 0.0, 1e-20, -1e-20), v)
+    ta, tb = (np.asarray(lo, np.float64) - o) / safe, (np.asarray(hi, np.float64) - o) / safe
+    t0 = np.minimum(ta, tb).max(-1)
+    t1 = np.maximum(ta, tb).min(-1)
+    return np.where((t0 > t1) | (t1 <= 0.0), -1.0, np.where(t0 > 0.0, t0, t1))
+
+
+def cube_local_direction(P, d, centre, t):
+    """Twin of GLSL ``cube_local_direction``: ``P + t d - centre`` where ``t > 0`` (the ray met
+    a proxy box), else ``d``."""
+    P, d, c = (np.asarray(x, np.float64) for x in (P, d, centre))
+    t = np.asarray(t, np.float64)[..., None]
+    return np.where(t > 0.0, P + t * d - c, d)

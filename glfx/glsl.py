@@ -69,6 +69,9 @@ CHECKED_BY_IMAGE = {
     "heightfield_pixel_size": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
     "heightfield_view_thickness": "tests/test_multiple_refraction.py: absorption follows the refracted path",
     "exit_radiance": "tests/test_multiple_refraction.py: modes against traced",
+    **{name: "tests/test_scenes_dynamic_cube.py: an index-1 ball on a table shows the table as seen directly "
+             "(parallax-corrected cube; its pieces cube_local_hit/_direction have twins)"
+       for name in ("env_local_direction", "environment_at", "environment_lod_at")},
     "reflected_radiance": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
     "trace_node_span": "tests/test_multiple_refraction.py: BVH partitions; traced vs reference.trace_glass",

@@ -318,10 +318,16 @@ def test_pool_scene_fills_its_frame_and_shows_the_caustic_map(gl):
     from glfx.figures.caustics import pool_scene
     fig = pool_scene()
     assert figure_layout.problems(fig) == []
-    shown, cmap = (np.asarray(ax.images[0].get_array(), float) for ax in fig.axes[:2])
+    off, shown, cmap = (np.asarray(ax.images[0].get_array(), float) for ax in fig.axes[:3])
     corner = shown[2, 2]
     water = np.abs(shown - corner).max(-1) > 0.02
     assert water.mean() > 0.7, water.mean()
     lum = cmap.mean(-1)
     assert np.percentile(lum, 98) > 1.6 * np.percentile(lum, 20)      # shown: 1.0 against 0.34
+    # the parallax-corrected water shows the caustic net: fine detail (high-pass energy) over the
+    # water well above the uncorrected panel's broad streaks
+    def detail(img):
+        g = img.mean(-1)
+        return np.abs(g - 0.25 * (np.roll(g, 2, 0) + np.roll(g, -2, 0) + np.roll(g, 2, 1) + np.roll(g, -2, 1)))[water].mean()
+    assert detail(shown) > 1.5 * detail(off), (detail(shown), detail(off))
     plt.close(fig)

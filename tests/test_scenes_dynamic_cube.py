@@ -43,3 +43,42 @@ def test_glass_seen_through_glass_keeps_its_absorption(capsule_scene):
     img = glfx.render(s, W, H, refraction="two-interface", cube_size=48)
     e = img[over_sphere].sum(0) / ref[over_sphere].sum(0)
     assert 0.9 < e[1] < 1.06 and 0.9 < e[2] < 1.2, f"energy r/g/b over the sphere vs traced: {e}"
+
+
+def _invisible_ball_on_a_table(ior=1.0):
+    """A glass ball of index 1 (eta = 1: it bends nothing and reflects nothing) just above a
+    checker table box: the right image is the table seen directly, wherever the ball is."""
+    from glfx.scenes import mesh, translate
+    table = glfx.Object(mesh("box", size=(3.0, 0.1, 3.0)), glfx.Diffuse((0.85, 0.8, 0.72), checker=(0.1, 0.1, 0.1),
+                                                                        checker_size=0.25),
+                        translate(0.0, -0.65, 0.0), name="table")
+    ball = glfx.Object(mesh("sphere", radius=0.5, subdivisions=4), glfx.Glass(ior=ior), translate(0.0, 0.0, 0.0),
+                       name="index-1 ball")
+    cam = glfx.Camera(eye=(0.0, 1.6, 2.2), target=(0.0, -0.4, 0.0), fov_y=40.0)
+    return glfx.Scene(camera=cam, objects=[ball, table]), glfx.Scene(camera=cam, objects=[table])
+
+
+@pytest.mark.parametrize("mode", ["single", "two-interface", "layered"])
+def test_parallax_corrected_cube_sees_the_table_where_the_ray_meets_it(gl, mode):
+    """eta = 1: the ball's cube map, read from its centre (cube_parallax="off"), shows the table
+    where a ray from the centre would meet it, the checker displaced by up to the ball's radius;
+    read against the table's box from the point the ray leaves, it shows the table as seen
+    directly (to the cube map's resolution). Error over the ball's pixels, mean |difference| of
+    the displayed (tone-mapped) image."""
+    from glfx.live import encode
+    with_ball, without = _invisible_ball_on_a_table()
+    w, h = 96, 72
+    truth = encode.to_rgb8(glfx.render(without, w, h)).astype(np.float64)
+    off = encode.to_rgb8(glfx.render(with_ball, w, h, refraction=mode, cube_parallax="off")).astype(np.float64)
+    on = encode.to_rgb8(glfx.render(with_ball, w, h, refraction=mode)).astype(np.float64)
+    plan = glfx.plan(with_ball, refraction=mode)
+    assert plan.find("dynamic_cube")[0].params["faces"][1].name == "surface[1]@cube"
+    assert "parallax-corrected against the 1 opaque box" in plan.explain()
+    ball = np.abs(off - truth).max(-1) > 0.0
+    ball |= np.abs(on - truth).max(-1) > 0.0
+    assert ball.sum() > 0.1 * w * h, "the ball covers too few pixels to judge"
+    e_off = np.abs(off - truth)[ball].mean()
+    e_on = np.abs(on - truth)[ball].mean()
+    assert e_off > 20.0, f"{mode}: the uncorrected cube should misplace the checker (mean error {e_off:.1f}/255)"
+    print(f"{mode}: corrected {e_on:.1f}/255, uncorrected {e_off:.1f}/255")
+    assert e_on < 0.35 * e_off, f"{mode}: corrected {e_on:.1f}/255 against uncorrected {e_off:.1f}/255"

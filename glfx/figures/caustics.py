@@ -175,11 +175,14 @@ POOL_CAMERA = dict(eye=(0.0, 1.6, 0.9), target=(0.0, -0.6, 0.0), fov_y=30.0)
 
 
 @figure(LESSON, "pool_scene", title="The pool through the planner",
-        caption="glfx.render of the built-in 'pool' scene (left, seen from above its near edge): the floor "
-                "inside the water reads its caustic map (caustics='mesh', right: the map itself, seen from "
-                "above) in its surface pass, and the water sees the lit floor through its dynamic cube map, "
-                "taken from the water's centre: the refracted floor comes out blurred, the caustic lines "
-                "smeared into broad streaks. `glfx plan pool` lists the passes.", order=60)
+        caption="glfx.render of the built-in 'pool' scene, seen from above its near edge: the floor inside the "
+                "water reads its caustic map (caustics='mesh', right: the map itself, from above) in its surface "
+                "pass, and the water sees the lit floor through its dynamic cube map, taken from the water's "
+                "centre. Left: the cube read as if the floor were far away (cube_parallax='off', as a plain "
+                "cube map is): every refracted ray lands on about the same magnified patch, the caustic lines "
+                "smeared into broad streaks. Middle: read against the floor's box from where the ray leaves "
+                "the water (cube_parallax='boxes', the default; Bjorke 2004): the floor and its caustic net "
+                "appear where the rays meet them. `glfx plan pool` lists the passes.", order=60)
 def pool_scene():
     import matplotlib.pyplot as plt
     from ..renderer import render
@@ -188,18 +191,21 @@ def pool_scene():
     from .common import DPI
     scene = builtin("pool")
     scene.camera = Camera(**POOL_CAMERA)
-    img = render(scene, 512, 384)
+    off = render(scene, 384, 288, cube_parallax="off")
+    img = render(scene, 384, 288)
     wc = WaterCaustics(surface(), DEPTH, light=scene.lights[0])
-    cmap_img = wc.render(384, 384, box=3)
-    fig, (a, b) = plt.subplots(1, 2, figsize=((512 + 384) / DPI + 1.4, 384 / DPI + 0.9),
-                               gridspec_kw={"width_ratios": (512, 384)}, layout="constrained")
+    cmap_img = wc.render(288, 288, box=3)
+    fig, (a0, a, b) = plt.subplots(1, 3, figsize=((384 + 384 + 288) / DPI + 1.6, 288 / DPI + 1.0),
+                                   gridspec_kw={"width_ratios": (384, 384, 288)}, layout="constrained")
     fig.suptitle("The built-in 'pool' scene through glfx.render, and the caustic map its floor reads", fontsize=10)
-    a.imshow(metrics.tonemap(img, -1.5), interpolation="antialiased")
-    a.set_title("glfx.render(builtin('pool')), 512x384, exposure -1.5", fontsize=9)
-    a.set_xticks([])
-    a.set_yticks([])
+    for ax, im, t in ((a0, off, "cube_parallax='off': the floor as if far away"),
+                      (a, img, "cube_parallax='boxes' (default): where rays meet it")):
+        ax.imshow(metrics.tonemap(im, -1.5), interpolation="antialiased")
+        ax.set_title(t + ", exposure -1.5", fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
     b.imshow(metrics.tonemap(cmap_img, -2.5), interpolation="antialiased", extent=(-0.5, 0.5, 0.5, -0.5))
-    b.set_title("the floor's caustic map (mesh), from above, exposure -2.5", fontsize=9)
+    b.set_title("the floor's caustic map (mesh), from above, exposure -2.5", fontsize=8)
     b.set_xlabel("x (m)")
     b.set_ylabel("z (m)")
     return fig

@@ -50,6 +50,26 @@ DYNAMIC_CUBE = Option("dynamic_cube", "auto", ("auto", "on", "off"),
                           "('auto': only where another object can be seen from it and the camera can see it)")
 
 
+CUBE_PARALLAX = Option("cube_parallax", "boxes", ("boxes", "off"),
+                       doc="read a dynamic cube map parallax-corrected against the opaque boxes drawn into it "
+                           "(a table, a pool floor: where the ray meets them, not as if they were far away); "
+                           "'off': from the cube's centre, as the slide's")
+
+
+def proxy_boxes(scene, index, opts) -> list:
+    """The opaque solid boxes (:func:`glfx.visibility.solid_box`) drawn into object ``index``'s
+    dynamic cube map, as ``(world -> box 4x4, lo, hi)``: the proxies of its parallax correction
+    (none under ``cube_parallax="off"``)."""
+    if opts["cube_parallax"] == "off":
+        return []
+    out = []
+    for j in cube_decision(scene, index, opts)[1]:
+        b = visibility.solid_box(scene.objects[j])
+        if b is not None:
+            out.append(b)
+    return out
+
+
 def _candidate(scene, index, opts) -> bool:
     if not isinstance(scene.objects[index].material, (Glass, Mirror)):
         return False
@@ -104,7 +124,7 @@ class DynamicCubeEffect(Effect):
     """A glass or mirror object reads a cube map rendered from its centre each frame."""
     name = "dynamic_cube"
     order = 50
-    options = (DYNAMIC_CUBE,)
+    options = (DYNAMIC_CUBE, CUBE_PARALLAX)
 
     def applies(self, scene, index, obj, opts):
         return wants_dynamic_cube(scene, index, opts)
@@ -132,14 +152,21 @@ class DynamicCubeEffect(Effect):
 
     def defines(self, scene, index, obj, opts):
         d = {f"ENVMAP_TYPE_{k}": False for k in ("LATLONG", "SPHERE", "PROCEDURAL")}
-        d.update(ENVMAP_TYPE_CUBE=True, ENV_PROCEDURAL=None)
+        d.update(ENVMAP_TYPE_CUBE=True, ENV_PROCEDURAL=None, ENV_LOCAL_BOXES=len(proxy_boxes(scene, index, opts)) or None)
         return d
 
     def params(self, scene, index, obj, opts):
-        return {"env_resource": f"env_dynamic[{index}]"}
+        p = {"env_resource": f"env_dynamic[{index}]"}
+        boxes = proxy_boxes(scene, index, opts)
+        if boxes:       # the lookups of a cube map from the object's centre, corrected against these
+            p.update(u_env_centre=tuple(float(x) for x in scene.objects[index].centre()),
+                     u_env_box_rows=np.concatenate([b[0][:3] for b in boxes]),
+                     u_env_box_lo=np.array([b[1] for b in boxes]), u_env_box_hi=np.array([b[2] for b in boxes]))
+        return p
 
     def object_passes(self, scene, index, obj, opts):
         drawn, size = cube_decision(scene, index, opts)[1], opts["cube_size"]
+        boxes = proxy_boxes(scene, index, opts)
         n, left = len(drawn), len(scene.objects) - 1 - len(drawn)
         before, faces = [], [background_pass(scene, opts)]
         for j in drawn:
@@ -151,6 +178,8 @@ class DynamicCubeEffect(Effect):
         return before + [Pass(f"dynamic_cube[{index}]", "dynamic_cube",
                               f"render the background and {n} other object(s) into a {size}x{size} cube map from "
                               f"object {index}'s centre, for its reflection and refraction"
+                              + (f", read parallax-corrected against the {len(boxes)} opaque box(es) in it"
+                                 if boxes else "")
                               + (f" ({left} left out: the notes say why)" if left else ""),
                               object=index, params={"size": size, "faces": faces}, reads=tuple(reads),
                               writes=(f"env_dynamic[{index}]",))]

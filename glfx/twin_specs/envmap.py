@@ -73,7 +73,71 @@ def _panel_sample(rng, n):
             "hw": f32(rng.uniform(0.1, 0.6, n)), "hh": f32(rng.uniform(0.1, 0.6, n))}
 
 
+def _box_rows(angle, axis, shift):
+    """The rows (xyz, translation) of a world -> box matrix: a rotation by ``angle`` about
+    ``axis`` and the box's centre moved to ``shift`` (world)."""
+    a = np.asarray(axis, np.float64) / np.linalg.norm(axis)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    rot = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k      # box -> world
+    inv = rot.T
+    t = -inv @ np.asarray(shift, np.float64)
+    return [np.append(inv[i], t[i]) for i in range(3)]
+
+
+def _local_sample(rng, n):
+    rows = [_box_rows(rng.uniform(0, 2 * PI), rng.normal(size=3), rng.uniform(-0.5, 0.5, 3)) for _ in range(n)]
+    half = rng.uniform(0.2, 1.5, (n, 3))
+    return {"P": f32(rng.uniform(-2.0, 2.0, (n, 3))), "d": f32(unit(rng, n)),
+            "r0": f32([r[0] for r in rows]), "r1": f32([r[1] for r in rows]), "r2": f32([r[2] for r in rows]),
+            "lo": f32(-half), "hi": f32(half)}
+
+
+_I = _box_rows(0.0, (0, 0, 1), (0, 0, 0))
+_TABLE = _box_rows(0.0, (0, 0, 1), (0, -1.05, 0))        # the glass_on_table scene's table top
+_TILT = _box_rows(0.6, (1, 1, 0), (0.3, 0, 0))
+_LOCAL_ROWS = [
+    ("inside the box: the exit (a pool floor seen from the water)", (0, 0, 0), _nrm(0.2, -1, 0.1), _I, (-1, -1, -1), (1, 1, 1)),
+    ("outside, toward it: the entry (a table below)", (0, 0.2, 0), (0, -1, 0), _TABLE, (-2.5, -0.05, -1.5), (2.5, 0.05, 1.5)),
+    ("outside, away from it: a miss (-1)", (0, 0.2, 0), (0, 1, 0), _TABLE, (-2.5, -0.05, -1.5), (2.5, 0.05, 1.5)),
+    ("grazing above the table: a miss", (0, 0.2, 0), (1, 0, 0), _TABLE, (-2.5, -0.05, -1.5), (2.5, 0.05, 1.5)),
+    ("parallel to two slabs, inside", (0, 0, 0), (1, 0, 0), _I, (-1, -1, -1), (1, 1, 1)),
+    ("parallel to two slabs, outside them: a miss", (0, 3, 0), (1, 0, 0), _I, (-1, -1, -1), (1, 1, 1)),
+    ("on a face, leaving", (1, 0, 0), (1, 0, 0), _I, (-1, -1, -1), (1, 1, 1)),
+    ("on a face, entering: the far face", (1, 0, 0), (-1, 0, 0), _I, (-1, -1, -1), (1, 1, 1)),
+    ("a tilted box, from far away", (-4, 0.2, 0.1), _nrm(1, 0, 0), _TILT, (-0.5, -0.4, -0.3), (0.5, 0.4, 0.3)),
+    ("a tilted box, from inside", (0.3, 0, 0), _nrm(0.3, 0.5, -1), _TILT, (-0.5, -0.4, -0.3), (0.5, 0.4, 0.3)),
+    ("a thin slab edge on", (0, 1, 0), (0, -1, 0), _I, (-1, -1e-3, -1), (1, 1e-3, 1)),
+]
+
+
+def _local_hard():
+    return {"P": f32([r[1] for r in _LOCAL_ROWS]), "d": f32([r[2] for r in _LOCAL_ROWS]),
+            "r0": f32([r[3][0] for r in _LOCAL_ROWS]), "r1": f32([r[3][1] for r in _LOCAL_ROWS]),
+            "r2": f32([r[3][2] for r in _LOCAL_ROWS]), "lo": f32([r[4] for r in _LOCAL_ROWS]),
+            "hi": f32([r[5] for r in _LOCAL_ROWS])}
+
+
+_DIRECTION_ROWS = [
+    ("a hit: P + t d - centre", (0.1, 0.2, 0.3), _nrm(0, -1, 0.2), (0, 0, 0), 1.25),
+    ("no hit (t = -1): d", (0.1, 0.2, 0.3), _nrm(0, -1, 0.2), (0, 0, 0), -1.0),
+    ("t = 0 (on the box, leaving): d", (1, 0, 0), (1, 0, 0), (0, 0.5, 0), 0.0),
+    ("P at the centre: t d", (0.4, -0.2, 0.1), _nrm(1, 1, 1), (0.4, -0.2, 0.1), 2.0),
+]
+_DIRECTION_LABELS, _direction_hard = table(_DIRECTION_ROWS, ("P", "d", "centre", "t"))
+
+
+def _direction_sample(rng, n):
+    t = rng.uniform(-1.0, 3.0, n)
+    return {"P": f32(rng.uniform(-2, 2, (n, 3))), "d": f32(unit(rng, n)), "centre": f32(rng.uniform(-1, 1, (n, 3))),
+            "t": f32(np.where(t < 0, -1.0, t))}
+
+
 TWIN_SPECS = {
+    # t to 1e-4 + 2e-5 relative: float32 slab tests on boxes of 0.2-1.5 at 2 units from the origin
+    "cube_local_hit": spec(_local_sample, _local_hard, tuple(r[0] for r in _LOCAL_ROWS), 1e-4, "envmap/cube_local.glsl",
+                           rtol=2e-5),
+    "cube_local_direction": spec(_direction_sample, _direction_hard, _DIRECTION_LABELS, 2e-6,
+                                 "envmap/cube_local.glsl"),
     # u wraps at the seam: a direction a float32 rounding away from +Z can land on u = 0 or 1,
     # so the random samples are the same unit vectors in both languages (rounded to float32).
     "latlong_uv": spec(_dirs_sample, _dir_hard, _DIR_LABELS, 2e-6, "envmap/latlong.glsl"),

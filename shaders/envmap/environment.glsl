@@ -1,6 +1,8 @@
 // Environment dispatcher: exactly one ENVMAP_TYPE_* is defined by the planner.
 //   vec3 environment(vec3 d)          radiance along world direction d (fragment shaders)
 //   vec3 environment_lod(vec3 d, l)   the same at an explicit mip level (any stage)
+//   vec3 environment_at(vec3 P, vec3 d), environment_lod_at(P, d, l): seen from point P (a
+//                                     dynamic cube map is parallax-corrected, see below)
 // The mapping chunks (the twins of glfx.envmap) are included for every kind; each lookup only in
 // its own branch.
 #include "common/constants.glsl"
@@ -33,3 +35,35 @@ vec3 environment_lod(vec3 d, float lod) { return ENV_PROCEDURAL(d); }
 #else
 #error "no ENVMAP_TYPE_* defined: the planner must choose latlong, cube, sphere or procedural"
 #endif
+
+// Lookups from a point: vec3 environment_at(vec3 P, vec3 d), environment_lod_at(P, d, lod).
+// A dynamic cube map with ENV_LOCAL_BOXES = n proxies (the opaque solid boxes drawn into it) is
+// read parallax-corrected from P (envmap/cube_local.glsl); every other map is far away: d alone.
+#if defined(ENVMAP_TYPE_CUBE) && defined(ENV_LOCAL_BOXES)
+#include "envmap/cube_local.glsl"
+uniform vec3 u_env_centre;                        // where the cube map was rendered from
+uniform vec4 u_env_box_rows[3 * ENV_LOCAL_BOXES]; // per box: the rows of world -> box
+uniform vec3 u_env_box_lo[ENV_LOCAL_BOXES];
+uniform vec3 u_env_box_hi[ENV_LOCAL_BOXES];
+vec3 env_local_direction(vec3 P, vec3 d) {
+    float t = -1.0;
+    for (int k = 0; k < ENV_LOCAL_BOXES; ++k) {
+        float s = cube_local_hit(P, d, u_env_box_rows[3 * k], u_env_box_rows[3 * k + 1], u_env_box_rows[3 * k + 2],
+                                 u_env_box_lo[k], u_env_box_hi[k]);
+        if (s > 0.0 && (t <= 0.0 || s < t)) t = s;
+    }
+    return cube_local_direction(P, d, u_env_centre, t);
+}
+#else
+vec3 env_local_direction(vec3 P, vec3 d) { return d; }
+#endif
+vec3 environment_at(vec3 P, vec3 d) {
+#if defined(ENVMAP_TYPE_CUBE) && defined(ENV_LOCAL_BOXES)
+    // the footprint of the uncorrected direction: the corrected one jumps where the ray moves
+    // from one box face to another or off a box, and its derivatives would pick a blurred level
+    return textureGrad(u_env, env_local_direction(P, d), dFdx(d), dFdy(d)).rgb;
+#else
+    return environment(d);
+#endif
+}
+vec3 environment_lod_at(vec3 P, vec3 d, float lod) { return environment_lod(env_local_direction(P, d), lod); }

@@ -132,10 +132,10 @@ float heightfield_view_thickness(vec3 P) {
 
 // What leaves an exit point: the refracted share, and the internally reflected share sent on
 // to the environment along its reflection (so a white environment stays exactly white).
-vec3 exit_radiance(vec3 T, vec3 N_out, float eta_out) {
+vec3 exit_radiance(vec3 X, vec3 T, vec3 N_out, float eta_out) {
     float R = exit_reflectance(T, N_out, eta_out);
     vec3 refl = reflect(T, exit_normal(T, N_out));
-    return (1.0 - R) * environment(exit_direction(T, N_out, eta_out)) + R * environment(refl);
+    return (1.0 - R) * environment_at(X, exit_direction(T, N_out, eta_out)) + R * environment_at(X, refl);
 }
 
 // Where the refracted ray leaves, as an image-space mode found it.
@@ -153,12 +153,13 @@ RefractionExit exit_found(vec3 T, vec3 N_out, float path) { return RefractionExi
 RefractionExit exit_lost(vec3 T, float path) { return RefractionExit(EXIT_LOST, T, vec3(0.0), path); }
 RefractionExit exit_none(vec3 P, vec3 t) { return RefractionExit(EXIT_NONE, t, vec3(0.0), distance(P, u_eye)); }
 
-// refracted_radiance() of an image-space mode, from its exit.
-vec3 image_space_radiance(RefractionExit e, float eta, out float path_length) {
+// refracted_radiance() of an image-space mode, from its exit (P: the entry point; the exit point
+// is P + path_length T).
+vec3 image_space_radiance(vec3 P, RefractionExit e, float eta, out float path_length) {
     path_length = e.path_length;
-    if (e.kind == EXIT_FOUND) return exit_radiance(e.T, e.normal, 1.0 / eta);
+    if (e.kind == EXIT_FOUND) return exit_radiance(P + e.path_length * e.T, e.T, e.normal, 1.0 / eta);
     if (e.kind == EXIT_LOST) g_refraction_coverage = 0.0;
-    return environment(e.T);
+    return environment_at(P, e.T);
 }
 
 // The direction the light finally leaves along (its strongest branch), for the exit probe.

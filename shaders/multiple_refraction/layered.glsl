@@ -50,7 +50,7 @@ float g_layered_self_ior = 1.5;
 
 // The environment at the exact direction (mip level 0, as the tracer): the march's control flow
 // differs between neighbouring pixels, where implicit texture derivatives are undefined.
-vec3 layered_environment(vec3 d) { return environment_lod(d, 0.0); }
+vec3 layered_environment(vec3 X, vec3 d) { return environment_lod_at(X, d, 0.0); }
 
 // True when a nearer glass surface than X covers this fragment's pixel: the fragment will lose
 // the depth test to it, so its march is skipped (the surface pass shades every fragment of a
@@ -266,10 +266,10 @@ vec3 layered_paths(vec3 X, vec3 D, int medium, vec3 w, inout float path, out vec
             w *= 1.0 - R;
             medium = h.medium;
         }
-        color += weak_w * layered_environment(weak_d);
+        color += weak_w * layered_environment(X, weak_d);
     }
     D_out = D;
-    return color + w * layered_environment(D);
+    return color + w * layered_environment(X, D);
 }
 
 // The medium the refracted ray starts in: the shaded object's own entering it through a front face,
@@ -288,7 +288,7 @@ float layered_sample_ior(float eta) {
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     if (layered_hidden(P)) {
         path_length = 0.0;
-        return layered_environment(t);
+        return layered_environment(P, t);
     }
     g_layered_self_ior = layered_sample_ior(eta);
     float path = 0.0;

@@ -13,7 +13,7 @@ RefractionExit oliveira_brauwers_exit(vec3 P, vec3 t) {
 }
 
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
-    return image_space_radiance(oliveira_brauwers_exit(P, t), eta, path_length);
+    return image_space_radiance(P, oliveira_brauwers_exit(P, t), eta, path_length);
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {

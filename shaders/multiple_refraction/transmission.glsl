@@ -21,7 +21,7 @@ float refraction_coverage() { return g_refraction_coverage; }
 #if defined(REFRACTION_SINGLE)
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     path_length = view_thickness();
-    return environment(t);
+    return environment_at(P, t);
 }
 #elif defined(REFRACTION_WYMAN)
 #include "multiple_refraction/wyman.glsl"
@@ -38,5 +38,5 @@ vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float pat
 #endif
 
 #if !defined(REFRACTION_TRACED)
-vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) { return environment(reflect(I, N)); }
+vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) { return environment_at(P, reflect(I, N)); }
 #endif

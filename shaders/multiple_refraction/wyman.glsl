@@ -22,7 +22,7 @@ RefractionExit wyman_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta) {
 }
 
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
-    return image_space_radiance(wyman_exit(P, I, N, t, eta), eta, path_length);
+    return image_space_radiance(P, wyman_exit(P, I, N, t, eta), eta, path_length);
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
