@@ -22,7 +22,17 @@ of the cube is not exact but closer to the traced reference: on ``sphere_capsule
 copy of the other object in the cube). Face size: ``cube_size``.
 
 Approximations: the cube is seen from the centre, so reflections of nearby objects have
-parallax error (they are exact only for points at the centre). The other objects are drawn as
+parallax error (they are exact only for points at the centre). Option ``cube_parallax``
+(``"boxes"``, default) corrects it for the opaque solid boxes drawn into the cube (a table, a
+pool floor): each lookup starts where the ray leaves the glass (the entry point for the single
+interface, the exit an image-space mode found, the march's last interface for layered, the
+surface point for reflections) and reads the cube in the direction from its centre to where the
+ray meets the nearest box (``envmap/cube_local.glsl``; Bjorke 2004, GPU Gems ch. 19; Lagarde &
+Zanuttini 2012), or along the ray where it meets none; the mip level follows the uncorrected
+direction. Exact for a box seen alone (an index-1 ball on a table shows the table as drawn
+directly, to the cube's resolution: tests/test_scenes_dynamic_cube.py); other shapes are not
+proxies, and a ray that misses every box still sees them from the centre. ``"off"``: the plain
+lookup, as the slide's. Mirrors keep the plain lookup. The other objects are drawn as
 the planner plans them for a cube face (:func:`glfx.planner.plan_object` with ``cube=True``):
 each effect declares how it looks there (:meth:`glfx.planner.Effect.in_cube`): the screen-space
 resources of the main camera do not exist in a cube face, so image-space and traced refraction
