@@ -66,8 +66,9 @@ def _figure(name: str):
 
 @figure(LESSON, "scene_glass_on_table", title="A wine glass and a ball on a checker table",
         caption="Opaque objects seen through glass: the table reaches the real-time rungs only through each glass "
-                "object's dynamic cube map, drawn from the object's centre (parallax), where the tracer follows the "
-                "refracted path to it; the layered march also follows the ball's and the stem's inner interfaces. "
+                "object's dynamic cube map, drawn from the object's centre and read from where each ray leaves against "
+                "the table's box (cube_parallax='boxes'; the lookup's parallax corrected), where the tracer follows "
+                "the refracted path to it; the layered march also follows the ball's and the stem's inner interfaces. "
                 "Times: one frame after a warm-up, on the machine that made the tour.", order=70)
 def scene_glass_on_table():
     return _figure("glass_on_table")
@@ -87,7 +88,7 @@ def scene_glass_of_wine():
         caption="The ice's index is close to the water's (ratio 0.98 at its faces), so in the traced reference "
                 "the cubes are faint. Single and Davis & Wyman see the ice only in the water's cube map, drawn from "
                 "the block's centre; the layered march crosses water-ice with n = 1.309/1.333. The table reaches "
-                "every real-time rung only through cube maps.", order=72)
+                "every real-time rung only through cube maps (read against its box, cube_parallax='boxes').", order=72)
 def scene_ice_in_water():
     return _figure("ice_in_water")
 
