@@ -82,3 +82,38 @@ def test_parallax_corrected_cube_sees_the_table_where_the_ray_meets_it(gl, mode)
     assert e_off > 20.0, f"{mode}: the uncorrected cube should misplace the checker (mean error {e_off:.1f}/255)"
     print(f"{mode}: corrected {e_on:.1f}/255, uncorrected {e_off:.1f}/255")
     assert e_on < 0.35 * e_off, f"{mode}: corrected {e_on:.1f}/255 against uncorrected {e_off:.1f}/255"
+
+
+def test_a_flat_mirror_shows_the_box_as_the_mirrored_camera_sees_it(gl):
+    """A flat mirror (a thin Mirror slab) beside a diffuse box: what the mirror shows at a pixel is
+    what the camera reflected in the mirror's plane sees at the mirrored column (the box is
+    Lambertian, the environment depends on direction only). The mirror's cube map read from its
+    surface point against the box (cube_parallax="boxes") matches it; read from the cube's centre
+    ("off"), the box is displaced."""
+    from dataclasses import replace
+
+    from glfx.live import encode
+    from glfx.scenes import mesh, translate
+    face = -0.975                                       # the mirror's front face, the plane x = face
+    mirror = glfx.Object(mesh("box", size=(0.05, 2.4, 2.4)), glfx.Mirror((1.0, 1.0, 1.0)), translate(-1.0, 0.0, 0.0),
+                         name="flat mirror")
+    box = glfx.Object(mesh("box", size=0.6), glfx.Diffuse((0.7, 0.3, 0.2)),
+                      translate(-0.35, -0.2, 0.2), name="diffuse box")
+    cam = glfx.Camera(eye=(1.2, 0.4, 2.6), target=(-0.8, 0.0, 0.0), fov_y=45.0)
+    scene = glfx.Scene(camera=cam, objects=[mirror, box])
+    flip = lambda p: (2 * face - p[0], p[1], p[2])     # noqa: E731
+    mirrored = glfx.Scene(camera=glfx.Camera(eye=flip(cam.eye), target=flip(cam.target), fov_y=45.0), objects=[box])
+    w, h = 96, 72
+    truth = encode.to_rgb8(glfx.render(mirrored, w, h))[:, ::-1].astype(np.float64)
+    black = replace(scene, objects=[replace(mirror, material=glfx.Mirror((0.0, 0.0, 0.0))), box])
+    where = encode.to_rgb8(glfx.render(black, w, h)).max(-1) == 0
+    assert where.mean() > 0.25, "the mirror covers too little of the frame"
+    empty = encode.to_rgb8(glfx.render(replace(mirrored, objects=[]), w, h))[:, ::-1].astype(np.float64)
+    where &= np.abs(truth - empty).max(-1) > 0        # where the mirror shows the box
+    assert where.sum() > 0.02 * w * h, "the box's reflection covers too little of the frame"
+    on = encode.to_rgb8(glfx.render(scene, w, h)).astype(np.float64)
+    off = encode.to_rgb8(glfx.render(scene, w, h, cube_parallax="off")).astype(np.float64)
+    e_on, e_off = np.abs(on - truth)[where].mean(), np.abs(off - truth)[where].mean()
+    print(f"flat mirror: corrected {e_on:.1f}/255, uncorrected {e_off:.1f}/255")
+    assert e_off > 20.0, f"the uncorrected mirror should displace the box (mean error {e_off:.1f}/255)"
+    assert e_on < 0.4 * e_off, f"corrected {e_on:.1f}/255 against uncorrected {e_off:.1f}/255"

@@ -32,7 +32,7 @@ Zanuttini 2012), or along the ray where it meets none; the mip level follows the
 direction. Exact for a box seen alone (an index-1 ball on a table shows the table as drawn
 directly, to the cube's resolution: tests/test_scenes_dynamic_cube.py); other shapes are not
 proxies, and a ray that misses every box still sees them from the centre. ``"off"``: the plain
-lookup, as the slide's. Mirrors keep the plain lookup. The other objects are drawn as
+lookup, as the slide's. A mirror reads from its surface point the same way. The other objects are drawn as
 the planner plans them for a cube face (:func:`glfx.planner.plan_object` with ``cube=True``):
 each effect declares how it looks there (:meth:`glfx.planner.Effect.in_cube`): the screen-space
 resources of the main camera do not exist in a cube face, so image-space and traced refraction

@@ -50,7 +50,7 @@ void main() {
 #elif defined(MATERIAL_GLASS)
     c = shade_glass(v_world, I, N, entering);
 #elif defined(MATERIAL_MIRROR)
-    c = shade_mirror(I, N);
+    c = shade_mirror(v_world, I, N);
 #elif defined(MATERIAL_TRANSLUCENT)
     c = shade_translucent(v_world, I, N);
 #else

@@ -1,5 +1,5 @@
 // Opaque materials for the slides' reflection examples and for things a dynamic cube map sees.
-//   mirror:  colour * env(reflect(I, N))
+//   mirror:  colour * env(reflect(I, N)), looked up from the surface point P
 //   diffuse: albedo(P) / pi * (the environment's SH9 irradiance at N + the scene's lights),
 //            surface/diffuse_lit.glsl (Ramamoorthi & Hanrahan 2001; albedo(P) may be a checker),
 //            plus, under water (USE_CAUSTICS), albedo / pi * the caustic irradiance E at P.
@@ -12,8 +12,8 @@ uniform vec3 u_color;
 uniform vec3 u_checker_color;       // the albedo of the checker's odd cells
 uniform float u_checker_size;       // its cell, world units; 0: no checker
 
-vec3 shade_mirror(vec3 I, vec3 N) {
-    return u_color * environment(reflect(I, N));
+vec3 shade_mirror(vec3 P, vec3 I, vec3 N) {
+    return u_color * environment_at(P, reflect(I, N));     // from P: a dynamic cube is parallax-corrected
 }
 
 vec3 shade_diffuse(vec3 P, vec3 N) {
