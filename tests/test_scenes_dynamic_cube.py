@@ -58,14 +58,7 @@ def _invisible_ball_on_a_table(ior=1.0):
     return glfx.Scene(camera=cam, objects=[ball, table]), glfx.Scene(camera=cam, objects=[table])
 
 
-def test_the_single_interface_refracts_with_the_plain_lookup(gl):
-    """The single interface does not know where its refracted ray leaves, so its refraction keeps
-    the plain lookup (cube_parallax changes nothing for an index-1 ball, which reflects nothing)."""
-    with_ball, _ = _invisible_ball_on_a_table()
-    assert np.array_equal(glfx.render(with_ball, 48, 36, cube_parallax="off"), glfx.render(with_ball, 48, 36))
-
-
-@pytest.mark.parametrize("mode", ["two-interface", "layered"])
+@pytest.mark.parametrize("mode", ["single", "two-interface", "layered"])
 def test_parallax_corrected_cube_sees_the_table_where_the_ray_meets_it(gl, mode):
     """eta = 1: the ball's cube map, read from its centre (cube_parallax="off"), shows the table
     where a ray from the centre would meet it, the checker displaced by up to the ball's radius;

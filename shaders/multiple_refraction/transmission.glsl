@@ -21,7 +21,7 @@ float refraction_coverage() { return g_refraction_coverage; }
 #if defined(REFRACTION_SINGLE)
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     path_length = view_thickness();
-    return environment(t);      // where the ray leaves is unknown here: no point to correct a cube's parallax from
+    return environment_at(P, t);
 }
 #elif defined(REFRACTION_WYMAN)
 #include "multiple_refraction/wyman.glsl"
