@@ -25,8 +25,9 @@ Approximations: the cube is seen from the centre, so reflections of nearby objec
 parallax error (they are exact only for points at the centre). Option ``cube_parallax``
 (``"boxes"``, default) corrects it for the opaque solid boxes drawn into the cube (a table, a
 pool floor): each lookup starts where the ray leaves the glass (the entry point for the single
-interface, the exit an image-space mode found, the march's last interface for layered, the
-surface point for reflections) and reads the cube in the direction from its centre to where the
+interface, which knows no exit: right for an opaque thing inside the glass such as the pool's
+floor in its water, approximate elsewhere; the exit an image-space mode found, the march's last
+interface for layered, the surface point for reflections) and reads the cube in the direction from its centre to where the
 ray meets the nearest box (``envmap/cube_local.glsl``; Bjorke 2004, GPU Gems ch. 19; Lagarde &
 Zanuttini 2012), or along the ray where it meets none; the mip level follows the uncorrected
 direction. Exact for a box seen alone (an index-1 ball on a table shows the table as drawn
