@@ -300,7 +300,7 @@ def plan(scene, **options) -> Plan:
     from . import visibility
     hidden = []
     for i in range(len(scene.objects)):
-        if len(scene.objects) > 1 and not visibility.camera_sees(scene, i):
+        if not visibility.camera_sees(scene, i):
             hidden.append(i)        # its surface would be drawn behind the box: it costs nothing here
             continue
         pre, surface = plan_object(scene, i, opts)

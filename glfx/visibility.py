@@ -142,7 +142,7 @@ def hidden_by(scene, i, j):
 def camera_sees(scene, i) -> bool:
     """Whether the camera may see object ``i`` directly (no opaque solid box hides it); an object
     it cannot see is drawn only where another object's cube map or the tracer finds it."""
-    return table(scene)[("camera", i)] is None
+    return len(scene.objects) == 1 or table(scene)[("camera", i)] is None   # alone: nothing can hide it
 
 
 def seen_from(scene, i) -> dict:

@@ -228,6 +228,7 @@ class LiveView(W.VBox):
         use_any = FrameView is not None and transport != "image"
         if transport == "anywidget" and FrameView is None:
             raise ImportError("transport='anywidget' needs the anywidget package: pip install 'glfx[lab]'")
+        self._knobs = use_any               # numeric controls as Knob (their values flow like the camera's)
         self._canvas = FrameView() if use_any else ImageFrame(format="png")
         self._canvas.view_id = uuid.uuid4().hex[:12]
         self._canvas.css_width, self._canvas.css_height = self.session.width, self.session.height
@@ -349,7 +350,7 @@ class LiveView(W.VBox):
             if tab == "scene":
                 children.append(W.HTML(f"<b>{html.escape(group)}</b>"))
             for c in items:
-                w = _make_widget(c, knobs=isinstance(self._canvas, FrameView) if FrameView else False)
+                w = _make_widget(c, knobs=self._knobs)
                 reason = W.HTML()
                 reason.add_class("glfx-live-reason")
                 self._widgets[c.key] = (w, reason, c)
@@ -892,27 +893,13 @@ def _echo(w, old, new):
     if _same(old, new):
         return True
     step = getattr(w, "step", None)
-    if Knob is not None and isinstance(w, Knob):
-        if w.choices or w.integer:
-            return False
-        if w.log:
-            try:
-                return abs(math.log10(float(new)) - math.log10(float(old))) <= step / 2 + 1e-12
-            except (TypeError, ValueError):
-                return False
+    knob = Knob is not None and isinstance(w, Knob)
+    log = isinstance(w, W.FloatLogSlider) or (knob and w.log)
+    linear = isinstance(w, W.FloatSlider) or (knob and not (w.log or w.choices or w.integer))
+    if step and (log or linear):
         try:
-            return abs(float(new) - float(old)) <= step / 2 + 1e-12
-        except (TypeError, ValueError):
-            return False
-    if isinstance(w, W.FloatLogSlider) and step:
-        try:
-            import math
-            return abs(math.log10(float(new)) - math.log10(float(old))) <= step / 2 + 1e-12
-        except (TypeError, ValueError):
-            return False
-    if isinstance(w, W.FloatSlider) and step:
-        try:
-            return abs(float(new) - float(old)) <= step / 2 + 1e-12
+            f = math.log10 if log else float
+            return abs(f(float(new)) - f(float(old))) <= step / 2 + 1e-12
         except (TypeError, ValueError):
             return False
     parts = getattr(w, "_glfx_parts", None)

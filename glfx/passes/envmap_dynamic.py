@@ -101,8 +101,8 @@ def cube_decision(scene, index, opts):
     me = visibility.label(scene, index)
     if not others:
         return False, [], f"{me} gets no dynamic cube map: it is alone in the scene (the environment is all it shows)"
-    k = visibility.hidden_by(scene, "camera", index)
-    if k is not None:
+    if not visibility.camera_sees(scene, index):
+        k = visibility.hidden_by(scene, "camera", index)
         return False, [], (f"{me} gets no dynamic cube map: the camera cannot see it ({visibility.label(scene, k)}, "
                            "an opaque box, hides it)")
     seen = visibility.seen_from(scene, index)

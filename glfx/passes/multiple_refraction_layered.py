@@ -127,7 +127,7 @@ def glass_objects(scene) -> list:
     objects, would find it through the box (a glass object that sees it gets it in its cube map)."""
     from .. import visibility
     return [i for i, o in enumerate(scene.objects) if isinstance(o.material, Glass)
-            and (len(scene.objects) == 1 or visibility.camera_sees(scene, i))]
+            and visibility.camera_sees(scene, i)]
 
 
 def glass_bound(scene) -> tuple:
