@@ -74,7 +74,10 @@ CHECKED_BY_IMAGE = {
        for name in ("env_local_direction", "environment_at", "environment_lod_at")},
     "reflected_radiance": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
-    "trace_node_span": "tests/test_multiple_refraction.py: BVH partitions; traced vs reference.trace_glass",
+    **{name: "tests/test_multiple_refraction.py: the packed BVH's boxes hold their triangles; GPU ray casts "
+             "through it against trimesh; traced vs reference.trace_glass"
+       for name in ("trace_words", "trace_tri_p0", "trace_tri_e1", "trace_tri_e2",
+                    "trace_tri_object", "trace_tri_normal", "trace_tri_face", "trace_tri_shading")},
     "trace_max": "tests/test_multiple_refraction.py: traced vs reference.trace_glass",
     "trace_sample_ior": "tests/test_refraction.py: an index-matched ball inside water vanishes when traced",
     "trace_environment": "tests/test_multiple_refraction.py: traced matches the analytic sphere",

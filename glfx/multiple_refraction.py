@@ -182,6 +182,27 @@ def ray_box(o, inv_d, lo, hi):
     return np.stack([near.max(axis=-1), far.min(axis=-1)], axis=-1)
 
 
+def ray_box_steps(base, step, qlo, qhi):
+    """:func:`ray_box` for a box on a grid: corners ``lo0 + q * size``, with the per-ray
+    ``base = (lo0 - o) * inv_d`` and ``step = size * inv_d`` (the tracer's 16-bit BVH boxes).
+
+    Parameters
+    ----------
+    base, step : array_like, (..., 3)
+    qlo, qhi : array_like, (..., 3)
+        The corners in grid steps, ``qlo <= qhi``.
+
+    Returns
+    -------
+    ndarray, (..., 2), float64
+        ``(t_near, t_far)``; missed when ``t_near > t_far``.
+    """
+    base, step, qlo, qhi = (_f64(x) for x in (base, step, qlo, qhi))
+    t0, t1 = base + qlo * step, base + qhi * step
+    near, far = np.minimum(t0, t1), np.maximum(t0, t1)
+    return np.stack([near.max(axis=-1), far.min(axis=-1)], axis=-1)
+
+
 def strongest_exit(mesh, ior, origins, dirs, max_depth=8):
     """Follow each ray's stronger Fresnel branch through a glass mesh in air (float64).
 

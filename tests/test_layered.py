@@ -172,7 +172,7 @@ def test_nested_media_scenes_against_traced(gl, name):
 def test_nearest_fragment_only_keeps_the_image(gl, monkeypatch):
     """The surface pass shades only each pixel's nearest fragment (back faces culled for a closed mesh
     seen from outside, else a depth pre-pass): the image equals shading every fragment that arrives."""
-    from glfx.passes import multiple_refraction_layered as lm
+    from glfx.passes import surface as lm
     scene = scenes.knot(triangles=4800)
     plan = glfx.plan(scene, refraction="layered", **BASE)
     surface = plan.find("surface")[0]
@@ -190,7 +190,7 @@ def test_nearest_fragment_only_keeps_the_image(gl, monkeypatch):
 
 def test_back_faces_kept_where_they_can_be_nearest(gl):
     """A camera inside the object's box, or a mesh that is not closed, keeps its back faces."""
-    from glfx.passes.multiple_refraction_layered import culled
+    from glfx.passes.surface import culled
     inside = sphere_scene(eye=(0.0, 0.0, 0.3), fov=90.0)
     assert not culled(inside, 0) and culled(sphere_scene(), 0)
     open_mesh = glfx.meshes.sphere(0.5, 2).copy()

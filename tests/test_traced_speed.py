@@ -69,3 +69,46 @@ def test_pruning_is_off_by_default():
         "surface")[0].defines["TRACE_PRUNE"] == 0.1
     with pytest.raises(ValueError, match="trace_prune"):
         glfx.plan(_torus_scene("studio"), refraction="traced", trace_prune=0.9)
+
+
+def test_packed_boxes_hold_the_tree_and_stay_within_a_step():
+    """pack_scene stores inner boxes on a 16-bit grid of the root box, rounded outward: each decoded
+    box (as bvh.glsl decodes it) holds the float64 box build_bvh made, and is at most three grid
+    steps wider a side; the child words give back each node's first and count."""
+    from glfx.passes.multiple_refraction_traced import BOX_PAD, QUANT, pack_scene, unpack_boxes
+    p = glfx.scenes.knot(triangles=4800).objects[0].mesh.triangles
+    lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size=4)
+    nodes, tris, stats = pack_scene(p, np.zeros_like(p), np.zeros(len(p), np.int64))
+    assert nodes.shape == (1 + (len(lo) - 1) // 2, 8) and tris.shape == (3 * len(p), 8)
+    qlo, qhi, ref, cnt = unpack_boxes(nodes)
+    assert len(qlo) == len(lo) and np.array_equal(ref, first) and np.array_equal(cnt, count)
+    step = (qhi[0] - qlo[0]) / QUANT
+    assert np.all(qlo <= lo) and np.all(qhi >= hi)                 # conservative: no hit is lost
+    pad = BOX_PAD * np.max(hi[0] - lo[0])
+    assert np.all(lo - qlo <= 3 * step + pad) and np.all(qhi - hi <= 3 * step + pad)
+    f = tris.view(np.float32).reshape(len(p), 24)                   # p0, e1, e2 of the leaf order
+    np.testing.assert_allclose(f[:, 0:3], p[order, 0], rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(f[:, 6:9], p[order, 2] - p[order, 0], rtol=1e-6, atol=1e-6)
+
+
+def test_untraced_rays_at_the_depth_limit_leave_the_image(gl, monkeypatch):
+    """Without absorption a ray at the depth limit is not traced (it ends in the environment
+    whatever it meets); tracing it anyway (TRACE_ABSORBS) gives the same image, and the surface
+    pass shading only the nearest fragment (back faces culled, a depth pre-pass) does too."""
+    from glfx.passes import multiple_refraction_traced as T
+    from glfx.passes import surface
+    scene = glfx.scenes.knot(triangles=4800)
+    opts = dict(refraction="traced", envmap="procedural", trace_depth=3)
+    defines = glfx.plan(scene, **opts).find("surface")[0].defines
+    assert "TRACE_ABSORBS" not in defines and T.absorbs(glfx.scenes.builtin("knot_absorbing"))
+    params = glfx.plan(scene, **opts).find("surface")[0].params
+    assert params["cull_back"] and params["depth_prepass"]
+    fast = glfx.render(scene, 96, 72, **opts)
+    monkeypatch.setattr(T, "absorbs", lambda s: True)
+    traced = glfx.render(scene, 96, 72, **opts)
+    monkeypatch.setattr(surface, "DEPTH_PREPASS", False)
+    monkeypatch.setattr(surface, "CULL_BACK", False)
+    every = glfx.render(scene, 96, 72, **opts)
+    assert fast.std() > 0.05
+    np.testing.assert_array_equal(fast, traced)
+    assert np.mean(np.abs(fast - every).max(-1) > 1e-4) < 0.002      # equal but where two fragments tie in depth

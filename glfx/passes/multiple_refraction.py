@@ -88,39 +88,37 @@ def gpu_normal_distances(ctx, gpu_mesh) -> np.ndarray:
     import moderngl
 
     from .. import context, shaderlib
-    from .multiple_refraction_traced import BINDINGS, pack_scene
+    from .multiple_refraction_traced import bind_bvh, bvh_buffers, pack_scene
     m = gpu_mesh.shaded
     tri = np.asarray(m.triangles, np.float64)
     nodes, tris, _ = pack_scene(tri, np.zeros_like(tri), np.zeros(len(tri), np.int64))
-    for what, a in (("BVH nodes", nodes), ("triangles", tris)):
-        context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", a.nbytes,
-                            f"Wyman's d_N of a {len(tri)}-triangle mesh ({what})", "use a coarser mesh")
     scale = float(np.ptp(m.vertices, axis=0).max()) or 1.0
-    if context.limits(ctx)["GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS"] < 2:
-        # GL 4.3 guarantees no storage buffers in vertex shaders: the same ray cast in a compute shader
-        return _compute_normal_distances(ctx, m, nodes, tris, 1e-5 * scale)
-    prog = shaderlib.program(ctx, "programs/normal_distance.vert", varyings=("out_distance",))
-    prog["u_epsilon"].value = 1e-5 * scale
-    bufs = [ctx.buffer(nodes.tobytes()), ctx.buffer(tris.tobytes()), ctx.buffer(reserve=4 * len(m.vertices))]
-    vao = ctx.vertex_array(prog, [(gpu_mesh.vbo, "3f 3f", "in_position", "in_normal")])
-    fbo = ctx.simple_framebuffer((1, 1))   # surfaceless EGL: draws need some framebuffer bound
-    bufs += [fbo]
+    bvh = bvh_buffers(ctx, nodes, tris, f"Wyman's d_N of a {len(tri)}-triangle mesh", "use a coarser mesh")
+    bufs = list(bvh.values())
     try:
+        bind_bvh(bvh)
+        if context.limits(ctx)["GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS"] < 2:
+            # GL 4.3 guarantees no storage buffers in vertex shaders: the same ray cast in a compute shader
+            return _compute_normal_distances(ctx, m, 1e-5 * scale)
+        prog = shaderlib.program(ctx, "programs/normal_distance.vert", varyings=("out_distance",))
+        prog["u_epsilon"].value = 1e-5 * scale
+        out = ctx.buffer(reserve=4 * len(m.vertices))
+        vao = ctx.vertex_array(prog, [(gpu_mesh.vbo, "3f 3f", "in_position", "in_normal")])
+        fbo = ctx.simple_framebuffer((1, 1))   # surfaceless EGL: draws need some framebuffer bound
+        bufs += [out, vao, fbo]
         fbo.use()
-        bufs[0].bind_to_storage_buffer(BINDINGS["nodes"])
-        bufs[1].bind_to_storage_buffer(BINDINGS["triangles"])
-        vao.transform(bufs[2], mode=moderngl.POINTS, vertices=len(m.vertices))
-        return np.frombuffer(bufs[2].read(), np.float32).copy()
+        vao.transform(out, mode=moderngl.POINTS, vertices=len(m.vertices))
+        return np.frombuffer(out.read(), np.float32).copy()
     finally:
-        for o in [vao, *bufs]:
+        for o in bufs:
             o.release()
 
 
-def _compute_normal_distances(ctx, m, nodes, tris, epsilon) -> np.ndarray:
+def _compute_normal_distances(ctx, m, epsilon) -> np.ndarray:
     """:func:`gpu_normal_distances` in a compute shader (programs/normal_distance.comp), for drivers
-    whose GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS is below the two buffers the vertex version reads."""
+    whose GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS is below the two buffers the vertex version reads
+    (bound by the caller)."""
     from .. import context, shaderlib
-    from .multiple_refraction_traced import BINDINGS
     n = len(m.vertices)
     context.check_limit(ctx, "GL_MAX_COMPUTE_WORK_GROUP_COUNT", (n + 63) // 64,
                         f"Wyman's d_N of {n} vertices (work groups of 64)", "use a coarser mesh")
@@ -128,17 +126,14 @@ def _compute_normal_distances(ctx, m, nodes, tris, epsilon) -> np.ndarray:
     verts[:, 0, :3] = np.asarray(m.vertices, np.float32)
     verts[:, 1, :3] = np.asarray(m.vertex_normals, np.float32)
     cs = shaderlib.compute(ctx, "programs/normal_distance.comp")
-    bufs = [ctx.buffer(verts.tobytes()), ctx.buffer(nodes.tobytes()), ctx.buffer(tris.tobytes()),
-            ctx.buffer(reserve=4 * n)]
+    bufs = [ctx.buffer(verts.tobytes()), ctx.buffer(reserve=4 * n)]
     try:
         bufs[0].bind_to_storage_buffer(0)
-        bufs[1].bind_to_storage_buffer(BINDINGS["nodes"])
-        bufs[2].bind_to_storage_buffer(BINDINGS["triangles"])
-        bufs[3].bind_to_storage_buffer(2)
+        bufs[1].bind_to_storage_buffer(2)
         cs["u_count"].value, cs["u_epsilon"].value = n, float(epsilon)
         cs.run((n + 63) // 64)
         context.read_barrier(ctx)
-        return np.frombuffer(bufs[3].read(), np.float32).copy()
+        return np.frombuffer(bufs[1].read(), np.float32).copy()
     finally:
         for b in bufs:
             b.release()

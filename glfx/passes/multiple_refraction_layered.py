@@ -79,7 +79,7 @@ import numpy as np
 from ..materials import Glass
 from ..planner import Effect, Option, Pass, register_effect
 from ..renderer import executor
-from .surface import object_uniforms
+from .surface import nearest_only, object_uniforms
 
 LAYERED_LAYERS = Option("layered_layers", 8, low=1, high=16, kind=int,
                         doc="glass layers kept per pixel by refraction='layered' (one capture pass for all)")
@@ -91,31 +91,6 @@ STEPS = 128
 """Linear march steps per segment (a segment needs about its screen length / layered_pixels)."""
 REFINE = 6
 """Bisections after the linear march."""
-CULL_BACK = True
-"""Cull the back faces of a glass object's surface pass where :func:`culled` allows."""
-DEPTH_PREPASS = True
-"""Elsewhere draw the object's depth alone before its surface pass, so that the march runs once per
-pixel (the nearest fragment), not for every fragment that arrives before its occluder."""
-
-
-def culled(scene, index) -> bool:
-    """Whether object ``index``'s back faces may be culled in its surface pass: the march follows
-    every surface behind the nearest, so the pass shades only the nearest, which for a closed
-    (watertight) mesh with the eye outside its bounding box is never a back face."""
-    o = scene.objects[index]
-    lo, hi = o.bounds()
-    eye = np.asarray(scene.camera.eye, np.float64)
-    return bool(o.mesh.is_watertight) and not bool(np.all((eye >= lo) & (eye <= hi)))
-
-
-def _nearest_only(scene, index) -> dict:
-    """How the surface pass shades only each pixel's nearest fragment of the object (the march sees
-    the rest): back faces culled where :func:`culled` allows (measured faster than a pre-pass:
-    sphere_capsule 52 against 62 ms), else a depth-only pre-pass (knot, not culled: 161 against 174 ms)."""
-    cull = CULL_BACK and culled(scene, index)
-    return {"cull_back": cull, "depth_prepass": DEPTH_PREPASS and not cull}
-
-
 def packed_layers(k: int) -> int:
     """Texture-array layers holding the K signed distances, four per texel."""
     return (int(k) + 3) // 4
@@ -196,7 +171,7 @@ class LayeredEffect(Effect):
     def params(self, scene, index, obj, opts):
         return {"textures": {"u_layers": "glass-layers"}, "u_layered_bound": glass_bound(scene),
                 "u_layered_pixels": float(opts["layered_pixels"]), "u_layered_self": index,
-                "u_layered_objects": object_table(scene), **_nearest_only(scene, index)}
+                "u_layered_objects": object_table(scene), **nearest_only(scene, index)}
 
     def object_passes(self, scene, index, obj, opts):
         k = opts["layered_layers"]

@@ -16,7 +16,7 @@ n_before / n_after, a crossing that leaves the index unchanged is passed straigh
 each segment absorbs with its own medium's sigma. Touching media: let the inner one (the liquid)
 overlap its container (the glass) slightly; its higher rank makes its surface the interface.
 
-Buffers (std430, bindings :data:`BINDINGS`): nodes (2 vec4 each), triangles (6 vec4 each) and
+Buffers (std430, bindings :data:`BINDINGS`): nodes (2 ivec4 each), triangles (6 vec4 each) and
 objects (2 vec4 each: index of refraction, kind, index around it, medium rank; then absorption or
 colour, and the row of the object of that rank). They are cached per context by the scene's
 geometry; the object table is rebuilt every frame (it is tiny).
@@ -30,6 +30,7 @@ import numpy as np
 from ..materials import Diffuse, Glass, Mirror
 from ..planner import Effect, Option, Pass, register_effect
 from ..renderer import executor
+from .surface import nearest_only
 
 LEAF_SIZE = 4
 """Most triangles per BVH leaf."""
@@ -43,6 +44,7 @@ go straight to the environment."""
 EPSILON = 1e-4
 """Spawn offset along the normal, as a fraction of the scene's size (float32 hits err ~1e-6)."""
 BINDINGS = {"nodes": 5, "triangles": 6, "objects": 7}
+"""Storage-buffer bindings of bvh.glsl and traced.glsl."""
 DEPTH_PER_GLASS = 8
 """Interfaces per Glass object a ray can cross, for ``trace_depth="auto"``."""
 DEPTH_PER_MIRROR = 2
@@ -285,34 +287,91 @@ def scene_triangles(scene, meshes):
     return np.concatenate(ps), np.concatenate(ns), np.concatenate(os_)
 
 
+QUANT = 65535
+"""Steps of the 16-bit grid in the root box that inner-node boxes are stored on (bvh.glsl)."""
+COUNT_BITS = 5
+"""Low bits of a child word holding a leaf's triangle count (at most 4 * leaf_size = 16 < 32)."""
+
+
 def pack_scene(p, n, obj, leaf_size: int = LEAF_SIZE):
-    """The node and triangle buffers of ``shaders/multiple_refraction/bvh.glsl`` (float32, integers as bits).
+    """The node and triangle buffers of ``shaders/multiple_refraction/bvh.glsl`` (its header says the layout).
 
     Returns
     -------
-    nodes : ndarray, (2M, 4) float32
-    tris : ndarray, (6T, 4) float32
+    nodes : ndarray, (P, 8) uint32
+        Record 0 the root (box as float32 bits, its child word), record k > 0 the two children of
+        the inner node whose first child is node 2k - 1 (boxes on the 16-bit grid, child words).
+    tris : ndarray, (3T, 8) uint32
+        Per triangle p0, e1, e2, object row, n0, n1, n2 (float32 bits but the row).
     stats : dict
         ``triangles``, ``nodes``, ``depth``.
     """
     lo, hi, first, count, order, depth = build_bvh(p.min(1), p.max(1), leaf_size, BVH_METHOD)
     if depth + 2 > BVH_STACK:
         raise ValueError(f"the scene's BVH is {depth} levels deep; the GLSL traversal stack holds {BVH_STACK}")
-    # boxes widened by BOX_PAD of the scene's extent: float32 rounding never shrinks a box, and a
-    # ray running exactly along a flat leaf's plane (a box face seen edge on) stays inside its slab
+    if count.max() >= 1 << COUNT_BITS or len(p) >= 1 << (32 - COUNT_BITS):
+        raise ValueError(f"the BVH packs at most {(1 << COUNT_BITS) - 1} triangles a leaf and "
+                         f"{1 << (32 - COUNT_BITS)} in all; got {count.max()} and {len(p)}")
+    # the root box widened by BOX_PAD of the scene's extent (a ray along a flat scene's plane stays
+    # inside its slab), the grid's frame; each node box rounded outward on it, one step wider a side
     pad = BOX_PAD * max(float(np.max(hi[0] - lo[0])), 1e-30)
-    nodes = np.zeros((len(lo), 2, 4), np.float32)
-    nodes[:, 0, :3], nodes[:, 1, :3] = lo - pad, hi + pad
-    nodes[:, 0, 3] = first.astype(np.int32).view(np.float32)
-    nodes[:, 1, 3] = count.astype(np.int32).view(np.float32)
+    root_lo, root_hi = (lo[0] - pad).astype(np.float32), (hi[0] + pad).astype(np.float32)
+    size = (root_hi.astype(np.float64) - root_lo) / QUANT
+    qlo = np.clip(np.floor((lo - root_lo) / size) - 1, 0, QUANT).astype(np.uint32)
+    qhi = np.clip(np.ceil((hi - root_lo) / size) + 1, 0, QUANT).astype(np.uint32)
+    word = (first.astype(np.uint32) << COUNT_BITS) | count.astype(np.uint32)
+    child = np.stack([qlo[:, 0] | qlo[:, 1] << 16, qlo[:, 2] | qhi[:, 0] << 16, qhi[:, 1] | qhi[:, 2] << 16, word], 1)
+    nodes = np.zeros((1 + (len(lo) - 1) // 2, 8), np.uint32)
+    nodes[0, :3] = root_lo.view(np.uint32)
+    nodes[0, 3:6] = root_hi.view(np.uint32)
+    nodes[0, 6] = word[0]
+    if len(lo) > 1:                      # nodes 1, 2, ... in pairs (breadth first: siblings adjacent)
+        nodes[1:, :4], nodes[1:, 4:] = child[1::2], child[2::2]
     p, n, obj = p[order], n[order], obj[order]
-    tris = np.zeros((len(p), 6, 4), np.float32)
-    tris[:, 0, :3] = p[:, 0]
-    tris[:, 0, 3] = obj.astype(np.int32).view(np.float32)
-    tris[:, 1, :3] = p[:, 1] - p[:, 0]
-    tris[:, 2, :3] = p[:, 2] - p[:, 0]
-    tris[:, 3:, :3] = n
-    return nodes.reshape(-1, 4), tris.reshape(-1, 4), {"triangles": len(p), "nodes": len(lo), "depth": depth}
+    tris = np.zeros((len(p), 24), np.float32)
+    tris[:, 0:3] = p[:, 0]
+    tris[:, 3:6] = p[:, 1] - p[:, 0]
+    tris[:, 6:9] = p[:, 2] - p[:, 0]
+    tris[:, 9] = obj.astype(np.int32).view(np.float32)
+    tris[:, 10:19] = n.reshape(-1, 9)
+    return nodes, tris.view(np.uint32).reshape(-1, 8), {"triangles": len(p), "nodes": len(lo), "depth": depth}
+
+
+def unpack_boxes(nodes) -> tuple:
+    """The boxes :func:`pack_scene` stores, decoded as bvh.glsl decodes them (float64).
+
+    Returns
+    -------
+    lo, hi : ndarray, (M, 3)
+        Node m's box (m = 0 the root, then nodes 1, 2, ... as :func:`build_bvh` numbers them).
+    ref, count : ndarray, (M,) int64
+        Its child word's fields.
+    """
+    nodes = np.asarray(nodes, np.uint32)
+    root_lo, root_hi = nodes[0, :3].view(np.float32).astype(np.float64), nodes[0, 3:6].view(np.float32).astype(np.float64)
+    size = (root_hi - root_lo) / QUANT
+    child = nodes[1:].reshape(-1, 4)
+    q = np.stack([child[:, 0] & 0xFFFF, child[:, 0] >> 16, child[:, 1] & 0xFFFF,
+                  child[:, 1] >> 16, child[:, 2] & 0xFFFF, child[:, 2] >> 16], 1).astype(np.float64)
+    lo = np.vstack([root_lo, root_lo + q[:, :3] * size])
+    hi = np.vstack([root_hi, root_lo + q[:, 3:] * size])
+    word = np.concatenate([nodes[0, 6:7], child[:, 3]]).astype(np.int64)
+    return lo, hi, word >> COUNT_BITS, word & ((1 << COUNT_BITS) - 1)
+
+
+def bvh_buffers(ctx, nodes, tris, what: str, hint: str) -> dict:
+    """The buffers bvh.glsl reads (bind them with :func:`bind_bvh`), from :func:`pack_scene`'s
+    ``nodes`` and ``tris``; a LimitError names ``what`` and ``hint`` where one is too big."""
+    from .. import context
+    for part, a in (("BVH nodes", nodes), ("triangles", tris)):
+        context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", a.nbytes, f"{what} ({part})", hint)
+    return {"nodes": ctx.buffer(nodes.tobytes()), "triangles": ctx.buffer(tris.tobytes())}
+
+
+def bind_bvh(bufs: dict) -> None:
+    """Bind :func:`bvh_buffers` at :data:`BINDINGS`."""
+    bufs["nodes"].bind_to_storage_buffer(BINDINGS["nodes"])
+    bufs["triangles"].bind_to_storage_buffer(BINDINGS["triangles"])
 
 
 def medium_ranks(scene) -> dict:
@@ -378,6 +437,12 @@ def object_table(scene) -> np.ndarray:
     return rows.reshape(-1, 4)
 
 
+def absorbs(scene) -> bool:
+    """Whether a glass object of ``scene`` absorbs (``TRACE_ABSORBS``: without it the tracer ends a
+    ray at the depth limit in the environment untraced, which is exact when no segment absorbs)."""
+    return any(isinstance(o.material, Glass) and bool(np.any(o.material.sigma() > 0)) for o in scene.objects)
+
+
 def scene_size(scene) -> float:
     lo, hi = scene.bounds()
     return float(np.linalg.norm(hi - lo)) or 1.0
@@ -398,11 +463,12 @@ class TracedEffect(Effect):
     def defines(self, scene, index, obj, opts):
         return {"TRACE_DEPTH": trace_depth(scene, opts), "TRACE_STACK": TRACE_STACK,
                 "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK,
-                "TRACE_PRUNE": opts["trace_prune"] or None}
+                "TRACE_PRUNE": opts["trace_prune"] or None, "TRACE_ABSORBS": absorbs(scene) or None}
 
     def params(self, scene, index, obj, opts):
+        # the tracer sees every surface behind the nearest: shade the nearest fragment alone
         return {"u_trace_self": index, "u_trace_epsilon": EPSILON * scene_size(scene),
-                "u_trace_outside": outside_media(scene, index)}
+                "u_trace_outside": outside_media(scene, index), **nearest_only(scene, index, self_hiding=True)}
 
     def object_passes(self, scene, index, obj, opts):
         n = sum(len(o.mesh.faces) for o in scene.objects)
@@ -422,10 +488,8 @@ def scene_buffers(frame):
     def build():
         meshes = [frame.mesh(i).shaded for i in range(len(frame.scene.objects))]
         nodes, tris, stats = pack_scene(*scene_triangles(frame.scene, meshes))
-        for what, a in (("BVH nodes", nodes), ("triangles", tris)):
-            frame.check_storage(f"the traced reference's {what} of the scene's {sum(len(m.faces) for m in meshes)} "
-                                "triangles", a.nbytes, "use fewer or coarser meshes with refraction='traced'")
-        return {"nodes": frame.ctx.buffer(nodes.tobytes()), "triangles": frame.ctx.buffer(tris.tobytes()),
+        what = f"the traced reference's BVH of the scene's {sum(len(m.faces) for m in meshes)} triangles"
+        return {**bvh_buffers(frame.ctx, nodes, tris, what, "use fewer or coarser meshes with refraction='traced'"),
                 "stats": stats}
     return frame.cache.get(_geometry_key(frame.scene), build)
 
@@ -436,7 +500,6 @@ def run_trace_scene(frame, p):
     table = frame.cache.get(("trace-objects", len(frame.scene.objects)),
                             lambda: frame.ctx.buffer(reserve=max(1, len(frame.scene.objects)) * 32))
     table.write(object_table(frame.scene).tobytes())
-    bufs["nodes"].bind_to_storage_buffer(BINDINGS["nodes"])
-    bufs["triangles"].bind_to_storage_buffer(BINDINGS["triangles"])
+    bind_bvh(bufs)
     table.bind_to_storage_buffer(BINDINGS["objects"])
     frame.res["trace-scene"] = bufs

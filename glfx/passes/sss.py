@@ -405,7 +405,7 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     ndarray (V,) float64, object-space units; 0 where no ray meets the far side (open mesh).
     """
     from .. import context, shaderlib
-    from .multiple_refraction_traced import BVH_STACK, pack_scene
+    from .multiple_refraction_traced import BVH_STACK, bind_bvh, bvh_buffers, pack_scene
     v = np.asarray(mesh.vertices, np.float64)
     n = np.asarray(mesh.vertex_normals, np.float64)
     f = np.asarray(mesh.faces, np.int64)
@@ -418,19 +418,18 @@ def local_thickness(ctx, mesh, rays=LOCAL_THICKNESS_RAYS) -> np.ndarray:
     dirs = np.zeros((int(rays), 4), np.float32)
     dirs[:, :3] = cosine_directions(rays)
     scale = float(np.ptp(v, axis=0).max()) or 1.0
+    what, hint = f"Frostbite's local thickness of a {len(f)}-triangle mesh", "use a coarser mesh, or sss='depth-map'"
     with context.use(ctx):
-        for what, a in (("vertices", verts), ("BVH nodes", nodes), ("triangles", tris)):
-            context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", a.nbytes,
-                                f"Frostbite's local thickness of a {len(f)}-triangle mesh ({what})",
-                                "use a coarser mesh, or sss='depth-map'")
+        context.check_limit(ctx, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", verts.nbytes, f"{what} (vertices)", hint)
         context.check_limit(ctx, "GL_MAX_COMPUTE_WORK_GROUP_COUNT", (len(v) + 63) // 64,
-                            f"Frostbite's local thickness of {len(v)} vertices (work groups of 64)",
-                            "use a coarser mesh, or sss='depth-map'")
+                            f"Frostbite's local thickness of {len(v)} vertices (work groups of 64)", hint)
         cs = shaderlib.compute(ctx, "programs/local_thickness.comp", {"TRACE_BVH_STACK": BVH_STACK})
-        bufs = [ctx.buffer(a.tobytes()) for a in (verts, dirs, nodes, tris)]
+        bvh = bvh_buffers(ctx, nodes, tris, what, hint)
+        bufs = [ctx.buffer(a.tobytes()) for a in (verts, dirs)] + list(bvh.values())
         out = ctx.buffer(reserve=4 * len(v))
-        for binding, b in zip((0, 1, 5, 6), bufs):
-            b.bind_to_storage_buffer(binding)
+        bufs[0].bind_to_storage_buffer(0)
+        bufs[1].bind_to_storage_buffer(1)
+        bind_bvh(bvh)
         out.bind_to_storage_buffer(2)
         cs["u_count"].value, cs["u_rays"].value, cs["u_epsilon"].value = len(v), int(rays), 1e-5 * scale
         cs.run((len(v) + 63) // 64)
@@ -448,10 +447,9 @@ from .sss_draws import PATHS_PER_DRAW, traced_draws  # noqa: F401  (the renderer
 @executor("sss-trace-scene")
 def run_sss_trace_scene(frame, p):
     """Bind the scene's triangles and BVH (glfx.passes.multiple_refraction_traced.scene_buffers) for the walk."""
-    from .multiple_refraction_traced import BINDINGS, scene_buffers
+    from .multiple_refraction_traced import bind_bvh, scene_buffers
     bufs = scene_buffers(frame)
-    bufs["nodes"].bind_to_storage_buffer(BINDINGS["nodes"])
-    bufs["triangles"].bind_to_storage_buffer(BINDINGS["triangles"])
+    bind_bvh(bufs)
     frame.res["sss-trace-scene"] = bufs
 
 

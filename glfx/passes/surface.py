@@ -93,3 +93,34 @@ def run_surface(frame, p):
         ctx.front_face = "ccw"
         ctx.depth_func = "<"
         ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)
+
+
+# ----------------------------------------------------------------------------- nearest fragment only
+
+CULL_BACK = True
+"""Cull the back faces of a surface pass that asks for :func:`nearest_only` where :func:`culled` allows."""
+DEPTH_PREPASS = True
+"""Elsewhere draw the object's depth alone before its surface pass, so that an expensive shader
+(the layered march, the tracer) runs once per pixel, for the nearest fragment, not for every
+fragment that arrives before its occluder."""
+
+
+def culled(scene, index) -> bool:
+    """Whether object ``index``'s back faces may be culled in its surface pass when only the nearest
+    fragment is shaded: for a closed (watertight) mesh with the eye outside its bounding box the
+    nearest is never a back face."""
+    o = scene.objects[index]
+    lo, hi = o.bounds()
+    eye = np.asarray(scene.camera.eye, np.float64)
+    return bool(o.mesh.is_watertight) and not bool(np.all((eye >= lo) & (eye <= hi)))
+
+
+def nearest_only(scene, index, self_hiding: bool = False) -> dict:
+    """Surface-pass params that shade only each pixel's nearest fragment of object ``index``, for a
+    shader that sees the surfaces behind by itself (the layered march, the tracer): back faces culled
+    where :func:`culled` allows (measured faster than a pre-pass: layered sphere_capsule 52 against
+    62 ms), else a depth-only pre-pass. ``self_hiding``: the pre-pass as well, for a shader so
+    expensive that front faces hidden by the object's own front faces (the knot's strands) must not
+    run it either (traced knot, depth 4 pruned 0.2: 724 ms with neither, 424 culled, 380 pre-pass)."""
+    cull = CULL_BACK and culled(scene, index)
+    return {"cull_back": cull, "depth_prepass": DEPTH_PREPASS and (self_hiding or not cull)}

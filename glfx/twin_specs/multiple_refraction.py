@@ -109,6 +109,28 @@ def _box_hard():
     return f32_grid({"o": o, "inv_d": inv_d, "lo": lo, "hi": hi})
 
 
+def _steps_sample(rng, n):
+    """Boxes on a 16-bit grid of the root box [-1, 1]^3, as the tracer's quantised BVH stores them."""
+    box = _box_sample(rng, n)
+    size = np.full((n, 3), 2.0 / 65535.0)
+    qlo = rng.integers(0, 65000, (n, 3)).astype(np.float64)
+    qhi = np.minimum(qlo + rng.integers(0, 20000, (n, 3)), 65535.0)
+    base = (-1.0 - box["o"]) * box["inv_d"]
+    return f32_grid({"base": base, "step": size * box["inv_d"], "qlo": qlo, "qhi": qhi})
+
+
+def _steps_hard():
+    """Root-sized, one-step and flat (qlo = qhi) boxes, a ray inside, beside, pointing away, and with
+    a tiny direction component (inv_d 1e20)."""
+    big = 1e20
+    o = np.array([[0.0, 0.0, -5.0], [2.0, 0.0, -5.0], [0.0, 0.0, 0.0], [0.0, 0.0, 5.0], [0.0, 0.0, -5.0]])
+    inv_d = np.array([[big, big, 1.0], [big, big, 1.0], [1.0, 1.0, 1.0], [big, big, 1.0], [big, big, 1.0]])
+    qlo = np.array([[0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3, [32767.0, 32767.0, 32767.0]])
+    qhi = np.array([[65535.0] * 3, [65535.0] * 3, [65535.0] * 3, [65535.0] * 3, [32768.0, 32768.0, 32767.0]])
+    size = np.full((5, 3), 2.0 / 65535.0)
+    return f32_grid({"base": (-1.0 - o) * inv_d, "step": size * inv_d, "qlo": qlo, "qhi": qhi})
+
+
 def _camera(n):
     right, up, fwd = np.tile([1.0, 0.0, 0.0], (n, 1)), np.tile([0.0, 1.0, 0.0], (n, 1)), np.tile([0.0, 0.0, -1.0], (n, 1))
     return {"right": right, "up": up, "forward": fwd, "tan_half_fov": np.full(n, np.tan(np.radians(18.0))),
@@ -166,6 +188,9 @@ TWIN_SPECS = {
     "ray_box": dict(sample=_box_sample, hard=_box_hard, hard_labels=("through", "beside", "from inside",
                                                                      "pointing away"),
                     atol=1e-4, rtol=1e-5, chunk="multiple_refraction/ray_triangle.glsl"),
+    "ray_box_steps": dict(sample=_steps_sample, hard=_steps_hard,
+                          hard_labels=("through", "beside", "from inside", "pointing away", "one step, flat in z"),
+                          atol=1e-4, rtol=1e-5, chunk="multiple_refraction/ray_triangle.glsl"),
     "layered_window": dict(sample=_window_sample, hard=_window_hard, atol=2e-3, rtol=1e-5,
                            hard_labels=("centre", "behind the eye", "beside the eye", "grazing the eye plane",
                                         "far"), chunk="multiple_refraction/layered_step.glsl"),

@@ -1,18 +1,25 @@
 // Closest hit in a bounding-volume hierarchy of the scene's world-space triangles (boxes by the
-// Kay & Kajiya 1986 slab test; median splits built in numpy by glfx/passes/multiple_refraction_traced.py), read from
-// storage buffers:
-//   node i:     trace_nodes[2i] = (lo, first), trace_nodes[2i+1] = (hi, count); count > 0 is a leaf
-//               of triangles first .. first+count-1, count = 0 an inner node with children first, first+1;
-//   triangle j: trace_tris[6j .. 6j+5] = p0 (w: its object's row), e1, e2, n0, n1, n2 (vertex normals).
-// The integers are stored as float bits. Traversal keeps a stack of (node, entry distance), the
-// nearer child on top, and skips nodes entered beyond the closest hit so far.
+// Kay & Kajiya 1986 slab test; SAH splits built in numpy by glfx/passes/multiple_refraction_traced.py,
+// which packs both buffers), read from storage buffers of dvec4 records (32 bytes; each double two
+// 32-bit words, never used as a number):
+//   trace_nodes[0]      the root: its box lo.xyz, hi.xyz (floats) and its child word;
+//   trace_nodes[p], p > 0: the two children of an inner node whose first child is node 2p - 1: per
+//               child its box quantised to 16 bits an axis in the root's box (rounded outward, one
+//               step of (hi - lo) / 65535 wider each side) and its child word;
+//   child word: ref << 5 | count; count > 0 is a leaf of triangles ref .. ref+count-1, count = 0 an
+//               inner node whose children are nodes ref, ref + 1 (adjacent, in record (ref + 1) / 2);
+//   trace_tris[3j .. 3j+2], triangle j: p0, e1 = p1 - p0, e2 = p2 - p0, its object's row (int bits),
+//               then the vertex normals n0, n1, n2 (floats, packed in that order; 5 words unused).
+// Why so packed: llvmpipe (Mesa 22) loads a storage buffer lane by lane and word by word (a loop of
+// 8 lanes, each word a bounds test and an insert through memory), which was most of the traced
+// frame's time; a 64-bit word costs what a 32-bit one does, and one record now holds both children
+// (4 words per node visit, was 16; the triangle test reads 5, was 12): 1.6x faster on the knot
+// (benchmarks/bench_traced.md). Traversal keeps a stack of (child word, entry distance) of the boxes
+// still to visit, the nearer child on top, and skips boxes entered beyond the closest hit so far.
 #include "multiple_refraction/ray_triangle.glsl"
 #ifndef TRACE_BVH_STACK
 #define TRACE_BVH_STACK 32
 #endif
-// Bindings 5, 6 (and 7 in traced.glsl) are glfx.passes.multiple_refraction_traced.BINDINGS.
-layout(std430, binding = 5) readonly buffer TraceNodes { vec4 trace_nodes[]; };
-layout(std430, binding = 6) readonly buffer TraceTriangles { vec4 trace_tris[]; };
 
 struct TraceHit {
     float t;        // distance along the ray
@@ -20,45 +27,86 @@ struct TraceHit {
     vec2 uv;        // barycentric coordinates of p1 and p2
 };
 
-vec2 trace_node_span(int node, vec3 o, vec3 inv_d) {
-    return ray_box(o, inv_d, trace_nodes[2 * node].xyz, trace_nodes[2 * node + 1].xyz);
+// Bindings 5, 6 (and 7 in traced.glsl) are glfx.passes.multiple_refraction_traced.BINDINGS.
+layout(std430, binding = 5) readonly buffer TraceNodes { dvec4 trace_nodes[]; };
+layout(std430, binding = 6) readonly buffer TraceTriangles { dvec4 trace_tris[]; };
+// the same buffer word pair by word pair, to read one pair (the 64-bit loads are not narrowed)
+layout(std430, binding = 6) readonly buffer TraceTriangleWords { double trace_tri_pairs[]; };
+
+vec2 trace_words(double w) { return uintBitsToFloat(unpackDouble2x32(w)); }
+
+// Triangle j's corner p0, its edges e1 = p1 - p0 and e2 = p2 - p0, vertex normal k, object row.
+vec3 trace_tri_p0(int j) { dvec4 a = trace_tris[3 * j]; return vec3(trace_words(a.x), trace_words(a.y).x); }
+vec3 trace_tri_e1(int j) { dvec4 a = trace_tris[3 * j]; return vec3(trace_words(a.y).y, trace_words(a.z)); }
+vec3 trace_tri_e2(int j) { return vec3(trace_words(trace_tri_pairs[12 * j + 3]), trace_words(trace_tri_pairs[12 * j + 4]).x); }
+int trace_tri_object(int j) { return floatBitsToInt(trace_words(trace_tri_pairs[12 * j + 4]).y); }
+vec3 trace_tri_normal(int j, int k) {
+    dvec4 b = trace_tris[3 * j + 1];
+    double c = trace_tris[3 * j + 2].x, e = trace_tris[3 * j + 2].y;
+    return k == 0 ? vec3(trace_words(b.y), trace_words(b.z).x)
+         : k == 1 ? vec3(trace_words(b.z).y, trace_words(b.w)) : vec3(trace_words(c), trace_words(e).x);
+}
+// The outward face normal (not unit) and the vertex normal at barycentric uv.
+vec3 trace_tri_face(int j) { return cross(trace_tri_e1(j), trace_tri_e2(j)); }
+vec3 trace_tri_shading(int j, vec2 uv) {
+    return (1.0 - uv.x - uv.y) * trace_tri_normal(j, 0) + uv.x * trace_tri_normal(j, 1) + uv.y * trace_tri_normal(j, 2);
+}
+
+// The 16-bit box corners of one child from its two words (lo.xy | lo.z hi.x | hi.yz order).
+void trace_child_box(uvec2 w0, uint w1, out vec3 qlo, out vec3 qhi) {
+    qlo = vec3(uvec3(w0.x & 0xFFFFu, w0.x >> 16, w0.y & 0xFFFFu));
+    qhi = vec3(uvec3(w0.y >> 16, w1 & 0xFFFFu, w1 >> 16));
 }
 
 TraceHit trace_closest(vec3 o, vec3 d) {
     TraceHit hit = TraceHit(1e30, -1, vec2(0.0));
     vec3 inv_d = 1.0 / mix(d, vec3(1e-20), lessThan(abs(d), vec3(1e-20)));
-    int stack[TRACE_BVH_STACK];
-    float entry[TRACE_BVH_STACK];
-    vec2 root = trace_node_span(0, o, inv_d);
-    if (root.x > root.y || root.y < 0.0) return hit;
+    dvec4 root = trace_nodes[0];
+    vec2 r0 = trace_words(root.x), r1 = trace_words(root.y), r2 = trace_words(root.z);
+    vec3 lo = vec3(r0, r1.x), hi = vec3(r1.y, r2);
+    vec2 span = ray_box(o, inv_d, lo, hi);
+    if (span.x > span.y || span.y < 0.0) return hit;
+    // a quantised corner q is at lo + q (hi - lo) / 65535: its slab distance is base + q * step
+    vec3 base = (lo - o) * inv_d, step = (hi - lo) * (1.0 / 65535.0) * inv_d;
+    uint stack[TRACE_BVH_STACK];        // child words of the boxes to visit
+    float entry[TRACE_BVH_STACK];       // where the ray enters each
     int sp = 0;
-    stack[sp] = 0;
-    entry[sp++] = root.x;
+    stack[sp] = unpackDouble2x32(root.w).x;
+    entry[sp++] = span.x;
     while (sp > 0) {
         --sp;
         if (entry[sp] > hit.t) continue;
-        int node = stack[sp];
-        int first = floatBitsToInt(trace_nodes[2 * node].w);
-        int count = floatBitsToInt(trace_nodes[2 * node + 1].w);
+        uint node = stack[sp];
+        int ref = int(node >> 5), count = int(node & 31u);
         if (count > 0) {
-            for (int j = first; j < first + count; ++j) {
-                vec3 r = ray_triangle(o, d, trace_tris[6 * j].xyz, trace_tris[6 * j + 1].xyz, trace_tris[6 * j + 2].xyz);
+            for (int j = ref; j < ref + count; ++j) {
+                dvec4 a = trace_tris[3 * j];
+                vec2 a0 = trace_words(a.x), a1 = trace_words(a.y), a2 = trace_words(a.z), a3 = trace_words(a.w);
+                float e2z = trace_words(trace_tri_pairs[12 * j + 4]).x;
+                vec3 r = ray_triangle(o, d, vec3(a0, a1.x), vec3(a1.y, a2), vec3(a3, e2z));
                 if (r.x > 0.0 && r.x < hit.t) hit = TraceHit(r.x, j, r.yz);
             }
             continue;
         }
-        vec2 a = trace_node_span(first, o, inv_d);
-        vec2 b = trace_node_span(first + 1, o, inv_d);
+        dvec4 pair = trace_nodes[(ref + 1) >> 1];
+        uvec2 w0 = unpackDouble2x32(pair.x), w1 = unpackDouble2x32(pair.y);
+        uvec2 w2 = unpackDouble2x32(pair.z), w3 = unpackDouble2x32(pair.w);
+        vec3 qlo_a, qhi_a, qlo_b, qhi_b;
+        trace_child_box(w0, w1.x, qlo_a, qhi_a);
+        trace_child_box(w2, w3.x, qlo_b, qhi_b);
+        vec2 a = ray_box_steps(base, step, qlo_a, qhi_a);
+        vec2 b = ray_box_steps(base, step, qlo_b, qhi_b);
         bool hit_a = a.x <= min(a.y, hit.t) && a.y >= 0.0;
         bool hit_b = b.x <= min(b.y, hit.t) && b.y >= 0.0;
         bool a_first = a.x <= b.x;
+        uint na = w1.y, nb = w3.y;
         if (hit_a && hit_b) {           // the farther child below, the nearer on top
-            stack[sp] = a_first ? first + 1 : first;
+            stack[sp] = a_first ? nb : na;
             entry[sp++] = a_first ? b.x : a.x;
-            stack[sp] = a_first ? first : first + 1;
+            stack[sp] = a_first ? na : nb;
             entry[sp++] = a_first ? a.x : b.x;
         } else if (hit_a || hit_b) {
-            stack[sp] = hit_a ? first : first + 1;
+            stack[sp] = hit_a ? na : nb;
             entry[sp++] = hit_a ? a.x : b.x;
         }
     }

@@ -4,6 +4,8 @@
 // ray_triangle returns vec3(t, u, v), or (-1, 0, 0) for a miss (parallel, outside, behind the origin).
 // ray_box is the Kay & Kajiya 1986 slab test: the parameter span (t_near, t_far) inside [lo, hi];
 // the box is missed when t_near > t_far. inv_d = 1 / d with zero components made tiny, not 0.
+// ray_box_steps is the same test for a box given in steps of a grid, corners lo0 + q * size:
+// base = (lo0 - o) * inv_d and step = size * inv_d per ray, so a corner's slab is base + q * step.
 
 // Edges are widened by RAY_TRIANGLE_SLACK (barycentric units) so that float32 rounding cannot
 // leave a crack where a ray passes exactly through a shared edge or vertex.
@@ -27,6 +29,14 @@ vec3 ray_triangle(vec3 o, vec3 d, vec3 p0, vec3 e1, vec3 e2) {
 vec2 ray_box(vec3 o, vec3 inv_d, vec3 lo, vec3 hi) {
     vec3 t0 = (lo - o) * inv_d;
     vec3 t1 = (hi - o) * inv_d;
+    vec3 near = min(t0, t1);
+    vec3 far = max(t0, t1);
+    return vec2(max(max(near.x, near.y), near.z), min(min(far.x, far.y), far.z));
+}
+
+vec2 ray_box_steps(vec3 base, vec3 step, vec3 qlo, vec3 qhi) {
+    vec3 t0 = base + qlo * step;
+    vec3 t1 = base + qhi * step;
     vec3 near = min(t0, t1);
     vec3 far = max(t0, t1);
     return vec2(max(max(near.x, near.y), near.z), min(min(far.x, far.y), far.z));

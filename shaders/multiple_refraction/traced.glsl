@@ -60,6 +60,7 @@ struct TraceRay {
 
 float g_trace_self_ior = 1.5;     // this dispersion sample's index for the object being shaded
 float g_trace_importance = 1.0;   // the weight the surface pass gives the tree being traced (R or 1 - R)
+bool g_trace_lengths = false;     // the lengths inside are wanted (trace_strongest), not radiance alone
 
 float trace_max(vec3 w) { return max(w.x, max(w.y, w.z)); }
 
@@ -100,7 +101,14 @@ void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float
 // `inside` adds up the lengths of r's segments inside a medium other than air.
 bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout float inside) {
     weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media);
-    if (g_trace_importance * trace_max(r.w) < TRACE_MIN_WEIGHT) {
+    bool light = g_trace_importance * trace_max(r.w) < TRACE_MIN_WEIGHT;
+#ifndef TRACE_ABSORBS
+    // No medium absorbs: a ray at the depth limit ends in the environment along its direction
+    // whatever it meets (a surface is passed straight through, or ends the path there), so it is
+    // not traced. Exact; measured by the path length (trace_strongest), it is traced.
+    light = light || (r.depth >= TRACE_DEPTH && !g_trace_lengths);
+#endif
+    if (light) {
         color += r.w * trace_environment(r.d);
         return false;
     }
@@ -114,11 +122,10 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         r.w *= exp(-min(trace_medium_sigma(before) * h.t, vec3(80.0)));
         inside += h.t;
     }
-    int j = 6 * h.tri;
-    int row = 2 * floatBitsToInt(trace_tris[j].w);
+    int row = 2 * trace_tri_object(h.tri);
     vec4 m0 = trace_objects[row], m1 = trace_objects[row + 1];
     int kind = int(m0.y + 0.5);
-    vec3 Ng = normalize(cross(trace_tris[j + 1].xyz, trace_tris[j + 2].xyz));
+    vec3 Ng = normalize(trace_tri_face(h.tri));
     vec3 P = r.o + h.t * r.d;
     bool leaving = dot(r.d, Ng) > 0.0;
     vec3 Ng_inc = leaving ? -Ng : Ng;
@@ -139,8 +146,7 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         color += r.w * trace_environment(r.d);
         return false;
     }
-    vec3 Ns = (1.0 - h.uv.x - h.uv.y) * trace_tris[j + 3].xyz + h.uv.x * trace_tris[j + 4].xyz
-            + h.uv.y * trace_tris[j + 5].xyz;
+    vec3 Ns = trace_tri_shading(h.tri, h.uv);
     Ns = dot(Ns, Ns) > 1e-16 ? normalize(Ns) : Ng;
     vec3 Ns_inc = dot(Ns, Ng_inc) < 0.0 ? -Ns : Ns;
     if (kind == TRACE_DIFFUSE) {
@@ -190,6 +196,7 @@ vec3 trace_paths(TraceRay start) {
 
 // The stronger branch only: the direction it finally leaves along and its length inside glass.
 vec3 trace_strongest(TraceRay r, out float inside) {
+    g_trace_lengths = true;
     TraceRay weak;
     vec3 color = vec3(0.0);
     inside = 0.0;

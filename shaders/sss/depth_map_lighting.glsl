@@ -48,7 +48,7 @@ uniform float u_sss_epsilon;
 float body_exit_distance(vec3 P, vec3 D) {
     TraceHit h = trace_closest(P + u_sss_epsilon * D, D);
     if (h.tri < 0) return 0.0;
-    vec3 Ng = cross(trace_tris[6 * h.tri + 1].xyz, trace_tris[6 * h.tri + 2].xyz);
+    vec3 Ng = trace_tri_face(h.tri);
     return dot(Ng, D) > 0.0 ? h.t + u_sss_epsilon : 0.0;      // leaving a body along D: P was inside it
 }
 

@@ -38,17 +38,13 @@ uniform float u_sss_epsilon;     // spawn offset, world units
 
 const float SSS_CONVERGED = 1e-5;     // 1 - cos of the fixed point's last step
 
-vec3 sss_tri_normal(int tri, vec2 uv) {
-    int j = 6 * tri;
-    vec3 n = (1.0 - uv.x - uv.y) * trace_tris[j + 3].xyz + uv.x * trace_tris[j + 4].xyz + uv.y * trace_tris[j + 5].xyz;
-    return n;
-}
+vec3 sss_tri_normal(int tri, vec2 uv) { return trace_tri_shading(tri, uv); }
 
 vec3 sss_geometric_normal(int tri) {
-    return normalize(cross(trace_tris[6 * tri + 1].xyz, trace_tris[6 * tri + 2].xyz));
+    return normalize(trace_tri_face(tri));
 }
 
-int sss_tri_object(int tri) { return floatBitsToInt(trace_tris[6 * tri].w); }
+int sss_tri_object(int tri) { return trace_tri_object(tri); }
 
 // The shading normal (outward, unit) unless it faces the other way than the geometric one.
 vec3 sss_shading_normal(int tri, vec2 uv, vec3 Ng) {
@@ -87,10 +83,9 @@ bool sss_light_connection(vec3 x, vec3 L, inout vec3 guess, out vec3 t, out vec3
     vec3 y = x + h.t * dir;
     if (trace_closest(y + u_sss_epsilon * Ng, L).tri >= 0) return false;     // shadowed outside
     const float du = 1e-3;
-    int j = 6 * h.tri;
     vec3 ta = sss_refract_in(L, normalize(sss_tri_normal(h.tri, h.uv + vec2(du, 0.0))));
     vec3 tb = sss_refract_in(L, normalize(sss_tri_normal(h.tri, h.uv + vec2(0.0, du))));
-    float ratio = refracted_beam_ratio(trace_tris[j + 1].xyz, trace_tris[j + 2].xyz, (ta - t) / du, (tb - t) / du,
+    float ratio = refracted_beam_ratio(trace_tri_e1(h.tri), trace_tri_e2(h.tri), (ta - t) / du, (tb - t) / du,
                                        t, h.t);
     E = (1.0 - fresnel_exact(c, 1.0, u_ior)) * c * ratio * exp(-min((u_sigma_a + u_sigma_s) * h.t, vec3(80.0)));
     return true;
