@@ -1,13 +1,21 @@
 """``refraction="traced"``: an exact reference inside glfx, a GLSL ray tracer of the scene's triangles.
 
 Every object's triangles (world space, with the vertex normals the rasteriser draws) go into
-storage buffers with a bounding-volume hierarchy built here in numpy (median splits along the
-longest axis, leaves of at most :data:`LEAF_SIZE` triangles, so a small mesh is one leaf: brute
-force). The surface pass of each glass object then traces, per pixel, the refracted and the
-reflected ray through the whole scene (``shaders/multiple_refraction/traced.glsl``): exact Fresnel
-branching to ``trace_depth`` interfaces, absorption along every inside segment, the environment
-at the end. At the depth limit the remaining weight goes on to the environment, so the white
-furnace holds. Its float64 twin is :func:`glfx.reference.trace_glass`.
+storage buffers with a bounding-volume hierarchy built here in numpy (binned SAH splits, leaves of
+about :data:`LEAF_SIZE` triangles, so a small mesh is one leaf: brute force), packed by
+:func:`pack_scene` into 32-byte records (both children's boxes of a node on a 16-bit grid of the
+root box, rounded outward, so no hit is lost). The surface pass of each glass object then traces,
+for each pixel's nearest fragment (back faces culled where they cannot be nearest, and a depth
+pre-pass: the knot's own strands hid 1.9x the work), the refracted and the reflected ray through the
+whole scene (``shaders/multiple_refraction/traced.glsl``): exact Fresnel branching to
+``trace_depth`` interfaces, absorption along every inside segment, the environment at the end. At
+the depth limit the remaining weight goes on to the environment, so the white furnace holds; where
+no medium absorbs, a ray at the limit is not traced at all (what it would meet does not change its
+radiance). Its float64 twin is :func:`glfx.reference.trace_glass`.
+
+Speed on llvmpipe (2 cores, the clear knot at 320x240, depth 4 pruned 0.2): 718 ms before issue
+15's second wave, about 200 ms after, against Mitsuba 3's 227 ms to SSIM 0.98 in the same run
+(``glfx bench refraction --scene knot --peers``; benchmarks/bench_traced.md).
 
 Nested and touching media (``Object(..., inside=other)``): each ray carries the set of glass
 media it is inside, a 64-bit mask over medium ranks (:func:`medium_ranks`: nesting depth, then

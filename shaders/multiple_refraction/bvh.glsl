@@ -11,11 +11,14 @@
 //   trace_tris[3j .. 3j+2], triangle j: p0, e1 = p1 - p0, e2 = p2 - p0, its object's row (int bits),
 //               then the vertex normals n0, n1, n2 (floats, packed in that order; 5 words unused).
 // Why so packed: llvmpipe (Mesa 22) loads a storage buffer lane by lane and word by word (a loop of
-// 8 lanes, each word a bounds test and an insert through memory), which was most of the traced
-// frame's time; a 64-bit word costs what a 32-bit one does, and one record now holds both children
-// (4 words per node visit, was 16; the triangle test reads 5, was 12): 1.6x faster on the knot
-// (benchmarks/bench_traced.md). Traversal keeps a stack of (child word, entry distance) of the boxes
-// still to visit, the nearer child on top, and skips boxes entered beyond the closest hit so far.
+// 8 lanes, each word a bounds test and an insert through memory; perf on the JIT code put most of
+// the traced frame there); a 64-bit word costs what a 32-bit one does, and one record holds both
+// children (4 words per node visit, was 16; the triangle test reads 5, was 12). Textures and a
+// uniform block for the top of the tree were tried and were slower in this shader (llvmpipe runs both
+// sides of a branch, and its texel fetch here cost more than the loads it replaced).
+// Traversal: one node a turn, the nearer hit child the next turn's node and the farther pushed on a
+// stack of (child word, entry distance); boxes entered beyond the closest hit so far are popped
+// unvisited (benchmarks/bench_traced.md has the figures).
 #include "multiple_refraction/ray_triangle.glsl"
 #ifndef TRACE_BVH_STACK
 #define TRACE_BVH_STACK 32
@@ -68,27 +71,24 @@ TraceHit trace_closest(vec3 o, vec3 d) {
     if (span.x > span.y || span.y < 0.0) return hit;
     // a quantised corner q is at lo + q (hi - lo) / 65535: its slab distance is base + q * step
     vec3 base = (lo - o) * inv_d, step = (hi - lo) * (1.0 / 65535.0) * inv_d;
-    uint stack[TRACE_BVH_STACK];        // child words of the boxes to visit
-    float entry[TRACE_BVH_STACK];       // where the ray enters each
+    // One node a turn: a leaf's triangles, or an inner node's children, the nearer hit child the
+    // next turn's node and the farther pushed. The writes are unconditional (one slot past the top
+    // when nothing is pushed): llvmpipe runs both sides of a branch that neighbouring pixels take
+    // differently, so pushes under conditions cost as many as the conditions.
+    uint stack[TRACE_BVH_STACK + 1];    // child words of the boxes to visit
+    float entry[TRACE_BVH_STACK + 1];   // where the ray enters each
     int sp = 0;
-    stack[sp] = unpackDouble2x32(root.w).x;
-    entry[sp++] = span.x;
-    while (sp > 0) {
-        --sp;
-        if (entry[sp] > hit.t) continue;
-        uint node = stack[sp];
+    uint node = unpackDouble2x32(root.w).x;
+    for (;;) {
         int ref = int(node >> 5), count = int(node & 31u);
-        if (count > 0) {
-            for (int j = ref; j < ref + count; ++j) {
-                dvec4 a = trace_tris[3 * j];
-                vec2 a0 = trace_words(a.x), a1 = trace_words(a.y), a2 = trace_words(a.z), a3 = trace_words(a.w);
-                float e2z = trace_words(trace_tri_pairs[12 * j + 4]).x;
-                vec3 r = ray_triangle(o, d, vec3(a0, a1.x), vec3(a1.y, a2), vec3(a3, e2z));
-                if (r.x > 0.0 && r.x < hit.t) hit = TraceHit(r.x, j, r.yz);
-            }
-            continue;
+        for (int j = ref; j < ref + count; ++j) {      // a leaf (count = 0: an inner node)
+            dvec4 a = trace_tris[3 * j];
+            vec2 a0 = trace_words(a.x), a1 = trace_words(a.y), a2 = trace_words(a.z), a3 = trace_words(a.w);
+            float e2z = trace_words(trace_tri_pairs[12 * j + 4]).x;
+            vec3 r = ray_triangle(o, d, vec3(a0, a1.x), vec3(a1.y, a2), vec3(a3, e2z));
+            if (r.x > 0.0 && r.x < hit.t) hit = TraceHit(r.x, j, r.yz);
         }
-        dvec4 pair = trace_nodes[(ref + 1) >> 1];
+        dvec4 pair = trace_nodes[count > 0 ? 0 : (ref + 1) >> 1];
         uvec2 w0 = unpackDouble2x32(pair.x), w1 = unpackDouble2x32(pair.y);
         uvec2 w2 = unpackDouble2x32(pair.z), w3 = unpackDouble2x32(pair.w);
         vec3 qlo_a, qhi_a, qlo_b, qhi_b;
@@ -96,19 +96,19 @@ TraceHit trace_closest(vec3 o, vec3 d) {
         trace_child_box(w2, w3.x, qlo_b, qhi_b);
         vec2 a = ray_box_steps(base, step, qlo_a, qhi_a);
         vec2 b = ray_box_steps(base, step, qlo_b, qhi_b);
-        bool hit_a = a.x <= min(a.y, hit.t) && a.y >= 0.0;
-        bool hit_b = b.x <= min(b.y, hit.t) && b.y >= 0.0;
-        bool a_first = a.x <= b.x;
-        uint na = w1.y, nb = w3.y;
-        if (hit_a && hit_b) {           // the farther child below, the nearer on top
-            stack[sp] = a_first ? nb : na;
-            entry[sp++] = a_first ? b.x : a.x;
-            stack[sp] = a_first ? na : nb;
-            entry[sp++] = a_first ? a.x : b.x;
-        } else if (hit_a || hit_b) {
-            stack[sp] = hit_a ? na : nb;
-            entry[sp++] = hit_a ? a.x : b.x;
+        bool hit_a = count == 0 && a.x <= min(a.y, hit.t) && a.y >= 0.0;
+        bool hit_b = count == 0 && b.x <= min(b.y, hit.t) && b.y >= 0.0;
+        bool a_near = hit_a && (!hit_b || a.x <= b.x);
+        stack[sp] = a_near ? w3.y : w1.y;               // the farther, kept when both are hit
+        entry[sp] = a_near ? b.x : a.x;
+        sp += hit_a && hit_b ? 1 : 0;
+        if (hit_a || hit_b) {
+            node = a_near ? w1.y : w3.y;
+            continue;
         }
+        while (sp > 0 && entry[sp - 1] > hit.t) --sp;  // boxes entered beyond the hit: skipped
+        if (sp == 0) break;
+        node = stack[--sp];
     }
     return hit;
 }
