@@ -16,9 +16,9 @@
 // children (4 words per node visit, was 16; the triangle test reads 5, was 12). Textures and a
 // uniform block for the top of the tree were tried and were slower in this shader (llvmpipe runs both
 // sides of a branch, and its texel fetch here cost more than the loads it replaced).
-// Traversal: one node a turn, the nearer hit child the next turn's node and the farther pushed on a
-// stack of (child word, entry distance); boxes entered beyond the closest hit so far are popped
-// unvisited (benchmarks/bench_traced.md has the figures).
+// Traversal: while-while (below), the nearer hit child next and the farther pushed on a stack of
+// (child word, entry distance); boxes entered beyond the closest hit so far are popped unvisited
+// (benchmarks/bench_traced.md has the figures).
 #include "multiple_refraction/ray_triangle.glsl"
 #ifndef TRACE_BVH_STACK
 #define TRACE_BVH_STACK 32
@@ -71,44 +71,50 @@ TraceHit trace_closest(vec3 o, vec3 d) {
     if (span.x > span.y || span.y < 0.0) return hit;
     // a quantised corner q is at lo + q (hi - lo) / 65535: its slab distance is base + q * step
     vec3 base = (lo - o) * inv_d, step = (hi - lo) * (1.0 / 65535.0) * inv_d;
-    // One node a turn: a leaf's triangles, or an inner node's children, the nearer hit child the
-    // next turn's node and the farther pushed. The writes are unconditional (one slot past the top
-    // when nothing is pushed): llvmpipe runs both sides of a branch that neighbouring pixels take
-    // differently, so pushes under conditions cost as many as the conditions.
+    // While-while (Aila & Laine 2009, "Understanding the efficiency of ray traversal on GPUs"):
+    // descend inner nodes until a leaf, the nearer hit child next and the farther pushed, then test
+    // the leaf's triangles, then pop. llvmpipe runs every instruction of a loop's body on each turn
+    // (masked; only a loop whose lanes are all done exits), so one loop holding both the box and the
+    // triangle tests paid for both at every node. Child word 0 is no node (the root's children are
+    // nodes 1, 2, so no inner node has ref 0, and a leaf has count > 0). The pushes are unconditional
+    // writes one slot past the top when nothing is pushed.
     uint stack[TRACE_BVH_STACK + 1];    // child words of the boxes to visit
     float entry[TRACE_BVH_STACK + 1];   // where the ray enters each
     int sp = 0;
     uint node = unpackDouble2x32(root.w).x;
-    for (;;) {
+    while (node != 0u) {
+        while (node != 0u && (node & 31u) == 0u) {      // an inner node
+            dvec4 pair = trace_nodes[(int(node >> 5) + 1) >> 1];
+            uvec2 w0 = unpackDouble2x32(pair.x), w1 = unpackDouble2x32(pair.y);
+            uvec2 w2 = unpackDouble2x32(pair.z), w3 = unpackDouble2x32(pair.w);
+            vec3 qlo_a, qhi_a, qlo_b, qhi_b;
+            trace_child_box(w0, w1.x, qlo_a, qhi_a);
+            trace_child_box(w2, w3.x, qlo_b, qhi_b);
+            vec2 a = ray_box_steps(base, step, qlo_a, qhi_a);
+            vec2 b = ray_box_steps(base, step, qlo_b, qhi_b);
+            bool hit_a = a.x <= min(a.y, hit.t) && a.y >= 0.0;
+            bool hit_b = b.x <= min(b.y, hit.t) && b.y >= 0.0;
+            bool a_near = hit_a && (!hit_b || a.x <= b.x);
+            stack[sp] = a_near ? w3.y : w1.y;           // the farther, kept when both are hit
+            entry[sp] = a_near ? b.x : a.x;
+            sp += hit_a && hit_b ? 1 : 0;
+            node = hit_a || hit_b ? (a_near ? w1.y : w3.y) : 0u;
+            if (node == 0u) {                           // neither: the next box not beyond the hit
+                while (sp > 0 && entry[sp - 1] > hit.t) --sp;
+                node = sp > 0 ? stack[--sp] : 0u;
+            }
+        }
         int ref = int(node >> 5), count = int(node & 31u);
-        for (int j = ref; j < ref + count; ++j) {      // a leaf (count = 0: an inner node)
+        for (int j = ref; j < ref + count; ++j) {      // a leaf (node 0: count 0)
             dvec4 a = trace_tris[3 * j];
             vec2 a0 = trace_words(a.x), a1 = trace_words(a.y), a2 = trace_words(a.z), a3 = trace_words(a.w);
             float e2z = trace_words(trace_tri_pairs[12 * j + 4]).x;
             vec3 r = ray_triangle(o, d, vec3(a0, a1.x), vec3(a1.y, a2), vec3(a3, e2z));
             if (r.x > 0.0 && r.x < hit.t) hit = TraceHit(r.x, j, r.yz);
         }
-        dvec4 pair = trace_nodes[count > 0 ? 0 : (ref + 1) >> 1];
-        uvec2 w0 = unpackDouble2x32(pair.x), w1 = unpackDouble2x32(pair.y);
-        uvec2 w2 = unpackDouble2x32(pair.z), w3 = unpackDouble2x32(pair.w);
-        vec3 qlo_a, qhi_a, qlo_b, qhi_b;
-        trace_child_box(w0, w1.x, qlo_a, qhi_a);
-        trace_child_box(w2, w3.x, qlo_b, qhi_b);
-        vec2 a = ray_box_steps(base, step, qlo_a, qhi_a);
-        vec2 b = ray_box_steps(base, step, qlo_b, qhi_b);
-        bool hit_a = count == 0 && a.x <= min(a.y, hit.t) && a.y >= 0.0;
-        bool hit_b = count == 0 && b.x <= min(b.y, hit.t) && b.y >= 0.0;
-        bool a_near = hit_a && (!hit_b || a.x <= b.x);
-        stack[sp] = a_near ? w3.y : w1.y;               // the farther, kept when both are hit
-        entry[sp] = a_near ? b.x : a.x;
-        sp += hit_a && hit_b ? 1 : 0;
-        if (hit_a || hit_b) {
-            node = a_near ? w1.y : w3.y;
-            continue;
-        }
-        while (sp > 0 && entry[sp - 1] > hit.t) --sp;  // boxes entered beyond the hit: skipped
-        if (sp == 0) break;
-        node = stack[--sp];
+        if (node == 0u) break;
+        while (sp > 0 && entry[sp - 1] > hit.t) --sp;
+        node = sp > 0 ? stack[--sp] : 0u;
     }
     return hit;
 }
