@@ -56,6 +56,7 @@ struct TraceRay {
     vec3 w;         // RGB weight
     int depth;      // interfaces met so far
     uvec2 media;    // bit r: inside the medium of rank r (ranks 32..63 in .y)
+    int tree;       // which of trace_pair's two trees it belongs to (0, 1)
 };
 
 float g_trace_self_ior = 1.5;     // this dispersion sample's index for the object being shaded
@@ -100,7 +101,7 @@ void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float
 // otherwise r is the stronger child and `weak` the other one (weight 0 when there is none).
 // `inside` adds up the lengths of r's segments inside a medium other than air.
 bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout float inside) {
-    weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media);
+    weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media, r.tree);
     bool light = g_trace_importance * trace_max(r.w) < TRACE_MIN_WEIGHT;
 #ifndef TRACE_ABSORBS
     // No medium absorbs: a ray at the depth limit ends in the environment along its direction
@@ -139,7 +140,7 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
             r.w *= exp(-min(trace_medium_sigma(after) * past, vec3(80.0)));
             inside += past;
         }
-        r = TraceRay(P + past * r.d, r.d, r.w, r.depth, media_after);
+        r = TraceRay(P + past * r.d, r.d, r.w, r.depth, media_after, r.tree);
         return true;
     }
     if (r.depth >= TRACE_DEPTH) {
@@ -154,44 +155,74 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
         return false;
     }
     if (kind == TRACE_MIRROR) {
-        r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1, r.media);
+        r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1, r.media, r.tree);
         return true;
     }
     float R;
     vec3 dr, dt;
     trace_split(r.d, Ng_inc, Ns_inc, n1, n2, R, dr, dt);
-    TraceRay refl = TraceRay(P + u_trace_epsilon * Ng_inc, dr, r.w * R, r.depth + 1, r.media);
-    TraceRay refr = TraceRay(P - u_trace_epsilon * Ng_inc, dt, r.w * (1.0 - R), r.depth + 1, media_after);
+    TraceRay refl = TraceRay(P + u_trace_epsilon * Ng_inc, dr, r.w * R, r.depth + 1, r.media, r.tree);
+    TraceRay refr = TraceRay(P - u_trace_epsilon * Ng_inc, dt, r.w * (1.0 - R), r.depth + 1, media_after, r.tree);
     bool reflection_stronger = R >= 0.5;
     weak = reflection_stronger ? refr : refl;
     r = reflection_stronger ? refl : refr;
     return true;
 }
 
-// All branches of the ray tree below `start`.
-vec3 trace_paths(TraceRay start) {
-    TraceRay stack[TRACE_STACK];
+// All branches of two ray trees, in one loop: `first` and `second` with the weights the surface
+// pass gives them (importance: R or 1 - R) and the index of the shaded object each sees (a
+// dispersion sample's, or the table's), their radiance in c0 and c1. One loop, not one call per
+// tree: llvmpipe runs every instruction of a loop's body on each turn, whether or not any pixel
+// needs it, so each inlined copy of the tracer cost its whole body at every pixel (a frame that
+// traces nothing took 53-92 ms of the knot's ~200). Each tree has its own pruning budget; the
+// second waits at the bottom of the stack while the first is traced.
+void trace_pair(TraceRay first, TraceRay second, vec2 importance, vec2 self_ior, out vec3 c0, out vec3 c1) {
+    TraceRay stack[TRACE_STACK + 1];
     int sp = 0;
-    vec3 color = vec3(0.0);
+    c0 = vec3(0.0);
+    c1 = vec3(0.0);
     float inside = 0.0;
-    float budget = TRACE_PRUNE;       // of true path weight, pruned so far charged against it
-    float m0 = g_trace_importance * trace_max(start.w);
-    if (m0 <= budget) return start.w * trace_environment(start.d);     // the whole tree fits (a weak reflection)
-    TraceRay r = start;
+    vec2 budget = vec2(TRACE_PRUNE);  // of true path weight per tree, pruned so far charged against it
+    first.tree = 0;
+    second.tree = 1;
+    // a tree whose whole weight fits its budget goes straight to the environment (a weak reflection)
+    if (importance.y * trace_max(second.w) <= budget.y) c1 = second.w * trace_environment(second.d);
+    else stack[sp++] = second;
+    TraceRay r = first;
+    bool go = importance.x * trace_max(first.w) > budget.x;
+    if (!go) c0 = first.w * trace_environment(first.d);
     for (;;) {
+        if (!go) {
+            if (sp == 0) break;
+            r = stack[--sp];
+        }
+        go = false;
+        bool one = r.tree == 1;
+        g_trace_importance = one ? importance.y : importance.x;
+        g_trace_self_ior = one ? self_ior.y : self_ior.x;
+        float bud = one ? budget.y : budget.x;
+        vec3 color = vec3(0.0);
         TraceRay weak;
         while (trace_step(r, weak, color, inside)) {
             float m = g_trace_importance * trace_max(weak.w);
             if (m <= 0.0) continue;
-            bool prune = m <= budget;
-            budget -= prune ? m : 0.0;
-            if (prune || m < TRACE_MIN_WEIGHT || sp == TRACE_STACK) color += weak.w * trace_environment(weak.d);
+            bool prune = m <= bud;
+            bud -= prune ? m : 0.0;
+            if (prune || m < TRACE_MIN_WEIGHT || sp == TRACE_STACK + 1) color += weak.w * trace_environment(weak.d);
             else stack[sp++] = weak;
         }
-        if (sp == 0) break;
-        r = stack[--sp];
+        budget = one ? vec2(budget.x, bud) : vec2(bud, budget.y);
+        c0 += one ? vec3(0.0) : color;
+        c1 += one ? color : vec3(0.0);
     }
-    return color;
+}
+
+// All branches of the ray tree below `start` (importance g_trace_importance, index g_trace_self_ior).
+vec3 trace_paths(TraceRay start) {
+    vec3 c0, c1;
+    trace_pair(start, TraceRay(start.o, start.d, vec3(0.0), start.depth, start.media, 1),
+               vec2(g_trace_importance, 0.0), vec2(g_trace_self_ior), c0, c1);
+    return c0;
 }
 
 // The stronger branch only: the direction it finally leaves along and its length inside glass.
@@ -235,20 +266,39 @@ vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float pat
     g_trace_self_ior = trace_sample_ior(eta);
     g_trace_importance = 1.0 - fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), eta, 1.0);   // 0 under TIR
     path_length = 0.0;
-    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media()));
+    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media(), 0));
 }
 
 vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
     g_trace_self_ior = trace_objects[2 * u_trace_self].x;
     g_trace_importance = fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), trace_medium_ior(trace_medium(trace_eye_media())),
                                        trace_medium_ior(trace_medium(trace_through_media())));
-    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media()));
+    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media(), 0));
+}
+
+// refracted_radiance and, when `with_reflection`, reflected_radiance (into `refl`; else it is left
+// as it is) of one dispersion sample, traced in one loop (trace_pair): the surface pass's glass shading.
+vec3 traced_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, bool with_reflection, inout vec3 refl) {
+    float ci = clamp(-dot(N, I), 0.0, 1.0);
+    g_trace_self_ior = trace_objects[2 * u_trace_self].x;                  // the reflection sees the table's index
+    vec2 importance = vec2(1.0 - fresnel_exact(ci, eta, 1.0),             // 0 under TIR
+                           fresnel_exact(ci, trace_medium_ior(trace_medium(trace_eye_media())),
+                                         trace_medium_ior(trace_medium(trace_through_media()))));
+    vec3 eye = trace_eye_weight(P);
+    TraceRay refracted = TraceRay(P - u_trace_epsilon * N, t, eye, 1, trace_through_media(), 0);
+    TraceRay reflected = TraceRay(P + u_trace_epsilon * N, reflect(I, N), with_reflection ? eye : vec3(0.0), 1,
+                                  trace_eye_media(), 1);
+    vec3 trans, r;
+    trace_pair(refracted, reflected, importance, vec2(trace_sample_ior(eta), trace_objects[2 * u_trace_self].x),
+               trans, r);
+    refl = with_reflection ? r : refl;
+    return trans;
 }
 
 vec3 refraction_exit(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
     g_trace_importance = 1.0;
-    vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1, trace_through_media()), path_length);
+    vec3 e = trace_strongest(TraceRay(P - u_trace_epsilon * N, t, vec3(1.0), 1, trace_through_media(), 0), path_length);
     path_length += trace_eye_segment(P);
     return e;
 }

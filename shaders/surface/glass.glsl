@@ -23,7 +23,11 @@ uniform vec3 u_sigma;                       // absorption coefficient per channe
 // I toward the surface, N unit on I's side, entering: the ray enters the glass.
 vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
     float ci = clamp(-dot(N, I), 0.0, 1.0);
-    vec3 refl = reflected_radiance(P, I, N);      // the environment, or traced
+#if defined(REFRACTION_TRACED)
+    vec3 refl = vec3(0.0);      // traced with the first sample's refraction, in one loop
+#else
+    vec3 refl = reflected_radiance(P, I, N);      // the environment
+#endif
 #if defined(USE_ABSORPTION) && !defined(REFRACTION_TRACED)
     // camera inside: the eye-to-P segment absorbs the reflection too (the refracted path_length
     // already counts it); the tracer absorbs its own segments
@@ -42,7 +46,12 @@ vec3 shade_glass(vec3 P, vec3 I, vec3 N, bool entering) {
         // and the result (and any fallback flag it raised) is discarded by a select, not a branch.
         float coverage = g_refraction_coverage;
         float path_length;
+#if defined(REFRACTION_TRACED)
+        vec3 trans = traced_radiance(P, I, N, total_internal_reflection ? reflect(I, N) : t, eta, k == 0, refl);
+        path_length = 0.0;      // the tracer absorbs segment by segment
+#else
         vec3 trans = refracted_radiance(P, I, N, total_internal_reflection ? reflect(I, N) : t, eta, path_length);
+#endif
 #ifdef USE_ABSORPTION
         trans *= beer_lambert(u_sigma, path_length);
 #endif
