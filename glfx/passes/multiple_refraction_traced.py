@@ -446,8 +446,9 @@ def object_table(scene) -> np.ndarray:
 
 
 def absorbs(scene) -> bool:
-    """Whether a glass object of ``scene`` absorbs (``TRACE_ABSORBS``: without it the tracer ends a
-    ray at the depth limit in the environment untraced, which is exact when no segment absorbs)."""
+    """Whether a glass object of ``scene`` absorbs (``TRACE_ABSORBS``: without it the tracer has no
+    absorption code and ends a ray at the depth limit in the environment untraced, which is exact
+    when no segment absorbs)."""
     return any(isinstance(o.material, Glass) and bool(np.any(o.material.sigma() > 0)) for o in scene.objects)
 
 
@@ -471,7 +472,10 @@ class TracedEffect(Effect):
     def defines(self, scene, index, obj, opts):
         return {"TRACE_DEPTH": trace_depth(scene, opts), "TRACE_STACK": TRACE_STACK,
                 "TRACE_MIN_WEIGHT": MIN_WEIGHT, "TRACE_BVH_STACK": BVH_STACK,
-                "TRACE_PRUNE": opts["trace_prune"] or None, "TRACE_ABSORBS": absorbs(scene) or None}
+                "TRACE_PRUNE": opts["trace_prune"] or None, "TRACE_ABSORBS": absorbs(scene) or None,
+                # what the scene does not have costs nothing: the tracer compiles in only its kinds
+                "TRACE_HAS_DIFFUSE": any(isinstance(o.material, Diffuse) for o in scene.objects) or None,
+                "TRACE_HAS_MIRROR": any(isinstance(o.material, Mirror) for o in scene.objects) or None}
 
     def params(self, scene, index, obj, opts):
         # the tracer sees every surface behind the nearest: shade the nearest fragment alone

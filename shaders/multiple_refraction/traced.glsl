@@ -97,11 +97,14 @@ void trace_split(vec3 d, vec3 Ng_inc, vec3 Ns_inc, float n1, float n2, out float
     if (wrong) trace_scatter(d, Ng_inc, n1, n2, R, r, t);
 }
 
-// Advance r to its next interface. False when r has ended (its radiance added to `color`);
-// otherwise r is the stronger child and `weak` the other one (weight 0 when there is none).
+// Advance r to its next interface. False when r has ended: in the environment along r.d with
+// weight `sky` (the caller looks it up, once a turn: every call site of a procedural environment
+// costs its whole code on every turn on llvmpipe), or on a diffuse object (its radiance added to
+// `color`); otherwise r is the stronger child and `weak` the other one (weight 0 when there is none).
 // `inside` adds up the lengths of r's segments inside a medium other than air.
-bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout float inside) {
+bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, out vec3 sky, inout float inside) {
     weak = TraceRay(r.o, r.d, vec3(0.0), r.depth, r.media, r.tree);
+    sky = vec3(0.0);
     bool light = g_trace_importance * trace_max(r.w) < TRACE_MIN_WEIGHT;
 #ifndef TRACE_ABSORBS
     // No medium absorbs: a ray at the depth limit ends in the environment along its direction
@@ -110,17 +113,19 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
     light = light || (r.depth >= TRACE_DEPTH && !g_trace_lengths);
 #endif
     if (light) {
-        color += r.w * trace_environment(r.d);
+        sky = r.w;
         return false;
     }
     TraceHit h = trace_closest(r.o, r.d);
     if (h.tri < 0) {
-        color += r.w * trace_environment(r.d);
+        sky = r.w;
         return false;
     }
     int before = trace_medium(r.media);
     if (before >= 0) {
+#ifdef TRACE_ABSORBS
         r.w *= exp(-min(trace_medium_sigma(before) * h.t, vec3(80.0)));
+#endif
         inside += h.t;
     }
     int row = 2 * trace_tri_object(h.tri);
@@ -137,27 +142,34 @@ bool trace_step(inout TraceRay r, out TraceRay weak, inout vec3 color, inout flo
     if (kind == TRACE_GLASS && n1 == n2) {       // no index change: straight on, not counted
         float past = u_trace_epsilon / max(abs(dot(r.d, Ng)), 0.1);    // along d: the ray's line is kept
         if (after >= 0) {                                               // and the step absorbed
+#ifdef TRACE_ABSORBS
             r.w *= exp(-min(trace_medium_sigma(after) * past, vec3(80.0)));
+#endif
             inside += past;
         }
         r = TraceRay(P + past * r.d, r.d, r.w, r.depth, media_after, r.tree);
         return true;
     }
     if (r.depth >= TRACE_DEPTH) {
-        color += r.w * trace_environment(r.d);
+        sky = r.w;
         return false;
     }
     vec3 Ns = trace_tri_shading(h.tri, h.uv);
     Ns = dot(Ns, Ns) > 1e-16 ? normalize(Ns) : Ng;
     vec3 Ns_inc = dot(Ns, Ng_inc) < 0.0 ? -Ns : Ns;
+    // only the kinds the scene has are compiled in (TRACE_HAS_DIFFUSE, TRACE_HAS_MIRROR)
+#ifdef TRACE_HAS_DIFFUSE
     if (kind == TRACE_DIFFUSE) {
         color += r.w * trace_diffuse(P, dot(Ns, Ng) < 0.0 ? -Ns : Ns, m0, m1);
         return false;
     }
+#endif
+#ifdef TRACE_HAS_MIRROR
     if (kind == TRACE_MIRROR) {
         r = TraceRay(P + u_trace_epsilon * Ng_inc, reflect(r.d, Ns_inc), r.w * m1.xyz, r.depth + 1, r.media, r.tree);
         return true;
     }
+#endif
     float R;
     vec3 dr, dt;
     trace_split(r.d, Ng_inc, Ns_inc, n1, n2, R, dr, dt);
@@ -202,14 +214,18 @@ void trace_pair(TraceRay first, TraceRay second, vec2 importance, vec2 self_ior,
         g_trace_self_ior = one ? self_ior.y : self_ior.x;
         float bud = one ? budget.y : budget.x;
         vec3 color = vec3(0.0);
-        TraceRay weak;
-        while (trace_step(r, weak, color, inside)) {
-            float m = g_trace_importance * trace_max(weak.w);
-            if (m <= 0.0) continue;
-            bool prune = m <= bud;
+        for (;;) {
+            TraceRay weak;
+            vec3 sky;
+            bool more = trace_step(r, weak, color, sky, inside);
+            float m = more ? g_trace_importance * trace_max(weak.w) : 0.0;
+            bool prune = m > 0.0 && m <= bud;
             bud -= prune ? m : 0.0;
-            if (prune || m < TRACE_MIN_WEIGHT || sp == TRACE_STACK + 1) color += weak.w * trace_environment(weak.d);
-            else stack[sp++] = weak;
+            bool keep = m > 0.0 && !prune && m >= TRACE_MIN_WEIGHT && sp < TRACE_STACK + 1;
+            // the turn's one environment lookup: where r ended, or the weak branch not kept
+            color += (more ? (m > 0.0 && !keep ? weak.w : vec3(0.0)) : sky) * trace_environment(more ? weak.d : r.d);
+            if (keep) stack[sp++] = weak;
+            if (!more) break;
         }
         budget = one ? vec2(budget.x, bud) : vec2(bud, budget.y);
         c0 += one ? vec3(0.0) : color;
@@ -229,9 +245,9 @@ vec3 trace_paths(TraceRay start) {
 vec3 trace_strongest(TraceRay r, out float inside) {
     g_trace_lengths = true;
     TraceRay weak;
-    vec3 color = vec3(0.0);
+    vec3 color = vec3(0.0), sky;
     inside = 0.0;
-    while (trace_step(r, weak, color, inside)) {}
+    while (trace_step(r, weak, color, sky, inside)) {}
     return r.d;
 }
 
