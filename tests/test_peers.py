@@ -278,6 +278,9 @@ def test_bench_peers_measures_curve_and_reference_in_one_run(gl, mitsuba_ready, 
     md = (tmp_path / "out" / "bench.md").read_text()
     assert "Peers: Mitsuba 3" in md and "noise floor" in md
     assert (tmp_path / "out" / "peers.png").read_bytes()[:4] == b"\x89PNG"
+    from glfx import figure_layout
+    fig = compare.plot_figure(rows)                   # rungs by number, Mitsuba by spp: no label on another
+    assert not [q for q in figure_layout.overlaps(fig) if "text" in q.split(" overlaps ")[0]]
     again = compare.reference(scene, 32, 24, 16)
     assert again.cached and np.array_equal(again.image, p.reference.image)
 

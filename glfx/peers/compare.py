@@ -532,8 +532,20 @@ def pareto_front(x, y) -> list:
 
 
 def plot(rows, path, regs=None):
+    """Write :func:`plot_figure` to ``path`` (PNG); None when no ladder has a Mitsuba curve."""
+    import matplotlib.pyplot as plt
+    fig = plot_figure(rows, regs)
+    if fig is None:
+        return None
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_figure(rows, regs=None):
     """1 - SSIM against time per ladder: the rungs (against Mitsuba's reference where there is
-    one), Mitsuba's curve, its noise floor and pyrender's opaque frame."""
+    one; the Pareto front joined, the dominated rungs hollow, each by number with a key under the
+    panel), Mitsuba's curve by spp, its noise floor and pyrender's opaque frame."""
     import textwrap
 
     import matplotlib
@@ -551,17 +563,15 @@ def plot(rows, path, regs=None):
         key = "ssim_mitsuba" if p.rung_ssim else "ssim"
         x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
         y = [max(1.0 - r[key], 1e-5) for r in rs]
-        ax.plot(x, y, "o", color="tab:blue", label="glfx rungs")
         front = pareto_front(x, y)
-        ax.plot([x[k] for k in front], [y[k] for k in front], "-", color="tab:blue", lw=1, alpha=0.6,
-                label="glfx Pareto front")
-        for r, xi, yi in zip(rs, x, y):
-            ax.annotate(r["rung"], (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        others = [k for k in range(len(rs)) if k not in front]
+        ax.plot([x[k] for k in front], [y[k] for k in front], "o-", color="tab:blue", lw=1,
+                label="glfx Pareto front (best error for its time)")
+        if others:
+            ax.plot([x[k] for k in others], [y[k] for k in others], "o", mfc="none", color="0.5",
+                    label="glfx rung, dominated")
         c = p.curve
         ax.plot(c.ms, [max(1.0 - q, 1e-5) for q in c.ssim], "s--", color="tab:red", label="Mitsuba 3 (spp 1, 2, 4, ...)")
-        for s, t, q in zip(c.spp, c.ms, c.ssim):
-            ax.annotate(f"{s}", (t, max(1.0 - q, 1e-5)), fontsize=6, color="tab:red", xytext=(2, -8),
-                        textcoords="offset points")
         if p.reference is not None:
             ax.axhline(max(1.0 - p.reference.floor_ssim, 1e-5), color="tab:red", lw=0.8, ls=":",
                        label=f"Mitsuba seed-to-seed floor ({p.reference.spp} spp)")
@@ -581,10 +591,40 @@ def plot(rows, path, regs=None):
         ax.legend(fontsize=6, loc="best")
     for ax in axes.ravel()[len(peers):]:
         ax.axis("off")
+    # the rungs by number in order of time, with a key under the panel; Mitsuba's points by spp; each
+    # label where it overlaps no other label or point (glfx.bench's placement, issue 12)
+    from ..bench import KEY_WIDTH, _place_labels
+    keys = []
+    for ax, p in zip(axes.ravel(), peers):
+        rs = [r for r in rows if r["ladder"] == p.ladder]
+        key = "ssim_mitsuba" if p.rung_ssim else "ssim"
+        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
+        order = sorted(range(len(rs)), key=lambda k: (x[k], k))
+        front = set(pareto_front(x, [max(1.0 - r[key], 1e-5) for r in rs]))
+        text = "; ".join(f"{n}: {rs[k]['rung']}" for n, k in enumerate(order, 1))
+        text += ". Pareto front: " + ", ".join(str(n) for n, k in enumerate(order, 1) if k in front) + "."
+        keys.append((ax, textwrap.fill(text, KEY_WIDTH * 5 // 6)))
+    lines = max((k.count("\n") + 1 for _, k in keys), default=0)
+    fig.set_figheight(fig.get_figheight() + 0.13 * lines * nrow)
+    for ax, key in keys:
+        ax.annotate(key, xy=(0.0, 0.0), xycoords=("axes fraction", ax.xaxis.label), xytext=(0, -3),
+                    textcoords="offset points", fontsize=6, ha="left", va="top", color="0.25")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    for ax, p in zip(axes.ravel(), peers):
+        rs = [r for r in rows if r["ladder"] == p.ladder]
+        key = "ssim_mitsuba" if p.rung_ssim else "ssim"
+        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
+        order = sorted(range(len(rs)), key=lambda k: (x[k], k))
+        number = {k: n for n, k in enumerate(order, 1)}
+        c = p.curve
+        points = [(xi, max(1.0 - r[key], 1e-5)) for xi, r in zip(x, rs)]
+        points += [(t, max(1.0 - q, 1e-5)) for t, q in zip(c.ms, c.ssim)]
+        names = [str(number[k]) for k in range(len(rs))] + [f"{s} spp" for s in c.spp]
+        _, texts = _place_labels(ax, points, names, fontsize=6)
+        for t in texts:
+            if t.get_text().endswith("spp"):
+                t.set_color("tab:red")
+    return fig
 
 
 def log(msg):

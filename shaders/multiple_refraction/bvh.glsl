@@ -13,9 +13,9 @@
 // Why so packed: llvmpipe (Mesa 22) loads a storage buffer lane by lane and word by word (a loop of
 // 8 lanes, each word a bounds test and an insert through memory; perf on the JIT code put most of
 // the traced frame there); a 64-bit word costs what a 32-bit one does, and one record holds both
-// children (4 words per node visit, was 16; the triangle test reads 5, was 12). Textures and a
-// uniform block for the top of the tree were tried and were slower in this shader (llvmpipe runs both
-// sides of a branch, and its texel fetch here cost more than the loads it replaced).
+// children (4 words per node visit, was 16; the triangle test reads 5, was 12). Tried: textures
+// (slower in this shader, its texel fetch cost more than the loads it replaced) and the top of the
+// tree in a uniform block (no change).
 // Traversal: while-while (below), the nearer hit child next and the farther pushed on a stack of
 // (child word, entry distance); boxes entered beyond the closest hit so far are popped unvisited
 // (benchmarks/bench_traced.md has the figures).
