@@ -298,50 +298,6 @@ def pareto_front(rows) -> list:
     return front
 
 
-def _place_labels(ax, points, names, fontsize=7):
-    """Label each point where its text box overlaps no other label and stays inside the axes: the
-    first free place among offsets around it, at growing distance (a leader line when far).
-
-    Returns ``(ok, texts)``: ``ok`` is False when some label found no free place (it is drawn at
-    its point anyway, so it may overlap); ``texts`` are the annotations drawn."""
-    from matplotlib.transforms import Bbox
-    fig = ax.figure
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
-    inside = ax.get_window_extent(renderer)
-    leg = ax.get_legend()
-    placed = [leg.get_window_extent(renderer)] if leg is not None else []
-    r = 0.5 * 6.0 * fig.dpi / 72.0 + 1.0         # the markers (6 pt) are obstacles too: no label hides one
-    placed += [Bbox([[px - r, py - r], [px + r, py + r]]) for px, py in ax.transData.transform(np.asarray(points, float))]
-    dirs = [(1, 1), (1, -1), (-1, 1), (-1, -1), (1, 0), (-1, 0), (0, 1), (0, -1),
-            (1, 2), (1, -2), (-1, 2), (-1, -2), (0.3, 2), (0.3, -2)]
-    ok, texts = True, []
-    for (x, y), name in sorted(zip(points, names), key=lambda t: t[0][0]):
-        chosen = None
-        for dist in (4, 10, 18, 28, 40, 55, 75, 100, 130, 165):
-            for dx, dy in dirs:
-                t = ax.annotate(name, (x, y), xytext=(dx * dist, dy * dist), textcoords="offset points",
-                                fontsize=fontsize, ha="left" if dx > 0 else "right" if dx < 0 else "center",
-                                va="bottom" if dy > 0 else "top" if dy < 0 else "center",
-                                arrowprops=dict(arrowstyle="-", color="0.6", lw=0.5) if dist > 10 else None)
-                bb = t.get_window_extent(renderer).expanded(1.05, 1.1)
-                free = all(not bb.overlaps(o) for o in placed)
-                within = inside.x0 <= bb.x0 and bb.x1 <= inside.x1 and inside.y0 <= bb.y0 and bb.y1 <= inside.y1
-                if free and within:
-                    chosen = bb
-                    break
-                t.remove()
-            if chosen is not None:
-                break
-        if chosen is None:      # no free place: the nearest one, drawn anyway
-            ok = False
-            t = ax.annotate(name, (x, y), xytext=(4, 4), textcoords="offset points", fontsize=fontsize)
-            chosen = t.get_window_extent(renderer)
-        texts.append(t)
-        placed.append(chosen)
-    return ok, texts
-
-
 #: Characters per line of a panel's numbered key (7 pt text under a 6 inch panel, from its left edge).
 KEY_WIDTH = 84
 
@@ -375,6 +331,8 @@ def plot_figure(rows, regs=None):
     nothing beats on both) joined in order of time, the dominated rungs hollow, labels placed
     where they overlap no other label."""
     import matplotlib
+
+    from . import figure_layout
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
@@ -422,7 +380,7 @@ def plot_figure(rows, regs=None):
         for ax, lad in zip(axes.ravel(), ladders):
             rs = [r for r in rows if r["ladder"] == lad]
             names = panel_labels(rs, lad in numbered)[0]
-            ok, texts = _place_labels(ax, [(r["ms"], max(r["rel_rmse"], 1e-7)) for r in rs], names)
+            ok, texts = figure_layout.place_labels(ax, [(r["ms"], max(r["rel_rmse"], 1e-7)) for r in rs], names)
             drawn += texts
             if not ok and lad not in numbered:
                 failed.append(lad)

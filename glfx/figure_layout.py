@@ -190,3 +190,48 @@ def bare_image(shape) -> str:
     """The problem of a figure returned as a bare image: nothing in it says what it shows."""
     return (f"a bare image {tuple(shape)}: no title, panel labels or colour bar inside the PNG "
             "(return a matplotlib Figure)")
+
+
+def place_labels(ax, points, names, fontsize=7):
+    """Label each point where its text box overlaps no other label and stays inside the axes: the
+    first free place among offsets around it, at growing distance (a leader line when far).
+
+    Returns ``(ok, texts)``: ``ok`` is False when some label found no free place (it is drawn at
+    its point anyway, so it may overlap); ``texts`` are the annotations drawn."""
+    import numpy as np
+    from matplotlib.transforms import Bbox
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    leg = ax.get_legend()
+    placed = [leg.get_window_extent(renderer)] if leg is not None else []
+    r = 0.5 * 6.0 * fig.dpi / 72.0 + 1.0         # the markers (6 pt) are obstacles too: no label hides one
+    placed += [Bbox([[px - r, py - r], [px + r, py + r]]) for px, py in ax.transData.transform(np.asarray(points, float))]
+    dirs = [(1, 1), (1, -1), (-1, 1), (-1, -1), (1, 0), (-1, 0), (0, 1), (0, -1),
+            (1, 2), (1, -2), (-1, 2), (-1, -2), (0.3, 2), (0.3, -2)]
+    ok, texts = True, []
+    for (x, y), name in sorted(zip(points, names), key=lambda t: t[0][0]):
+        chosen = None
+        for dist in (4, 10, 18, 28, 40, 55, 75, 100, 130, 165):
+            for dx, dy in dirs:
+                t = ax.annotate(name, (x, y), xytext=(dx * dist, dy * dist), textcoords="offset points",
+                                fontsize=fontsize, ha="left" if dx > 0 else "right" if dx < 0 else "center",
+                                va="bottom" if dy > 0 else "top" if dy < 0 else "center",
+                                arrowprops=dict(arrowstyle="-", color="0.6", lw=0.5) if dist > 10 else None)
+                bb = t.get_window_extent(renderer).expanded(1.05, 1.1)
+                free = all(not bb.overlaps(o) for o in placed)
+                within = inside.x0 <= bb.x0 and bb.x1 <= inside.x1 and inside.y0 <= bb.y0 and bb.y1 <= inside.y1
+                if free and within:
+                    chosen = bb
+                    break
+                t.remove()
+            if chosen is not None:
+                break
+        if chosen is None:      # no free place: the nearest one, drawn anyway
+            ok = False
+            t = ax.annotate(name, (x, y), xytext=(4, 4), textcoords="offset points", fontsize=fontsize)
+            chosen = t.get_window_extent(renderer)
+        texts.append(t)
+        placed.append(chosen)
+    return ok, texts

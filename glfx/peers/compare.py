@@ -592,8 +592,8 @@ def plot_figure(rows, regs=None):
     for ax in axes.ravel()[len(peers):]:
         ax.axis("off")
     # the rungs by number in order of time, with a key under the panel; Mitsuba's points by spp; each
-    # label where it overlaps no other label or point (glfx.bench's placement, issue 12)
-    from ..bench import KEY_WIDTH, _place_labels
+    # label where it overlaps no other label or point (glfx.figure_layout.place_labels, as the bench plot)
+    from ..figure_layout import place_labels
     keys = []
     for ax, p in zip(axes.ravel(), peers):
         rs = [r for r in rows if r["ladder"] == p.ladder]
@@ -603,7 +603,7 @@ def plot_figure(rows, regs=None):
         front = set(pareto_front(x, [max(1.0 - r[key], 1e-5) for r in rs]))
         text = "; ".join(f"{n}: {rs[k]['rung']}" for n, k in enumerate(order, 1))
         text += ". Pareto front: " + ", ".join(str(n) for n, k in enumerate(order, 1) if k in front) + "."
-        keys.append((ax, textwrap.fill(text, KEY_WIDTH * 5 // 6)))
+        keys.append((ax, textwrap.fill(text, 70)))
     lines = max((k.count("\n") + 1 for _, k in keys), default=0)
     fig.set_figheight(fig.get_figheight() + 0.13 * lines * nrow)
     for ax, key in keys:
@@ -620,7 +620,7 @@ def plot_figure(rows, regs=None):
         points = [(xi, max(1.0 - r[key], 1e-5)) for xi, r in zip(x, rs)]
         points += [(t, max(1.0 - q, 1e-5)) for t, q in zip(c.ms, c.ssim)]
         names = [str(number[k]) for k in range(len(rs))] + [f"{s} spp" for s in c.spp]
-        _, texts = _place_labels(ax, points, names, fontsize=6)
+        _, texts = place_labels(ax, points, names, fontsize=6)
         for t in texts:
             if t.get_text().endswith("spp"):
                 t.set_color("tab:red")
