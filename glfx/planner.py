@@ -362,8 +362,10 @@ def plan_object(scene, index: int, opts, *, cube: bool = False) -> tuple:
     defines = {k: v for k, v in defines.items() if v is not None and v is not False}  # False/None: withdrawn
     name = f"surface[{index}]" + ("@cube" if cube else "")
     view = " as a dynamic cube map sees it" if cube else ""
+    nearest = [w for k, w in (("cull_back", "back faces culled"), ("depth_prepass", "a depth pre-pass")) if params.get(k)]
+    nearest = f", its nearest fragment only ({' and '.join(nearest)}: the shader sees what is behind)" if nearest else ""
     surface = Pass(name, "surface", f"shade object {index} ({obj.name or type(obj.material).__name__}) "
-                   f"as {obj.material.kind}{view}", object=index, defines=defines, params=params,
+                   f"as {obj.material.kind}{view}{nearest}", object=index, defines=defines, params=params,
                    reads=tuple(sorted({r for p in pre for r in p.writes} | {"env"})), writes=("color",))
     return pre, surface
 
