@@ -289,13 +289,8 @@ def ladder_title(lad, rows, regs=None) -> str:
 def pareto_front(rows) -> list:
     """Indices of the rungs no other rung beats on both time and error, sorted by time: each is
     faster than every more accurate rung (``ms`` and ``rel_rmse`` of each row)."""
-    order = sorted(range(len(rows)), key=lambda i: (rows[i]["ms"], rows[i]["rel_rmse"]))
-    front, best = [], float("inf")
-    for i in order:
-        if rows[i]["rel_rmse"] < best:
-            front.append(i)
-            best = rows[i]["rel_rmse"]
-    return front
+    from . import figure_layout
+    return figure_layout.pareto_front([r["ms"] for r in rows], [r["rel_rmse"] for r in rows])
 
 
 #: Characters per line of a panel's numbered key (7 pt text under a 6 inch panel, from its left edge).
@@ -306,16 +301,11 @@ def panel_labels(rs, numbered):
     """``(names, key)`` of one ladder's points: each rung's own name, or (``numbered``, a crowded
     panel) a number for each rung in order of time, with ``key`` the line(s) under the panel saying
     which rung each number is and which numbers are the Pareto front ("" when not numbered)."""
+    from . import figure_layout
     names = [r["rung"] for r in rs]
     if not numbered:
         return names, ""
-    pts = [{"ms": r["ms"], "rel_rmse": max(r["rel_rmse"], 1e-7)} for r in rs]
-    order = sorted(range(len(rs)), key=lambda i: (pts[i]["ms"], i))
-    number = {i: k for k, i in enumerate(order, 1)}
-    front = sorted(number[i] for i in pareto_front(pts))
-    key = "; ".join(f"{number[i]}: {rs[i]['rung']}" for i in order)
-    key += f". Pareto front: {', '.join(map(str, front))}."
-    return [str(number[i]) for i in range(len(rs))], textwrap.fill(key, KEY_WIDTH)
+    return figure_layout.numbered_key(names, [r["ms"] for r in rs], [max(r["rel_rmse"], 1e-7) for r in rs], KEY_WIDTH)
 
 
 def plot(rows, path, regs=None):

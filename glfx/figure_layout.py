@@ -235,3 +235,33 @@ def place_labels(ax, points, names, fontsize=7):
         texts.append(t)
         placed.append(chosen)
     return ok, texts
+
+
+def pareto_front(x, y) -> list:
+    """Indices of the points no other point beats in both x and y (smaller is better), by x."""
+    order = sorted(range(len(x)), key=lambda k: (x[k], y[k]))
+    front, best = [], float("inf")
+    for k in order:
+        if y[k] < best:
+            front.append(k)
+            best = y[k]
+    return front
+
+
+def numbered_key(names, x, y, width: int) -> tuple:
+    """A number for each point in order of x, and the key under a crowded panel saying which name
+    each number is and which numbers are the Pareto front (:func:`pareto_front`), wrapped at
+    ``width`` characters.
+
+    Returns
+    -------
+    (list of str, str)
+        Each point's number, and the key.
+    """
+    import textwrap
+    order = sorted(range(len(names)), key=lambda i: (x[i], i))
+    number = {i: k for k, i in enumerate(order, 1)}
+    front = sorted(number[i] for i in pareto_front(x, y))
+    key = "; ".join(f"{number[i]}: {names[i]}" for i in order)
+    key += f". Pareto front: {', '.join(map(str, front))}."
+    return [str(number[i]) for i in range(len(names))], textwrap.fill(key, width)

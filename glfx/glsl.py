@@ -62,7 +62,7 @@ CHECKED_BY_IMAGE = {
     **{name: "tests/test_sss_traced.py: the half space against Chandrasekhar's H, the slab against the float64 walk"
        # (sss_random, sss_light_connection and sss_walk take inout/out parameters: shaderlib.functions
        # leaves such functions out, and the same image test checks them)
-       for name in ("sss_tri_normal", "sss_geometric_normal", "sss_tri_object", "sss_shading_normal",
+       for name in ("sss_geometric_normal", "sss_shading_normal",
                     "sss_refract_in", "pcg_hash", "sss_turn", "sss_traced")},
     "heightfield_sample": "tests/test_multiple_refraction.py: back-face layer against the analytic sphere",
     "heightfield_state": "tests/test_multiple_refraction.py: exit directions against the analytic deviation",
@@ -76,9 +76,11 @@ CHECKED_BY_IMAGE = {
     "refraction_coverage": "tests/test_multiple_refraction.py: exits off screen fall back and are flagged",
     **{name: "tests/test_multiple_refraction.py: the packed BVH's boxes hold their triangles; GPU ray casts "
              "through it against trimesh; traced vs reference.trace_glass"
-       for name in ("trace_words", "trace_tri_p0", "trace_tri_e1", "trace_tri_e2",
-                    "trace_tri_object", "trace_tri_normal", "trace_tri_face", "trace_tri_shading")},
+       for name in ("trace_words", "trace_tri_e1", "trace_tri_e2",
+                    "trace_tri_object", "trace_tri_face", "trace_tri_shading")},
     "trace_max": "tests/test_multiple_refraction.py: traced vs reference.trace_glass",
+    **{name: "tests/test_multiple_refraction.py: traced matches the analytic sphere; white furnace"
+       for name in ("trace_refracted_importance", "trace_reflected_importance", "trace_table_ior")},
     "trace_sample_ior": "tests/test_refraction.py: an index-matched ball inside water vanishes when traced",
     "trace_environment": "tests/test_multiple_refraction.py: traced matches the analytic sphere",
     "trace_paths": "tests/test_multiple_refraction.py: traced matches the analytic sphere",

@@ -14,7 +14,7 @@ no medium absorbs, a ray at the limit is not traced at all (what it would meet d
 radiance). Its float64 twin is :func:`glfx.reference.trace_glass`.
 
 Speed on llvmpipe (2 cores, the clear knot at 320x240, depth 4 pruned 0.2): 718 ms before issue
-15's second wave, about 200 ms after, against Mitsuba 3's 227 ms to SSIM 0.98 in the same run
+15's second wave, 138-186 ms after, 0.80-0.82 of Mitsuba 3's time to SSIM 0.98 in the same run
 (``glfx bench refraction --scene knot --peers``; benchmarks/bench_traced.md).
 
 Nested and touching media (``Object(..., inside=other)``): each ray carries the set of glass
@@ -24,9 +24,10 @@ n_before / n_after, a crossing that leaves the index unchanged is passed straigh
 each segment absorbs with its own medium's sigma. Touching media: let the inner one (the liquid)
 overlap its container (the glass) slightly; its higher rank makes its surface the interface.
 
-Buffers (std430, bindings :data:`BINDINGS`): nodes (2 ivec4 each), triangles (6 vec4 each) and
-objects (2 vec4 each: index of refraction, kind, index around it, medium rank; then absorption or
-colour, and the row of the object of that rank). They are cached per context by the scene's
+Buffers (std430, bindings :data:`BINDINGS`): nodes (a 32-byte record per pair of siblings, the root's
+first), triangles (96 bytes each; :func:`pack_scene`, the layout in bvh.glsl's header) and objects
+(2 vec4 each: index of refraction, kind, index around it, medium rank; then absorption or colour,
+and the row of the object of that rank). They are cached per context by the scene's
 geometry; the object table is rebuilt every frame (it is tiny).
 """
 from __future__ import annotations
@@ -41,7 +42,7 @@ from ..renderer import executor
 from .surface import nearest_only
 
 LEAF_SIZE = 4
-"""Most triangles per BVH leaf."""
+"""Triangles per BVH leaf that is not split further for cost (:func:`build_bvh`)."""
 BVH_STACK = 32
 """Traversal stack of ``shaders/multiple_refraction/bvh.glsl``: the tree must be shallower."""
 TRACE_STACK = 8

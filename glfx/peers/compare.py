@@ -520,17 +520,6 @@ def write_reports(rows, out: Path, regs=None):
     plot(rows, out / "peers.png", regs)
 
 
-def pareto_front(x, y) -> list:
-    """Indices of the points no other point beats in both x and y (smaller is better), by x."""
-    order = sorted(range(len(x)), key=lambda k: (x[k], y[k]))
-    front, best = [], float("inf")
-    for k in order:
-        if y[k] < best:
-            front.append(k)
-            best = y[k]
-    return front
-
-
 def plot(rows, path, regs=None):
     """Write :func:`plot_figure` to ``path`` (PNG); None when no ladder has a Mitsuba curve."""
     import matplotlib.pyplot as plt
@@ -552,17 +541,21 @@ def plot_figure(rows, regs=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
+
+    from ..figure_layout import numbered_key, pareto_front, place_labels
     peers = [p for p in rows.peers if p.curve is not None]
     if not peers:
         return None
     cols = min(3, len(peers))
     nrow = (len(peers) + cols - 1) // cols
     fig, axes = plt.subplots(nrow, cols, figsize=(5.2 * cols, 4.0 * nrow), squeeze=False)
+    panels = []                      # per ladder: its axes, peer, rungs, their times and errors
     for ax, p in zip(axes.ravel(), peers):
         rs = [r for r in rows if r["ladder"] == p.ladder]
         key = "ssim_mitsuba" if p.rung_ssim else "ssim"
-        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
-        y = [max(1.0 - r[key], 1e-5) for r in rs]
+        panels.append((ax, p, rs, [p.rung_ms.get(r["rung"], r["ms"]) for r in rs],
+                       [max(1.0 - r[key], 1e-5) for r in rs]))
+    for ax, p, rs, x, y in panels:
         front = pareto_front(x, y)
         others = [k for k in range(len(rs)) if k not in front]
         ax.plot([x[k] for k in front], [y[k] for k in front], "o-", color="tab:blue", lw=1,
@@ -592,35 +585,18 @@ def plot_figure(rows, regs=None):
     for ax in axes.ravel()[len(peers):]:
         ax.axis("off")
     # the rungs by number in order of time, with a key under the panel; Mitsuba's points by spp; each
-    # label where it overlaps no other label or point (glfx.figure_layout.place_labels, as the bench plot)
-    from ..figure_layout import place_labels
-    keys = []
-    for ax, p in zip(axes.ravel(), peers):
-        rs = [r for r in rows if r["ladder"] == p.ladder]
-        key = "ssim_mitsuba" if p.rung_ssim else "ssim"
-        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
-        order = sorted(range(len(rs)), key=lambda k: (x[k], k))
-        front = set(pareto_front(x, [max(1.0 - r[key], 1e-5) for r in rs]))
-        text = "; ".join(f"{n}: {rs[k]['rung']}" for n, k in enumerate(order, 1))
-        text += ". Pareto front: " + ", ".join(str(n) for n, k in enumerate(order, 1) if k in front) + "."
-        keys.append((ax, textwrap.fill(text, 70)))
-    lines = max((k.count("\n") + 1 for _, k in keys), default=0)
+    # label where it overlaps no other label or point (as the bench plot places them)
+    keys = [numbered_key([r["rung"] for r in rs], x, y, 70) for _, _, rs, x, y in panels]   # (numbers, key)
+    lines = max((key.count("\n") + 1 for _, key in keys), default=0)
     fig.set_figheight(fig.get_figheight() + 0.13 * lines * nrow)
-    for ax, key in keys:
+    for (ax, *_), (_, key) in zip(panels, keys):
         ax.annotate(key, xy=(0.0, 0.0), xycoords=("axes fraction", ax.xaxis.label), xytext=(0, -3),
                     textcoords="offset points", fontsize=6, ha="left", va="top", color="0.25")
     fig.tight_layout()
-    for ax, p in zip(axes.ravel(), peers):
-        rs = [r for r in rows if r["ladder"] == p.ladder]
-        key = "ssim_mitsuba" if p.rung_ssim else "ssim"
-        x = [p.rung_ms.get(r["rung"], r["ms"]) for r in rs]
-        order = sorted(range(len(rs)), key=lambda k: (x[k], k))
-        number = {k: n for n, k in enumerate(order, 1)}
+    for (ax, p, rs, x, y), (numbers, _) in zip(panels, keys):
         c = p.curve
-        points = [(xi, max(1.0 - r[key], 1e-5)) for xi, r in zip(x, rs)]
-        points += [(t, max(1.0 - q, 1e-5)) for t, q in zip(c.ms, c.ssim)]
-        names = [str(number[k]) for k in range(len(rs))] + [f"{s} spp" for s in c.spp]
-        _, texts = place_labels(ax, points, names, fontsize=6)
+        points = list(zip(x, y)) + [(t, max(1.0 - q, 1e-5)) for t, q in zip(c.ms, c.ssim)]
+        _, texts = place_labels(ax, points, numbers + [f"{s} spp" for s in c.spp], fontsize=6)
         for t in texts:
             if t.get_text().endswith("spp"):
                 t.set_color("tab:red")

@@ -38,21 +38,18 @@ layout(std430, binding = 6) readonly buffer TraceTriangleWords { double trace_tr
 
 vec2 trace_words(double w) { return uintBitsToFloat(unpackDouble2x32(w)); }
 
-// Triangle j's corner p0, its edges e1 = p1 - p0 and e2 = p2 - p0, vertex normal k, object row.
-vec3 trace_tri_p0(int j) { dvec4 a = trace_tris[3 * j]; return vec3(trace_words(a.x), trace_words(a.y).x); }
+// Triangle j's edges e1 = p1 - p0 and e2 = p2 - p0 and its object row (its corner p0 is read with
+// them in trace_closest's triangle test).
 vec3 trace_tri_e1(int j) { dvec4 a = trace_tris[3 * j]; return vec3(trace_words(a.y).y, trace_words(a.z)); }
 vec3 trace_tri_e2(int j) { return vec3(trace_words(trace_tri_pairs[12 * j + 3]), trace_words(trace_tri_pairs[12 * j + 4]).x); }
 int trace_tri_object(int j) { return floatBitsToInt(trace_words(trace_tri_pairs[12 * j + 4]).y); }
-vec3 trace_tri_normal(int j, int k) {
-    dvec4 b = trace_tris[3 * j + 1];
-    double c = trace_tris[3 * j + 2].x, e = trace_tris[3 * j + 2].y;
-    return k == 0 ? vec3(trace_words(b.y), trace_words(b.z).x)
-         : k == 1 ? vec3(trace_words(b.z).y, trace_words(b.w)) : vec3(trace_words(c), trace_words(e).x);
-}
 // The outward face normal (not unit) and the vertex normal at barycentric uv.
 vec3 trace_tri_face(int j) { return cross(trace_tri_e1(j), trace_tri_e2(j)); }
 vec3 trace_tri_shading(int j, vec2 uv) {
-    return (1.0 - uv.x - uv.y) * trace_tri_normal(j, 0) + uv.x * trace_tri_normal(j, 1) + uv.y * trace_tri_normal(j, 2);
+    dvec4 b = trace_tris[3 * j + 1];
+    vec2 b1 = trace_words(b.y), b2 = trace_words(b.z), b3 = trace_words(b.w);
+    vec2 c0 = trace_words(trace_tri_pairs[12 * j + 8]), c1 = trace_words(trace_tri_pairs[12 * j + 9]);
+    return (1.0 - uv.x - uv.y) * vec3(b1, b2.x) + uv.x * vec3(b2.y, b3) + uv.y * vec3(c0, c1.x);
 }
 
 // The 16-bit box corners of one child from its two words (lo.xy | lo.z hi.x | hi.yz order).

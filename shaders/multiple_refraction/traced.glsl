@@ -277,35 +277,46 @@ float trace_sample_ior(float eta) {
     return abs(sample_ior - n) <= 1e-6 * n ? n : sample_ior;
 }
 
+// The two trees a glass pixel starts, and the weight the surface pass gives each: the refracted
+// ray along t (1 - R, 0 under TIR; the index is this dispersion sample's) and the reflected one
+// (R, between the media before and past the surface; the shaded object's index is the table's).
+TraceRay trace_refracted_start(vec3 P, vec3 N, vec3 t) {
+    return TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media(), 0);
+}
+TraceRay trace_reflected_start(vec3 P, vec3 I, vec3 N) {
+    return TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media(), 1);
+}
+float trace_refracted_importance(vec3 I, vec3 N, float eta) {
+    return 1.0 - fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), eta, 1.0);
+}
+float trace_table_ior() { return trace_objects[2 * u_trace_self].x; }
+float trace_reflected_importance(vec3 I, vec3 N) {
+    g_trace_self_ior = trace_table_ior();
+    return fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), trace_medium_ior(trace_medium(trace_eye_media())),
+                         trace_medium_ior(trace_medium(trace_through_media())));
+}
+
 // Absorption is applied segment by segment above, so glass.glsl gets path_length = 0.
 vec3 refracted_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, out float path_length) {
     g_trace_self_ior = trace_sample_ior(eta);
-    g_trace_importance = 1.0 - fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), eta, 1.0);   // 0 under TIR
+    g_trace_importance = trace_refracted_importance(I, N, eta);
     path_length = 0.0;
-    return trace_paths(TraceRay(P - u_trace_epsilon * N, t, trace_eye_weight(P), 1, trace_through_media(), 0));
+    return trace_paths(trace_refracted_start(P, N, t));
 }
 
 vec3 reflected_radiance(vec3 P, vec3 I, vec3 N) {
-    g_trace_self_ior = trace_objects[2 * u_trace_self].x;
-    g_trace_importance = fresnel_exact(clamp(-dot(N, I), 0.0, 1.0), trace_medium_ior(trace_medium(trace_eye_media())),
-                                       trace_medium_ior(trace_medium(trace_through_media())));
-    return trace_paths(TraceRay(P + u_trace_epsilon * N, reflect(I, N), trace_eye_weight(P), 1, trace_eye_media(), 0));
+    g_trace_importance = trace_reflected_importance(I, N);     // g_trace_self_ior: the table's
+    return trace_paths(trace_reflected_start(P, I, N));
 }
 
 // refracted_radiance and, when `with_reflection`, reflected_radiance (into `refl`; else it is left
 // as it is) of one dispersion sample, traced in one loop (trace_pair): the surface pass's glass shading.
 vec3 traced_radiance(vec3 P, vec3 I, vec3 N, vec3 t, float eta, bool with_reflection, inout vec3 refl) {
-    float ci = clamp(-dot(N, I), 0.0, 1.0);
-    g_trace_self_ior = trace_objects[2 * u_trace_self].x;                  // the reflection sees the table's index
-    vec2 importance = vec2(1.0 - fresnel_exact(ci, eta, 1.0),             // 0 under TIR
-                           fresnel_exact(ci, trace_medium_ior(trace_medium(trace_eye_media())),
-                                         trace_medium_ior(trace_medium(trace_through_media()))));
-    vec3 eye = trace_eye_weight(P);
-    TraceRay refracted = TraceRay(P - u_trace_epsilon * N, t, eye, 1, trace_through_media(), 0);
-    TraceRay reflected = TraceRay(P + u_trace_epsilon * N, reflect(I, N), with_reflection ? eye : vec3(0.0), 1,
-                                  trace_eye_media(), 1);
+    vec2 importance = vec2(trace_refracted_importance(I, N, eta), trace_reflected_importance(I, N));
+    TraceRay reflected = trace_reflected_start(P, I, N);
+    reflected.w = with_reflection ? reflected.w : vec3(0.0);
     vec3 trans, r;
-    trace_pair(refracted, reflected, importance, vec2(trace_sample_ior(eta), trace_objects[2 * u_trace_self].x),
+    trace_pair(trace_refracted_start(P, N, t), reflected, importance, vec2(trace_sample_ior(eta), trace_table_ior()),
                trans, r);
     refl = with_reflection ? r : refl;
     return trans;

@@ -38,17 +38,13 @@ uniform float u_sss_epsilon;     // spawn offset, world units
 
 const float SSS_CONVERGED = 1e-5;     // 1 - cos of the fixed point's last step
 
-vec3 sss_tri_normal(int tri, vec2 uv) { return trace_tri_shading(tri, uv); }
-
 vec3 sss_geometric_normal(int tri) {
     return normalize(trace_tri_face(tri));
 }
 
-int sss_tri_object(int tri) { return trace_tri_object(tri); }
-
 // The shading normal (outward, unit) unless it faces the other way than the geometric one.
 vec3 sss_shading_normal(int tri, vec2 uv, vec3 Ng) {
-    vec3 n = sss_tri_normal(tri, uv);
+    vec3 n = trace_tri_shading(tri, uv);
     n = dot(n, n) > 1e-16 ? normalize(n) : Ng;
     return dot(n, Ng) > 0.0 ? n : Ng;
 }
@@ -68,7 +64,7 @@ bool sss_light_connection(vec3 x, vec3 L, inout vec3 guess, out vec3 t, out vec3
     bool converged = false;
     for (int k = 0; k < SSS_NEE_ITERATIONS; ++k) {
         h = trace_closest(x, dir);
-        if (h.tri < 0 || sss_tri_object(h.tri) != u_sss_self) break;
+        if (h.tri < 0 || trace_tri_object(h.tri) != u_sss_self) break;
         Ng = sss_geometric_normal(h.tri);
         if (dot(dir, Ng) <= 0.0) break;
         N = sss_shading_normal(h.tri, h.uv, Ng);
@@ -83,8 +79,8 @@ bool sss_light_connection(vec3 x, vec3 L, inout vec3 guess, out vec3 t, out vec3
     vec3 y = x + h.t * dir;
     if (trace_closest(y + u_sss_epsilon * Ng, L).tri >= 0) return false;     // shadowed outside
     const float du = 1e-3;
-    vec3 ta = sss_refract_in(L, normalize(sss_tri_normal(h.tri, h.uv + vec2(du, 0.0))));
-    vec3 tb = sss_refract_in(L, normalize(sss_tri_normal(h.tri, h.uv + vec2(0.0, du))));
+    vec3 ta = sss_refract_in(L, normalize(trace_tri_shading(h.tri, h.uv + vec2(du, 0.0))));
+    vec3 tb = sss_refract_in(L, normalize(trace_tri_shading(h.tri, h.uv + vec2(0.0, du))));
     float ratio = refracted_beam_ratio(trace_tri_e1(h.tri), trace_tri_e2(h.tri), (ta - t) / du, (tb - t) / du,
                                        t, h.t);
     E = (1.0 - fresnel_exact(c, 1.0, u_ior)) * c * ratio * exp(-min((u_sigma_a + u_sigma_s) * h.t, vec3(80.0)));
@@ -132,7 +128,7 @@ vec3 sss_walk(vec3 x, vec3 d, vec3 w, inout uint rng) {
         }
         w *= exp(-min((sigma_t - sigma_bar) * h.t, vec3(80.0)));
         vec3 y = x + h.t * d;
-        if (sss_tri_object(h.tri) != u_sss_self) break;                  // objects must not overlap
+        if (trace_tri_object(h.tri) != u_sss_self) break;                  // objects must not overlap
         vec3 Ng = sss_geometric_normal(h.tri);
         if (dot(d, Ng) <= 0.0) { x = y; skip = u_sss_epsilon; continue; } // a front face from inside: numerical
         vec3 N = sss_shading_normal(h.tri, h.uv, Ng);
@@ -147,7 +143,7 @@ vec3 sss_walk(vec3 x, vec3 d, vec3 w, inout uint rng) {
         vec3 out_d = refract(d, -N, u_ior);
         out_d = dot(out_d, out_d) > 0.0 ? normalize(out_d) : d;
         TraceHit back = trace_closest(y + u_sss_epsilon * Ng, out_d);    // leaves: does it meet the object again?
-        if (back.tri < 0 || sss_tri_object(back.tri) != u_sss_self) break;
+        if (back.tri < 0 || trace_tri_object(back.tri) != u_sss_self) break;
         vec3 Ng2 = sss_geometric_normal(back.tri);
         if (dot(out_d, Ng2) >= 0.0) break;
         vec3 N2 = sss_shading_normal(back.tri, back.uv, Ng2);
